@@ -8,11 +8,13 @@
 mod drive;
 mod feet;
 mod gait;
+mod open_loop;
 mod oscillator;
 mod params;
 
 pub use drive::{Drive, Modulation};
 pub use feet::{FootTargets, foot_targets, joint_targets};
 pub use gait::Gait;
+pub use open_loop::OpenLoopGait;
 pub use oscillator::{CPG_STATE_DIM, Oscillators};
 pub use params::{CpgParams, ParamError};

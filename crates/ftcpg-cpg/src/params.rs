@@ -42,7 +42,7 @@ impl Default for CpgParams {
             mu_range: [1.0, 2.0],
             omega_range: [0.0, 4.5],
             step_length: 0.15,
-            body_height: 0.30,
+            body_height: 0.26,
             swing_height: 0.08,
             stance_depth: 0.01,
             hip_length: 0.08,

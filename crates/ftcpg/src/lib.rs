@@ -1,0 +1,4 @@
+//! The `ftcpg` command line's jobs as functions, so tests can run them without a process.
+
+pub mod bench;
+pub mod walk;
