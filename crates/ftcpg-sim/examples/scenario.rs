@@ -2,7 +2,7 @@
 //! by `cargo xtask test` and `cargo xtask bench-sim` to compare wasm with native.
 
 use ftcpg_robot::RobotSpec;
-use ftcpg_sim::reference::{DETERMINISM_STEPS, determinism_digest, reference_trot};
+use ftcpg_sim::reference::{DETERMINISM_DIGEST, DETERMINISM_STEPS, determinism_digest, reference_trot};
 use ftcpg_sim::{SimConfig, Simulation};
 
 fn main() {
@@ -19,6 +19,13 @@ fn main() {
             let us = start.elapsed().as_secs_f64() * 1e6 / steps as f64;
             println!("{us:.2}");
         }
-        _ => println!("{:016x}", determinism_digest(DETERMINISM_STEPS)),
+        _ => {
+            let digest = determinism_digest(DETERMINISM_STEPS);
+            println!("{digest:016x}");
+            if digest != DETERMINISM_DIGEST {
+                eprintln!("determinism digest {digest:016x} differs from the pinned {DETERMINISM_DIGEST:016x}");
+                std::process::exit(1);
+            }
+        }
     }
 }

@@ -52,6 +52,9 @@ pub struct SimConfig {
     /// `[q, q]` joint limit; being part of the implicit mass matrix it stays stable at any
     /// stiffness and keeps the lock tight with few solver iterations.
     pub lock_stiffness: f32,
+    /// Passive damping of every joint, N·m·s/rad: rapier's default 0.1, which is also in the
+    /// range of a geared motor's drag.
+    pub joint_damping: f32,
     /// Passive damping of a joint that lost power, N·m·s/rad (the gearbox's drag).
     pub power_loss_damping: f32,
     /// Normal force above which a foot counts as in contact, N (the paper's Fig. 6: 10 N).
@@ -69,6 +72,7 @@ impl Default for SimConfig {
             kd: 0.6,
             solver_iterations: 1,
             lock_stiffness: 2.0e4,
+            joint_damping: 0.1,
             power_loss_damping: 0.1,
             contact_threshold: 10.0,
             friction: 0.8,
@@ -99,6 +103,7 @@ impl SimConfig {
         check("kp", self.kp, 0.0, 500.0, "must be within 0–500 N·m/rad")?;
         check("kd", self.kd, 0.0, 20.0, "must be within 0–20 N·m·s/rad")?;
         check("lock_stiffness", self.lock_stiffness, 0.0, 1e7, "must be within 0–1e7")?;
+        check("joint_damping", self.joint_damping, 0.0, 10.0, "must be within 0–10")?;
         check("power_loss_damping", self.power_loss_damping, 0.0, 10.0, "must be within 0–10")?;
         check("contact_threshold", self.contact_threshold, 0.0, 1000.0, "must be within 0–1000 N")?;
         check("friction", self.friction, 0.0, 5.0, "must be within 0–5")?;

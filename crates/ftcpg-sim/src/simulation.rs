@@ -109,6 +109,7 @@ impl Simulation {
         for i in 0..NUM_JOINTS {
             displacement[model.dofs[i]] = spec.standing_pose[i];
             mb.armature_mut()[model.dofs[i]] = spec.armature;
+            mb.damping_mut()[model.dofs[i]] = config.joint_damping;
         }
         mb.apply_displacements(&displacement);
         mb.generalized_velocity_mut().fill(0.0);
@@ -176,12 +177,12 @@ impl Simulation {
                 joint.data.set_limits(JointAxis::AngX, [q, q]);
                 joint.set_spring(REVOLUTE_DOF, config.lock_stiffness, q);
                 self.lock_angles[i] = q;
-                0.0
+                config.joint_damping
             }
             JointHealth::PowerLoss | JointHealth::Healthy => {
                 joint.data.set_limits(JointAxis::AngX, spec_limits);
                 joint.set_spring(REVOLUTE_DOF, 0.0, 0.0);
-                if health == JointHealth::PowerLoss { config.power_loss_damping } else { 0.0 }
+                if health == JointHealth::PowerLoss { config.power_loss_damping } else { config.joint_damping }
             }
         };
         if health == JointHealth::Locked {
