@@ -13,7 +13,11 @@ pub struct Modulation {
 impl Modulation {
     /// The same settings on all four legs.
     pub fn uniform(mu_x: f32, mu_y: f32, omega: f32) -> Self {
-        Self { mu_x: [mu_x; 4], mu_y: [mu_y; 4], omega: [omega; 4] }
+        Self {
+            mu_x: [mu_x; 4],
+            mu_y: [mu_y; 4],
+            omega: [omega; 4],
+        }
     }
 
     /// Flattened as the policies emit it: [μ_x(4), μ_y(4), ω(4)].
@@ -27,7 +31,11 @@ impl Modulation {
 
     pub fn from_array(a: &[f32; 12]) -> Self {
         let leg = |o: usize| core::array::from_fn(|i| a[o + i]);
-        Self { mu_x: leg(0), mu_y: leg(4), omega: leg(8) }
+        Self {
+            mu_x: leg(0),
+            mu_y: leg(4),
+            omega: leg(8),
+        }
     }
 }
 
@@ -68,7 +76,11 @@ mod tests {
     fn healthy_and_fault_signals_add_then_clip() {
         let p = CpgParams::default();
         let h = Modulation::uniform(1.8, 1.5, 2.0);
-        let f = Modulation { mu_x: [0.5, -0.1, 0.0, 0.0], omega: [10.0, -5.0, 0.5, f32::NAN], ..Default::default() };
+        let f = Modulation {
+            mu_x: [0.5, -0.1, 0.0, 0.0],
+            omega: [10.0, -5.0, 0.5, f32::NAN],
+            ..Default::default()
+        };
         let d = Drive::new(&p, &h, Some(&f));
         assert_eq!(d.mu_x, [2.0, 1.8 - 0.1, 1.8, 1.8]);
         assert_eq!(d.omega, [4.5, 0.0, 2.5, 0.0]);

@@ -18,7 +18,11 @@ pub fn foot_targets(params: &CpgParams, osc: &Oscillators) -> FootTargets {
         let (s, c) = (libm::sinf(osc.theta[i]), libm::cosf(osc.theta[i]));
         let x = -params.step_length * scale(osc.r_x[i]) * c;
         let y = side * params.hip_length + params.step_length * scale(osc.r_y[i]) * c;
-        let lift = if s > 0.0 { params.swing_height } else { params.stance_depth };
+        let lift = if s > 0.0 {
+            params.swing_height
+        } else {
+            params.stance_depth
+        };
         [x, y, -params.body_height + lift * s]
     })
 }
@@ -36,7 +40,11 @@ pub fn joint_targets(
         for k in 0..3 {
             let dq = residual.map_or(0.0, |r| {
                 let v = r[3 * i + k];
-                if v.is_finite() { v.clamp(-0.5, 0.5) } else { 0.0 }
+                if v.is_finite() {
+                    v.clamp(-0.5, 0.5)
+                } else {
+                    0.0
+                }
             });
             let [lo, hi] = geometry.limits[k];
             q[3 * i + k] = (angles[k] + dq).clamp(lo, hi);

@@ -65,7 +65,9 @@ impl FromStr for Gait {
         Gait::ALL
             .into_iter()
             .find(|g| g.name().eq_ignore_ascii_case(s))
-            .ok_or_else(|| format!("unknown gait '{s}' (expected trot, pace, bound, walk or pronk)"))
+            .ok_or_else(|| {
+                format!("unknown gait '{s}' (expected trot, pace, bound, walk or pronk)")
+            })
     }
 }
 
@@ -76,7 +78,12 @@ mod tests {
     #[test]
     fn trot_matches_the_cpg_rl_matrix() {
         // π·[[0,1,1,0],[−1,0,0,−1],[−1,0,0,−1],[0,1,1,0]] (CPG-RL's trot), compared modulo 2π.
-        let expected = [[0., 1., 1., 0.], [-1., 0., 0., -1.], [-1., 0., 0., -1.], [0., 1., 1., 0.]];
+        let expected = [
+            [0., 1., 1., 0.],
+            [-1., 0., 0., -1.],
+            [-1., 0., 0., -1.],
+            [0., 1., 1., 0.],
+        ];
         let phi = Gait::Trot.phase_biases();
         for i in 0..4 {
             for j in 0..4 {

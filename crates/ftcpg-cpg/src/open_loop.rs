@@ -18,7 +18,11 @@ pub struct OpenLoopGait {
 
 impl OpenLoopGait {
     /// Starts at rest with the gait's phase offsets.
-    pub fn new(params: CpgParams, modulation: Modulation, spec: &RobotSpec) -> Result<Self, ParamError> {
+    pub fn new(
+        params: CpgParams,
+        modulation: Modulation,
+        spec: &RobotSpec,
+    ) -> Result<Self, ParamError> {
         params.validate()?;
         Ok(Self {
             oscillators: Oscillators::at_gait(&params),

@@ -72,9 +72,16 @@ impl Oscillators {
     /// The state in the order the policies observe it: r_x, ṙ_x, r_y, ṙ_y, θ, θ̇ (4 each).
     pub fn observation(&self) -> [f32; CPG_STATE_DIM] {
         let mut o = [0.0; CPG_STATE_DIM];
-        for (k, part) in [self.r_x, self.r_x_dot, self.r_y, self.r_y_dot, self.theta, self.theta_dot]
-            .iter()
-            .enumerate()
+        for (k, part) in [
+            self.r_x,
+            self.r_x_dot,
+            self.r_y,
+            self.r_y_dot,
+            self.theta,
+            self.theta_dot,
+        ]
+        .iter()
+        .enumerate()
         {
             o[4 * k..4 * k + 4].copy_from_slice(part);
         }
@@ -111,13 +118,25 @@ mod tests {
     #[test]
     fn amplitudes_converge_to_g_mu_without_coupling() {
         let params = CpgParams::default().with_uniform_coupling(0.0);
-        let m = Modulation { mu_x: [1.0, 1.3, 1.7, 2.0], mu_y: [2.0, 1.6, 1.2, 1.0], omega: [1.0; 4] };
+        let m = Modulation {
+            mu_x: [1.0, 1.3, 1.7, 2.0],
+            mu_y: [2.0, 1.6, 1.2, 1.0],
+            omega: [1.0; 4],
+        };
         let drive = Drive::new(&params, &m, None);
         let mut osc = Oscillators::at_gait(&params);
         run(&params, &mut osc, &drive, 0.5);
         for i in 0..4 {
-            assert!((osc.r_x[i] - m.mu_x[i]).abs() < 1e-3, "r_x[{i}] = {}", osc.r_x[i]);
-            assert!((osc.r_y[i] - m.mu_y[i]).abs() < 1e-3, "r_y[{i}] = {}", osc.r_y[i]);
+            assert!(
+                (osc.r_x[i] - m.mu_x[i]).abs() < 1e-3,
+                "r_x[{i}] = {}",
+                osc.r_x[i]
+            );
+            assert!(
+                (osc.r_y[i] - m.mu_y[i]).abs() < 1e-3,
+                "r_y[{i}] = {}",
+                osc.r_y[i]
+            );
             assert!(osc.r_x_dot[i].abs() < 1e-2);
         }
         // Critically damped (double pole at −a/2): no overshoot past the target.
@@ -133,7 +152,14 @@ mod tests {
     fn phases_advance_at_g_omega_without_coupling() {
         let params = CpgParams::default().with_uniform_coupling(0.0);
         let omega = [0.5, 1.0, 2.0, 3.25];
-        let drive = Drive::new(&params, &Modulation { omega, ..Modulation::uniform(1.5, 1.5, 0.0) }, None);
+        let drive = Drive::new(
+            &params,
+            &Modulation {
+                omega,
+                ..Modulation::uniform(1.5, 1.5, 0.0)
+            },
+            None,
+        );
         let mut osc = Oscillators::new(&params, [0.0; 4]);
         let steps = 37;
         run(&params, &mut osc, &drive, steps as f32 * DT);

@@ -80,9 +80,17 @@ impl CpgParams {
 
     /// Checks every parameter; the error names the first bad one.
     pub fn validate(&self) -> Result<(), ParamError> {
-        let err = |name, value: f32, reason| ParamError { name, value: value.to_string(), reason };
+        let err = |name, value: f32, reason| ParamError {
+            name,
+            value: value.to_string(),
+            reason,
+        };
         let positive = |name, v: f32, max: f32| {
-            if v.is_finite() && v > 0.0 && v <= max { Ok(()) } else { Err(err(name, v, "must be positive and not absurdly large")) }
+            if v.is_finite() && v > 0.0 && v <= max {
+                Ok(())
+            } else {
+                Err(err(name, v, "must be positive and not absurdly large"))
+            }
         };
         positive("a_x", self.convergence_x, 1000.0)?;
         positive("a_y", self.convergence_y, 1000.0)?;
@@ -92,10 +100,18 @@ impl CpgParams {
         }
         let [lo, hi] = self.omega_range;
         if !(lo.is_finite() && hi.is_finite() && lo >= 0.0 && lo < hi && hi <= 200.0) {
-            return Err(err("omega_max", hi, "needs 0 <= omega_min < omega_max <= 200 Hz"));
+            return Err(err(
+                "omega_max",
+                hi,
+                "needs 0 <= omega_min < omega_max <= 200 Hz",
+            ));
         }
         let length = |name, v: f32, lo: f32, hi: f32| {
-            if v.is_finite() && (lo..=hi).contains(&v) { Ok(()) } else { Err(err(name, v, "outside the leg's reach")) }
+            if v.is_finite() && (lo..=hi).contains(&v) {
+                Ok(())
+            } else {
+                Err(err(name, v, "outside the leg's reach"))
+            }
         };
         length("d", self.step_length, 0.0, 0.3)?;
         length("h", self.body_height, 0.1, 0.38)?;
@@ -120,11 +136,17 @@ mod tests {
     #[test]
     fn defaults_are_valid_and_bad_values_are_named() {
         CpgParams::default().validate().unwrap();
-        let p = CpgParams { step_length: -1.0, ..Default::default() };
+        let p = CpgParams {
+            step_length: -1.0,
+            ..Default::default()
+        };
         let e = p.validate().unwrap_err();
         assert_eq!(e.name, "d");
         assert!(e.to_string().contains("-1"), "{e}");
-        let p = CpgParams { mu_range: [2.0, 1.0], ..Default::default() };
+        let p = CpgParams {
+            mu_range: [2.0, 1.0],
+            ..Default::default()
+        };
         assert_eq!(p.validate().unwrap_err().name, "mu_max");
         let p = CpgParams::default().with_uniform_coupling(f32::NAN);
         assert_eq!(p.validate().unwrap_err().name, "coupling weight");

@@ -60,9 +60,7 @@ impl FromStr for JointHealth {
         match s.to_ascii_lowercase().as_str() {
             "healthy" | "ok" | "0" => Ok(JointHealth::Healthy),
             "lock" | "locked" | "1" => Ok(JointHealth::Locked),
-            "power" | "powerloss" | "power_loss" | "power-loss" | "2" => {
-                Ok(JointHealth::PowerLoss)
-            }
+            "power" | "powerloss" | "power_loss" | "power-loss" | "2" => Ok(JointHealth::PowerLoss),
             _ => Err(format!(
                 "unknown joint state '{s}' (expected healthy, lock or power)"
             )),
@@ -103,7 +101,10 @@ impl LegState {
     }
 
     pub fn num_faulty(self) -> usize {
-        self.0.iter().filter(|h| **h != JointHealth::Healthy).count()
+        self.0
+            .iter()
+            .filter(|h| **h != JointHealth::Healthy)
+            .count()
     }
 
     pub fn is_healthy(self) -> bool {
@@ -134,7 +135,8 @@ impl FromStr for LegState {
     /// Parses `120`, `1,2,0` or `(1, 2, 0)`.
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let digits: Vec<char> = s.chars().filter(|c| !"(), ".contains(*c)).collect();
-        let bad = || format!("bad leg state '{s}' (expected three labels 0-2, e.g. 120 or (1, 2, 0))");
+        let bad =
+            || format!("bad leg state '{s}' (expected three labels 0-2, e.g. 120 or (1, 2, 0))");
         if digits.len() != 3 {
             return Err(bad());
         }
@@ -173,7 +175,10 @@ impl RobotHealth {
     }
 
     pub fn num_faulty(&self) -> usize {
-        self.0.iter().filter(|h| **h != JointHealth::Healthy).count()
+        self.0
+            .iter()
+            .filter(|h| **h != JointHealth::Healthy)
+            .count()
     }
 }
 

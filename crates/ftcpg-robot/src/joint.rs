@@ -18,7 +18,12 @@ pub enum Leg {
 }
 
 impl Leg {
-    pub const ALL: [Leg; NUM_LEGS] = [Leg::FrontLeft, Leg::FrontRight, Leg::HindLeft, Leg::HindRight];
+    pub const ALL: [Leg; NUM_LEGS] = [
+        Leg::FrontLeft,
+        Leg::FrontRight,
+        Leg::HindLeft,
+        Leg::HindRight,
+    ];
 
     pub fn index(self) -> usize {
         self as usize
@@ -157,7 +162,9 @@ impl FromStr for JointId {
 /// A joint or leg name that is not one of the Go1's.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 pub enum ParseJointError {
-    #[error("unknown joint '{0}' (expected LEG_KIND with LEG in FL, FR, HL, HR and KIND in hip, thigh, calf, e.g. FL_calf)")]
+    #[error(
+        "unknown joint '{0}' (expected LEG_KIND with LEG in FL, FR, HL, HR and KIND in hip, thigh, calf, e.g. FL_calf)"
+    )]
     UnknownJoint(String),
     #[error("unknown leg '{0}' (expected FL, FR, HL or HR)")]
     UnknownLeg(String),

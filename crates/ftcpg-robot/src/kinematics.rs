@@ -65,7 +65,8 @@ impl LegGeometry {
             (u, v) = (u * r_clamped / r, v * r_clamped / r);
         }
         let (l1, l2) = (self.thigh_length, self.calf_length);
-        let cos_knee = ((r_clamped * r_clamped - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
+        let cos_knee =
+            ((r_clamped * r_clamped - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
         let calf = -acosf(cos_knee);
         let thigh = atan2f(v, u) - atan2f(l2 * libm::sinf(calf), l1 + l2 * libm::cosf(calf));
         let q = [hip, wrap_angle(thigh), calf];
@@ -118,7 +119,10 @@ mod tests {
             let q = spec.standing_pose_leg(leg);
             let p = g.forward(q);
             assert!(p[2] < -0.28 && p[2] > -0.33, "{leg}: {p:?}");
-            assert!(p[1] * leg.side() > 0.0, "{leg}: foot on the wrong side {p:?}");
+            assert!(
+                p[1] * leg.side() > 0.0,
+                "{leg}: foot on the wrong side {p:?}"
+            );
         }
     }
 
@@ -153,7 +157,12 @@ mod tests {
     #[test]
     fn ik_survives_degenerate_targets() {
         for g in geometries() {
-            for p in [[0.0; 3], [f32::NAN, 0.0, 0.0], [f32::INFINITY, -1.0, 0.0], [0.0, 0.0, -10.0]] {
+            for p in [
+                [0.0; 3],
+                [f32::NAN, 0.0, 0.0],
+                [f32::INFINITY, -1.0, 0.0],
+                [0.0, 0.0, -10.0],
+            ] {
                 assert!(g.inverse(p).iter().all(|a| a.is_finite()), "{p:?}");
             }
         }

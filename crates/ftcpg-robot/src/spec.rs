@@ -1,9 +1,9 @@
 //! The typed robot description that the simulation, controllers and renderer share.
 
+use crate::GO1_URDF;
 use crate::joint::{JointId, JointKind, Leg, NUM_JOINTS, NUM_LEGS};
 use crate::kinematics::{LegAngles, LegGeometry, side_matches};
 use crate::urdf::{UrdfError, parse_urdf};
-use crate::GO1_URDF;
 
 /// A primitive shape, sized in metres.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -141,11 +141,18 @@ impl RobotSpec {
 
     pub fn standing_pose_leg(&self, leg: Leg) -> LegAngles {
         let i = 3 * leg.index();
-        [self.standing_pose[i], self.standing_pose[i + 1], self.standing_pose[i + 2]]
+        [
+            self.standing_pose[i],
+            self.standing_pose[i + 1],
+            self.standing_pose[i + 2],
+        ]
     }
 
     pub fn torque_limits(&self) -> [f32; NUM_JOINTS] {
-        core::array::from_fn(|i| self.joint(JointId::from_index(i).expect("index")).torque_limit)
+        core::array::from_fn(|i| {
+            self.joint(JointId::from_index(i).expect("index"))
+                .torque_limit
+        })
     }
 
     pub fn joint_limits(&self) -> [[f32; 2]; NUM_JOINTS] {

@@ -61,7 +61,11 @@ fn child<'a>(node: Node<'a, 'a>, tag: &str) -> Option<Node<'a, 'a>> {
     node.children().find(|n| n.has_tag_name(tag))
 }
 
-fn numbers<const N: usize>(node: Node, attr: &str, default: Option<[f32; N]>) -> Result<[f32; N], UrdfError> {
+fn numbers<const N: usize>(
+    node: Node,
+    attr: &str,
+    default: Option<[f32; N]>,
+) -> Result<[f32; N], UrdfError> {
     let bad = |value: &str| UrdfError::BadNumber {
         element: node.tag_name().name().to_owned(),
         attr: attr.to_owned(),
@@ -86,7 +90,10 @@ fn numbers<const N: usize>(node: Node, attr: &str, default: Option<[f32; N]>) ->
 /// `(xyz, rpy)` of an element's `<origin>`, zero when absent.
 fn origin(node: Node) -> Result<([f32; 3], [f32; 3]), UrdfError> {
     match child(node, "origin") {
-        Some(o) => Ok((numbers(o, "xyz", Some([0.0; 3]))?, numbers(o, "rpy", Some([0.0; 3]))?)),
+        Some(o) => Ok((
+            numbers(o, "xyz", Some([0.0; 3]))?,
+            numbers(o, "rpy", Some([0.0; 3]))?,
+        )),
         None => Ok(([0.0; 3], [0.0; 3])),
     }
 }
@@ -94,16 +101,21 @@ fn origin(node: Node) -> Result<([f32; 3], [f32; 3]), UrdfError> {
 fn geometry(node: Option<Node>) -> Result<Option<Geometry>, UrdfError> {
     let Some(node) = node else { return Ok(None) };
     let (origin, rpy) = origin(node)?;
-    let Some(shape) = child(node, "geometry").and_then(|g| g.children().find(Node::is_element)) else {
+    let Some(shape) = child(node, "geometry").and_then(|g| g.children().find(Node::is_element))
+    else {
         return Ok(None);
     };
     let shape = match shape.tag_name().name() {
-        "box" => Shape::Box { size: numbers(shape, "size", None)? },
+        "box" => Shape::Box {
+            size: numbers(shape, "size", None)?,
+        },
         "cylinder" => Shape::Cylinder {
             radius: numbers::<1>(shape, "radius", None)?[0],
             length: numbers::<1>(shape, "length", None)?[0],
         },
-        "sphere" => Shape::Sphere { radius: numbers::<1>(shape, "radius", None)?[0] },
+        "sphere" => Shape::Sphere {
+            radius: numbers::<1>(shape, "radius", None)?[0],
+        },
         other => return Err(UrdfError::Invalid(format!("unsupported shape <{other}>"))),
     };
     Ok(Some(Geometry { shape, origin, rpy }))
@@ -130,7 +142,9 @@ fn link(root: Node, name: &str) -> Result<LinkSpec, UrdfError> {
         numbers::<1>(inertia, "izz", None)?[0],
     ];
     if mass <= 0.0 || inertia.iter().any(|i| *i <= 0.0) {
-        return Err(UrdfError::Invalid(format!("link '{name}' needs positive mass and inertia")));
+        return Err(UrdfError::Invalid(format!(
+            "link '{name}' needs positive mass and inertia"
+        )));
     }
     Ok(LinkSpec {
         name: name.to_owned(),
@@ -146,7 +160,9 @@ fn revolute(root: Node, id: JointId) -> Result<JointSpec, UrdfError> {
     let name = id.urdf_name();
     let node = named(root, "joint", &name)?;
     if node.attribute("type") != Some("revolute") {
-        return Err(UrdfError::Invalid(format!("joint '{name}' must be revolute")));
+        return Err(UrdfError::Invalid(format!(
+            "joint '{name}' must be revolute"
+        )));
     }
     let limit = child(node, "limit").ok_or_else(|| UrdfError::Missing {
         what: "limit in joint",
@@ -155,7 +171,9 @@ fn revolute(root: Node, id: JointId) -> Result<JointSpec, UrdfError> {
     let lower = numbers::<1>(limit, "lower", None)?[0];
     let upper = numbers::<1>(limit, "upper", None)?[0];
     if lower >= upper {
-        return Err(UrdfError::Invalid(format!("joint '{name}' has lower limit >= upper")));
+        return Err(UrdfError::Invalid(format!(
+            "joint '{name}' has lower limit >= upper"
+        )));
     }
     let axis = child(node, "axis")
         .map(|a| numbers(a, "xyz", None))

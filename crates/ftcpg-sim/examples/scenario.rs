@@ -2,7 +2,9 @@
 //! by `cargo xtask test` and `cargo xtask bench-sim` to compare wasm with native.
 
 use ftcpg_robot::RobotSpec;
-use ftcpg_sim::reference::{DETERMINISM_DIGEST, DETERMINISM_STEPS, determinism_digest, reference_trot};
+use ftcpg_sim::reference::{
+    DETERMINISM_DIGEST, DETERMINISM_STEPS, determinism_digest, reference_trot,
+};
 use ftcpg_sim::{SimConfig, Simulation};
 
 fn main() {
@@ -23,7 +25,9 @@ fn main() {
             let digest = determinism_digest(DETERMINISM_STEPS);
             println!("{digest:016x}");
             if digest != DETERMINISM_DIGEST {
-                eprintln!("determinism digest {digest:016x} differs from the pinned {DETERMINISM_DIGEST:016x}");
+                eprintln!(
+                    "determinism digest {digest:016x} differs from the pinned {DETERMINISM_DIGEST:016x}"
+                );
                 std::process::exit(1);
             }
         }

@@ -10,10 +10,29 @@ fn main() {
             for d in [0.10f32, 0.15] {
                 for f in [1.0f32, 1.5, 2.0, 2.5] {
                     for mux in [1.7f32, 1.85, 2.0] {
-                        let terrain = if rough { TerrainKind::PAPER_ROUGH } else { TerrainKind::Flat };
-                        let mut sim = Simulation::new(spec.clone(), SimConfig { terrain, ..Default::default() }, 1).unwrap();
-                        let params = CpgParams { body_height: h, swing_height: gc, step_length: d, ..Default::default() };
-                        let mut gait = OpenLoopGait::new(params, Modulation::uniform(mux, 1.5, f), &spec).unwrap();
+                        let terrain = if rough {
+                            TerrainKind::PAPER_ROUGH
+                        } else {
+                            TerrainKind::Flat
+                        };
+                        let mut sim = Simulation::new(
+                            spec.clone(),
+                            SimConfig {
+                                terrain,
+                                ..Default::default()
+                            },
+                            1,
+                        )
+                        .unwrap();
+                        let params = CpgParams {
+                            body_height: h,
+                            swing_height: gc,
+                            step_length: d,
+                            ..Default::default()
+                        };
+                        let mut gait =
+                            OpenLoopGait::new(params, Modulation::uniform(mux, 1.5, f), &spec)
+                                .unwrap();
                         let mut min_h = 1.0f32;
                         let mut fell = false;
                         for _ in 0..2000 {
@@ -24,7 +43,13 @@ fn main() {
                             fell |= s.trunk_contact || s.projected_gravity[2] > -0.7;
                         }
                         let s = sim.sensors();
-                        println!("h {h} gc {gc} d {d} f {f} mux {mux}: x {:.2} y {:.2} yaw {:.2} minh {:.3} fell {fell}", s.base_position[0], s.base_position[1], s.yaw(), min_h);
+                        println!(
+                            "h {h} gc {gc} d {d} f {f} mux {mux}: x {:.2} y {:.2} yaw {:.2} minh {:.3} fell {fell}",
+                            s.base_position[0],
+                            s.base_position[1],
+                            s.yaw(),
+                            min_h
+                        );
                     }
                 }
             }

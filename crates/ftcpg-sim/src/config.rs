@@ -8,7 +8,9 @@ use std::str::FromStr;
 pub enum TerrainKind {
     Flat,
     /// Smooth seeded undulations within ±`amplitude` metres (the paper: ±4 cm).
-    Rough { amplitude: f32 },
+    Rough {
+        amplitude: f32,
+    },
 }
 
 impl TerrainKind {
@@ -96,16 +98,44 @@ impl SimConfig {
             if v.is_finite() && v >= lo && v <= hi {
                 Ok(())
             } else {
-                Err(SimConfigError { name, value: v.to_string(), reason })
+                Err(SimConfigError {
+                    name,
+                    value: v.to_string(),
+                    reason,
+                })
             }
         };
         check("dt", self.dt, 1e-4, 0.02, "must be within 0.1–20 ms")?;
         check("kp", self.kp, 0.0, 500.0, "must be within 0–500 N·m/rad")?;
         check("kd", self.kd, 0.0, 20.0, "must be within 0–20 N·m·s/rad")?;
-        check("lock_stiffness", self.lock_stiffness, 0.0, 1e7, "must be within 0–1e7")?;
-        check("joint_damping", self.joint_damping, 0.0, 10.0, "must be within 0–10")?;
-        check("power_loss_damping", self.power_loss_damping, 0.0, 10.0, "must be within 0–10")?;
-        check("contact_threshold", self.contact_threshold, 0.0, 1000.0, "must be within 0–1000 N")?;
+        check(
+            "lock_stiffness",
+            self.lock_stiffness,
+            0.0,
+            1e7,
+            "must be within 0–1e7",
+        )?;
+        check(
+            "joint_damping",
+            self.joint_damping,
+            0.0,
+            10.0,
+            "must be within 0–10",
+        )?;
+        check(
+            "power_loss_damping",
+            self.power_loss_damping,
+            0.0,
+            10.0,
+            "must be within 0–10",
+        )?;
+        check(
+            "contact_threshold",
+            self.contact_threshold,
+            0.0,
+            1000.0,
+            "must be within 0–1000 N",
+        )?;
         check("friction", self.friction, 0.0, 5.0, "must be within 0–5")?;
         if !(1..=32).contains(&self.solver_iterations) {
             return Err(SimConfigError {
@@ -115,7 +145,13 @@ impl SimConfig {
             });
         }
         if let TerrainKind::Rough { amplitude } = self.terrain {
-            check("terrain amplitude", amplitude, 0.0, 0.1, "must be within 0–10 cm")?;
+            check(
+                "terrain amplitude",
+                amplitude,
+                0.0,
+                0.1,
+                "must be within 0–10 cm",
+            )?;
         }
         Ok(())
     }

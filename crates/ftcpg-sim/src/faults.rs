@@ -64,7 +64,10 @@ impl FromStr for FaultEvent {
     /// `JOINT=STATE[@SECONDS]` (`FL_calf=lock`, `HR_hip=power@2.5`, `FL_calf=healthy@4`) or
     /// `LEG=LABELS[@SECONDS]` for a whole leg state (`FL=120@3` locks the hip, cuts the thigh).
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        let err = |reason: String| FaultParseError { input: s.to_owned(), reason };
+        let err = |reason: String| FaultParseError {
+            input: s.to_owned(),
+            reason,
+        };
         let (what, when) = match s.split_once('@') {
             Some((w, t)) => {
                 let time: f64 = t
@@ -81,10 +84,14 @@ impl FromStr for FaultEvent {
             .split_once('=')
             .ok_or_else(|| err("expected JOINT=STATE[@SECONDS], e.g. FL_calf=lock@2.5".into()))?;
         let target = if name.contains('_') {
-            let id: JointId = name.parse().map_err(|e: ftcpg_robot::ParseJointError| err(e.to_string()))?;
+            let id: JointId = name
+                .parse()
+                .map_err(|e: ftcpg_robot::ParseJointError| err(e.to_string()))?;
             FaultTarget::Joint(id, state.parse().map_err(err)?)
         } else {
-            let leg: Leg = name.parse().map_err(|e: ftcpg_robot::ParseJointError| err(e.to_string()))?;
+            let leg: Leg = name
+                .parse()
+                .map_err(|e: ftcpg_robot::ParseJointError| err(e.to_string()))?;
             FaultTarget::Leg(leg, state.parse().map_err(err)?)
         };
         Ok(FaultEvent { target, time: when })
@@ -130,10 +137,16 @@ mod tests {
     fn parses_joint_and_leg_faults() {
         let e: FaultEvent = "FL_thigh=power@2.5".parse().unwrap();
         assert_eq!(e.time, 2.5);
-        assert_eq!(e.target, FaultTarget::Joint("FL_thigh".parse().unwrap(), JointHealth::PowerLoss));
+        assert_eq!(
+            e.target,
+            FaultTarget::Joint("FL_thigh".parse().unwrap(), JointHealth::PowerLoss)
+        );
         let e: FaultEvent = "HR=120".parse().unwrap();
         assert_eq!(e.time, 0.0);
-        assert_eq!(e.target, FaultTarget::Leg(Leg::HindRight, "120".parse().unwrap()));
+        assert_eq!(
+            e.target,
+            FaultTarget::Leg(Leg::HindRight, "120".parse().unwrap())
+        );
         for s in ["FL_thigh=power@2.5", "HR=120@1", "FL_calf=lock"] {
             assert_eq!(s.parse::<FaultEvent>().unwrap().to_string(), s);
         }

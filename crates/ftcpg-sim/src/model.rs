@@ -51,7 +51,9 @@ pub(crate) fn build(
     trunk_height: f32,
 ) -> (ColliderHandle, RobotModel) {
     let ground = world.insert_collider(
-        ground.friction(friction).collision_groups(groups(GROUND, TRUNK | FOOT | LIMB)),
+        ground
+            .friction(friction)
+            .collision_groups(groups(GROUND, TRUNK | FOOT | LIMB)),
         None,
     );
     let trunk = world.insert_body(
@@ -86,7 +88,8 @@ pub(crate) fn build(
             let joint = &leg.joints[k];
             let mut mprops = mass_properties(&leg.links[k]);
             if kind == JointKind::Calf {
-                mprops += mass_properties(&leg.foot).transform_by(&Pose::from_translation(vec3(leg.foot_offset)));
+                mprops += mass_properties(&leg.foot)
+                    .transform_by(&Pose::from_translation(vec3(leg.foot_offset)));
             }
             let body = world.insert_body(
                 RigidBodyBuilder::dynamic()
@@ -110,7 +113,11 @@ pub(crate) fn build(
             axes[id.index()] = axis;
             // Thin capsules along thigh and calf so that a collapsed leg rests on the ground
             // instead of sinking into it; the foot sphere below the calf's capsule is separate.
-            let length = if kind == JointKind::Thigh { -leg.joints[2].origin[2] } else { -leg.foot_offset[2] };
+            let length = if kind == JointKind::Thigh {
+                -leg.joints[2].origin[2]
+            } else {
+                -leg.foot_offset[2]
+            };
             if kind != JointKind::Hip {
                 let half = 0.5 * length;
                 world.insert_collider(
@@ -129,14 +136,16 @@ pub(crate) fn build(
                         Some(ftcpg_robot::Shape::Sphere { radius }) => radius,
                         _ => 0.02,
                     };
-                    feet.push(world.insert_collider(
-                        ColliderBuilder::ball(radius)
-                            .translation(offset)
-                            .density(0.0)
-                            .friction(friction)
-                            .collision_groups(groups(FOOT, GROUND)),
-                        Some(body),
-                    ));
+                    feet.push(
+                        world.insert_collider(
+                            ColliderBuilder::ball(radius)
+                                .translation(offset)
+                                .density(0.0)
+                                .friction(friction)
+                                .collision_groups(groups(FOOT, GROUND)),
+                            Some(body),
+                        ),
+                    );
                     foot_offsets[l] = offset;
                 }
                 JointKind::Hip | JointKind::Thigh => {}
@@ -146,7 +155,11 @@ pub(crate) fn build(
     }
 
     let link_of = |h: MultibodyJointHandle| {
-        world.multibody_joints.get(h).map(|(_, id)| id).expect("joint was just inserted")
+        world
+            .multibody_joints
+            .get(h)
+            .map(|(_, id)| id)
+            .expect("joint was just inserted")
     };
     let link_ids: [usize; NUM_JOINTS] = core::array::from_fn(|i| link_of(joints[i]));
     let multibody = world
@@ -154,7 +167,10 @@ pub(crate) fn build(
         .rigid_body_link(trunk)
         .expect("the trunk is the multibody's root")
         .multibody;
-    let mb = world.multibody_joints.get_multibody(multibody).expect("multibody exists");
+    let mb = world
+        .multibody_joints
+        .get_multibody(multibody)
+        .expect("multibody exists");
     let dofs = link_ids.map(|id| mb.link(id).expect("link exists").assembly_id());
     let model = RobotModel {
         trunk,

@@ -8,10 +8,16 @@ use crate::simulation::Simulation;
 /// The open-loop sinusoidal trot of the MuJoCo benchmark (`shared/bench/mujoco/bench2.py`):
 /// 2 Hz, FL+HR in phase, thigh ± 0.15 rad, calf lifted by up to 0.3 rad during swing.
 pub fn reference_trot(t: f32) -> [f32; NUM_JOINTS] {
-    let mut q = [0.0, 0.8, -1.5, 0.0, 0.8, -1.5, 0.0, 1.0, -1.5, 0.0, 1.0, -1.5];
+    let mut q = [
+        0.0, 0.8, -1.5, 0.0, 0.8, -1.5, 0.0, 1.0, -1.5, 0.0, 1.0, -1.5,
+    ];
     let w = core::f32::consts::TAU * 2.0;
     for leg in 0..4 {
-        let phase = if leg == 0 || leg == 3 { 0.0 } else { core::f32::consts::PI };
+        let phase = if leg == 0 || leg == 3 {
+            0.0
+        } else {
+            core::f32::consts::PI
+        };
         let s = libm::sinf(w * t + phase);
         q[3 * leg + 1] += 0.15 * s;
         q[3 * leg + 2] -= 0.3 * s.max(0.0);
@@ -22,9 +28,15 @@ pub fn reference_trot(t: f32) -> [f32; NUM_JOINTS] {
 /// The pinned determinism scenario: rough terrain (seed 7), the reference trot, the FL calf
 /// locking at 2 s and the HR thigh losing power at 3 s; returns the state digest after `steps`.
 pub fn determinism_digest(steps: u64) -> u64 {
-    let config = SimConfig { terrain: TerrainKind::PAPER_ROUGH, ..SimConfig::default() };
+    let config = SimConfig {
+        terrain: TerrainKind::PAPER_ROUGH,
+        ..SimConfig::default()
+    };
     let mut sim = Simulation::new(RobotSpec::go1(), config, 7).expect("default config is valid");
-    let (lock, power) = (JointId::from_index(2).expect("FL_calf"), JointId::from_index(10).expect("HR_thigh"));
+    let (lock, power) = (
+        JointId::from_index(2).expect("FL_calf"),
+        JointId::from_index(10).expect("HR_thigh"),
+    );
     for k in 0..steps {
         let t = k as f32 * config.dt;
         if k == 400 {

@@ -74,7 +74,8 @@ impl Simulation {
     /// The world is rebuilt, so no solver state survives and a seed always replays the same.
     pub fn reset(&mut self, seed: u64) {
         self.terrain = Terrain::new(self.config.terrain, seed);
-        (self.world, self.ground, self.model) = Self::build_world(&self.spec, &self.config, &self.terrain);
+        (self.world, self.ground, self.model) =
+            Self::build_world(&self.spec, &self.config, &self.terrain);
         self.health = RobotHealth::HEALTHY;
         self.lock_angles = [0.0; NUM_JOINTS];
         self.steps = 0;
@@ -82,7 +83,11 @@ impl Simulation {
         self.refresh_sensors();
     }
 
-    fn build_world(spec: &RobotSpec, config: &SimConfig, terrain: &Terrain) -> (PhysicsWorld, ColliderHandle, RobotModel) {
+    fn build_world(
+        spec: &RobotSpec,
+        config: &SimConfig,
+        terrain: &Terrain,
+    ) -> (PhysicsWorld, ColliderHandle, RobotModel) {
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::new(0.0, 0.0, -9.81);
         world.integration_parameters.dt = config.dt;
@@ -99,7 +104,13 @@ impl Simulation {
         }
         let radius = 0.02;
         let trunk_height = ground_top + foot_depth + radius + DROP_CLEARANCE;
-        let (ground, model) = model::build(&mut world, spec, terrain.collider(), config.friction, trunk_height);
+        let (ground, model) = model::build(
+            &mut world,
+            spec,
+            terrain.collider(),
+            config.friction,
+            trunk_height,
+        );
 
         let mb = world
             .multibody_joints
@@ -182,7 +193,11 @@ impl Simulation {
             JointHealth::PowerLoss | JointHealth::Healthy => {
                 joint.data.set_limits(JointAxis::AngX, spec_limits);
                 joint.set_spring(REVOLUTE_DOF, 0.0, 0.0);
-                if health == JointHealth::PowerLoss { config.power_loss_damping } else { config.joint_damping }
+                if health == JointHealth::PowerLoss {
+                    config.power_loss_damping
+                } else {
+                    config.joint_damping
+                }
             }
         };
         if health == JointHealth::Locked {
@@ -211,7 +226,10 @@ impl Simulation {
         let mb = self.multibody();
         let v = mb.generalized_velocity();
         let q = core::array::from_fn(|i| {
-            mb.link(self.model.link_ids[i]).expect("joint link exists").joint().coords()[REVOLUTE_DOF]
+            mb.link(self.model.link_ids[i])
+                .expect("joint link exists")
+                .joint()
+                .coords()[REVOLUTE_DOF]
         });
         let qd = core::array::from_fn(|i| v[self.model.dofs[i]]);
         (q, qd)
@@ -226,7 +244,11 @@ impl Simulation {
         for i in 0..NUM_JOINTS {
             self.torque[i] = match self.health.0[i] {
                 JointHealth::Healthy => {
-                    let target = if targets[i].is_finite() { targets[i] } else { q[i] };
+                    let target = if targets[i].is_finite() {
+                        targets[i]
+                    } else {
+                        q[i]
+                    };
                     (kp * (target - q[i]) - kd * qd[i]).clamp(-limits[i], limits[i])
                 }
                 JointHealth::Locked | JointHealth::PowerLoss => 0.0,
@@ -274,7 +296,8 @@ impl Simulation {
         let v = inv * trunk.linvel();
         let w = inv * trunk.angvel();
         let g = inv * Vector::new(0.0, 0.0, -1.0);
-        let foot_forces: [f32; 4] = core::array::from_fn(|l| self.contact_force(self.model.feet[l]).unwrap_or(0.0));
+        let foot_forces: [f32; 4] =
+            core::array::from_fn(|l| self.contact_force(self.model.feet[l]).unwrap_or(0.0));
         self.sensors = Sensors {
             time: self.time(),
             q,
@@ -299,7 +322,10 @@ impl Simulation {
             .map(|h| {
                 let pose = self.world.bodies[h].position();
                 let (t, r) = (pose.translation, pose.rotation);
-                LinkPose { translation: [t.x, t.y, t.z], rotation: [r.x, r.y, r.z, r.w] }
+                LinkPose {
+                    translation: [t.x, t.y, t.z],
+                    rotation: [r.x, r.y, r.z, r.w],
+                }
             })
             .collect()
     }

@@ -8,12 +8,25 @@ use ftcpg_sim::{SimConfig, Simulation, TerrainKind};
 pub const DT: f32 = 0.005;
 
 pub fn sim(terrain: TerrainKind, seed: u64) -> Simulation {
-    Simulation::new(RobotSpec::go1(), SimConfig { terrain, ..SimConfig::default() }, seed).unwrap()
+    Simulation::new(
+        RobotSpec::go1(),
+        SimConfig {
+            terrain,
+            ..SimConfig::default()
+        },
+        seed,
+    )
+    .unwrap()
 }
 
 /// The open-loop CPG trot that `ftcpg walk` uses by default.
 pub fn trot() -> OpenLoopGait {
-    OpenLoopGait::new(CpgParams::default(), Modulation::uniform(1.85, 1.5, 2.0), &RobotSpec::go1()).unwrap()
+    OpenLoopGait::new(
+        CpgParams::default(),
+        Modulation::uniform(1.85, 1.5, 2.0),
+        &RobotSpec::go1(),
+    )
+    .unwrap()
 }
 
 pub fn stand(sim: &mut Simulation, steps: usize) {

@@ -23,7 +23,10 @@ fn a_locked_joint_holds_its_angle_through_five_seconds_of_trotting() {
             worst = worst.max((sim.sensors().q[joint.index()] - lock).abs());
             assert_eq!(sim.sensors().torque[joint.index()], 0.0);
         }
-        assert!(worst < 3e-3, "{joint} drifted {worst} rad from its lock angle");
+        assert!(
+            worst < 3e-3,
+            "{joint} drifted {worst} rad from its lock angle"
+        );
     }
 }
 
@@ -42,13 +45,19 @@ fn a_power_lost_joint_gets_no_torque_and_restoring_brings_pd_back() {
     assert_eq!(sim.sensors().torque[i], 0.0);
     assert_eq!(sim.sensors().torque[thigh.index()], 0.0);
     let sagged = (sim.sensors().q[i] - target).abs();
-    assert!(sagged > 0.1, "an unpowered knee under load should fold, moved {sagged}");
+    assert!(
+        sagged > 0.1,
+        "an unpowered knee under load should fold, moved {sagged}"
+    );
     sim.set_joint_health(calf, JointHealth::Healthy);
     sim.set_joint_health(thigh, JointHealth::Healthy);
     stand(&mut sim, 400);
     assert!(sim.sensors().torque[i] != 0.0);
     let error = (sim.sensors().q[i] - target).abs();
-    assert!(error < 0.2, "PD should pull the calf back to its target, error {error}");
+    assert!(
+        error < 0.2,
+        "PD should pull the calf back to its target, error {error}"
+    );
 }
 
 #[test]
@@ -67,7 +76,10 @@ fn unlocking_releases_the_joint() {
     // Locking and unlocking before any step leaves no trace: same trajectory bit for bit.
     assert_eq!(locked.digest(), never_locked.digest());
     let q = locked.sensors().q[calf.index()];
-    assert!(q > -1.45, "the unlocked calf should move towards its target, q = {q}");
+    assert!(
+        q > -1.45,
+        "the unlocked calf should move towards its target, q = {q}"
+    );
 }
 
 #[test]
@@ -85,6 +97,10 @@ fn every_joint_losing_power_at_once_is_survivable() {
         assert!(s.torque.iter().all(|t| *t == 0.0));
     }
     let s = sim.sensors();
-    assert!(s.base_height > 0.03 && s.base_height < 0.15, "collapsed trunk at {}", s.base_height);
+    assert!(
+        s.base_height > 0.03 && s.base_height < 0.15,
+        "collapsed trunk at {}",
+        s.base_height
+    );
     assert!(s.trunk_contact && s.fallen());
 }

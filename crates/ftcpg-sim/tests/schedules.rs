@@ -10,7 +10,10 @@ use proptest::prelude::*;
 
 fn event() -> impl Strategy<Value = FaultEvent> {
     (0usize..12, 0usize..3, 0.0f64..1.5).prop_map(|(j, h, time)| FaultEvent {
-        target: FaultTarget::Joint(JointId::from_index(j).unwrap(), JointHealth::from_label(h).unwrap()),
+        target: FaultTarget::Joint(
+            JointId::from_index(j).unwrap(),
+            JointHealth::from_label(h).unwrap(),
+        ),
         time,
     })
 }

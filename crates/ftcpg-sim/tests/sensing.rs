@@ -13,13 +13,23 @@ fn standing_reads_level_supported_and_at_rest() {
     stand(&mut sim, 1000);
     let s = sim.sensors();
     let g = s.projected_gravity;
-    assert!(g[0].abs() < 0.05 && g[1].abs() < 0.05 && (g[2] + 1.0).abs() < 0.01, "{g:?}");
+    assert!(
+        g[0].abs() < 0.05 && g[1].abs() < 0.05 && (g[2] + 1.0).abs() < 0.01,
+        "{g:?}"
+    );
     assert!(s.foot_contacts.iter().all(|c| *c), "{:?}", s.foot_forces);
     let weight = sim.spec().total_mass() * 9.81;
     let support: f32 = s.foot_forces.iter().sum();
-    assert!((support - weight).abs() < 0.05 * weight, "feet carry {support} N of {weight} N");
+    assert!(
+        (support - weight).abs() < 0.05 * weight,
+        "feet carry {support} N of {weight} N"
+    );
     assert!(s.base_linear_velocity.iter().all(|v| v.abs() < 0.01));
-    assert!(s.base_height > 0.27 && s.base_height < 0.32, "{}", s.base_height);
+    assert!(
+        s.base_height > 0.27 && s.base_height < 0.32,
+        "{}",
+        s.base_height
+    );
     assert!(!s.trunk_contact && !s.fallen());
 }
 
@@ -32,7 +42,11 @@ fn simulated_feet_sit_where_forward_kinematics_puts_them() {
     // Rotate world offsets into the trunk frame with the conjugate quaternion.
     let to_trunk = |v: [f32; 3]| {
         let (qx, qy, qz) = (-x, -y, -z);
-        let t = [2.0 * (qy * v[2] - qz * v[1]), 2.0 * (qz * v[0] - qx * v[2]), 2.0 * (qx * v[1] - qy * v[0])];
+        let t = [
+            2.0 * (qy * v[2] - qz * v[1]),
+            2.0 * (qz * v[0] - qx * v[2]),
+            2.0 * (qx * v[1] - qy * v[0]),
+        ];
         [
             v[0] + w * t[0] + (qy * t[2] - qz * t[1]),
             v[1] + w * t[1] + (qz * t[0] - qx * t[2]),
@@ -43,10 +57,15 @@ fn simulated_feet_sit_where_forward_kinematics_puts_them() {
         let foot = sim.foot_positions()[l];
         let local = to_trunk([0, 1, 2].map(|k| foot[k] - s.base_position[k]));
         let hip = sim.spec().hip_position(*leg);
-        let fk = sim.spec().leg_geometry(*leg).forward([s.q[3 * l], s.q[3 * l + 1], s.q[3 * l + 2]]);
+        let fk =
+            sim.spec()
+                .leg_geometry(*leg)
+                .forward([s.q[3 * l], s.q[3 * l + 1], s.q[3 * l + 2]]);
         for k in 0..3 {
-            assert!((local[k] - hip[k] - fk[k]).abs() < 1e-3, "{leg} axis {k}: sim {local:?} fk {fk:?}");
+            assert!(
+                (local[k] - hip[k] - fk[k]).abs() < 1e-3,
+                "{leg} axis {k}: sim {local:?} fk {fk:?}"
+            );
         }
     }
 }
-

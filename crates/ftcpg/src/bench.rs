@@ -81,7 +81,10 @@ pub fn lock_deviation(config: SimConfig) -> f64 {
 
 pub fn measure(opts: &SimBenchOptions) -> SimBenchReport {
     let chosen = SimConfig::default();
-    let baseline = SimConfig { solver_iterations: 4, ..chosen };
+    let baseline = SimConfig {
+        solver_iterations: 4,
+        ..chosen
+    };
     let threads = rayon::current_num_threads();
     let robots = opts.robots.unwrap_or(2 * threads).max(1);
     let repeats = opts.repeats.max(1);
@@ -119,7 +122,10 @@ pub fn run_sim_bench(opts: &SimBenchOptions) -> Result<()> {
         println!("{}", serde_json::to_string(&r)?);
         return Ok(());
     }
-    println!("one Go1, reference trot, 5 ms steps, median of {} x {} steps", opts.repeats, opts.steps);
+    println!(
+        "one Go1, reference trot, 5 ms steps, median of {} x {} steps",
+        opts.repeats, opts.steps
+    );
     println!(
         "  rapier defaults ({} iterations): {:8.1} us/step  {:8.0} steps/s   lock drift {:.2} mrad",
         r.solver_iterations_baseline,
@@ -134,7 +140,10 @@ pub fn run_sim_bench(opts: &SimBenchOptions) -> Result<()> {
         r.chosen_steps_per_second,
         r.chosen_lock_deviation_rad * 1e3
     );
-    println!("  speed-up over rapier defaults: {:.2}x", r.speedup_vs_baseline);
+    println!(
+        "  speed-up over rapier defaults: {:.2}x",
+        r.speedup_vs_baseline
+    );
     println!(
         "{} robots on {} threads: {:.0} steps/s in all, parallel efficiency {:.0} %",
         r.parallel_robots,

@@ -13,7 +13,11 @@ use ftcpg_cpg::{CpgParams, Gait, Modulation};
 use ftcpg_sim::{FaultEvent, SimConfig, TerrainKind};
 
 #[derive(Parser, Debug)]
-#[command(name = "ftcpg", version, about = "Fault-tolerant CPG locomotion for the Unitree Go1")]
+#[command(
+    name = "ftcpg",
+    version,
+    about = "Fault-tolerant CPG locomotion for the Unitree Go1"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -117,7 +121,10 @@ impl WalkArgs {
         if !(self.seconds.is_finite() && self.seconds > 0.0 && self.seconds <= 3600.0) {
             bail!("--seconds {} is out of range (0, 3600]", self.seconds);
         }
-        let mut sim = SimConfig { terrain: self.terrain, ..SimConfig::default() };
+        let mut sim = SimConfig {
+            terrain: self.terrain,
+            ..SimConfig::default()
+        };
         if let Some(n) = self.solver_iterations {
             sim.solver_iterations = n;
         }
@@ -136,9 +143,11 @@ impl WalkArgs {
 fn walk(args: &WalkArgs) -> Result<()> {
     let spec = args.to_spec()?;
     let mut csv = match &args.csv {
-        Some(path) => Some(BufWriter::new(
-            File::create(path).with_context(|| format!("cannot create {}", path.display()))?,
-        )),
+        Some(path) => {
+            Some(BufWriter::new(File::create(path).with_context(|| {
+                format!("cannot create {}", path.display())
+            })?))
+        }
         None => None,
     };
     let report = run_walk(&spec, csv.as_mut().map(|w| w as &mut dyn Write))?;
@@ -148,17 +157,31 @@ fn walk(args: &WalkArgs) -> Result<()> {
     if args.json {
         println!("{}", serde_json::to_string(&report)?);
     } else {
-        let faults = if report.faults.is_empty() { "none".to_owned() } else { report.faults.join(", ") };
-        println!("{} on {} terrain, seed {}, faults: {faults}", report.gait, report.terrain, report.seed);
+        let faults = if report.faults.is_empty() {
+            "none".to_owned()
+        } else {
+            report.faults.join(", ")
+        };
+        println!(
+            "{} on {} terrain, seed {}, faults: {faults}",
+            report.gait, report.terrain, report.seed
+        );
         println!(
             "  walked {:.2} m forward, {:.2} m sideways in {:.1} s (mean vx {:.3} m/s, final yaw {:.2} rad)",
-            report.distance_m, report.lateral_m, report.sim_seconds, report.mean_vx, report.final_yaw_rad
+            report.distance_m,
+            report.lateral_m,
+            report.sim_seconds,
+            report.mean_vx,
+            report.final_yaw_rad
         );
         let fell = match report.fell_at_s {
             Some(t) => format!("FELL at {t:.2} s"),
             None => "did not fall".to_owned(),
         };
-        println!("  lowest trunk height {:.3} m, {fell}", report.min_base_height_m);
+        println!(
+            "  lowest trunk height {:.3} m, {fell}",
+            report.min_base_height_m
+        );
         println!(
             "  {:.2} s wall clock, {:.0} physics steps/s ({:.1}x real time)",
             report.wall_seconds,
@@ -180,13 +203,18 @@ fn main() -> ExitCode {
         Err(e) => {
             // One line naming the bad value, not clap's multi-line report.
             let rendered = e.render().to_string();
-            eprintln!("{}", rendered.lines().next().unwrap_or("error: bad arguments"));
+            eprintln!(
+                "{}",
+                rendered.lines().next().unwrap_or("error: bad arguments")
+            );
             return ExitCode::from(2);
         }
     };
     let result = match &cli.command {
         Command::Walk(args) => walk(args),
-        Command::Bench { what: BenchWhat::Sim(opts) } => run_sim_bench(opts),
+        Command::Bench {
+            what: BenchWhat::Sim(opts),
+        } => run_sim_bench(opts),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -78,7 +78,11 @@ pub fn run_walk(spec: &WalkSpec, mut csv: Option<&mut dyn Write>) -> Result<Walk
         distance_m: round4((s.base_position[0] - start[0]) as f64),
         lateral_m: round4((s.base_position[1] - start[1]) as f64),
         mean_vx: round4(sum_vx / steps.max(1) as f64),
-        min_base_height_m: round4(if steps == 0 { s.base_height as f64 } else { min_height }),
+        min_base_height_m: round4(if steps == 0 {
+            s.base_height as f64
+        } else {
+            min_height
+        }),
         fell: fell_at.is_some(),
         fell_at_s: fell_at,
         final_yaw_rad: round4(s.yaw() as f64),
@@ -98,9 +102,11 @@ fn round4(v: f64) -> f64 {
 }
 
 fn write_csv_header(out: &mut dyn Write) -> std::io::Result<()> {
-    let mut cols: Vec<String> = ["t", "x", "y", "z", "qx", "qy", "qz", "qw", "vx", "vy", "vz", "wx", "wy", "wz"]
-        .map(String::from)
-        .to_vec();
+    let mut cols: Vec<String> = [
+        "t", "x", "y", "z", "qx", "qy", "qz", "qw", "vx", "vy", "vz", "wx", "wy", "wz",
+    ]
+    .map(String::from)
+    .to_vec();
     let joints: Vec<String> = ftcpg_robot::JointId::all().map(|j| j.to_string()).collect();
     cols.extend(joints.iter().map(|j| format!("q_{j}")));
     cols.extend(joints.iter().map(|j| format!("target_{j}")));
@@ -113,7 +119,12 @@ fn write_csv_header(out: &mut dyn Write) -> std::io::Result<()> {
     writeln!(out, "{}", cols.join(","))
 }
 
-fn write_csv_row(out: &mut dyn Write, sim: &Simulation, gait: &OpenLoopGait, targets: &[f32; NUM_JOINTS]) -> std::io::Result<()> {
+fn write_csv_row(
+    out: &mut dyn Write,
+    sim: &Simulation,
+    gait: &OpenLoopGait,
+    targets: &[f32; NUM_JOINTS],
+) -> std::io::Result<()> {
     let s = sim.sensors();
     let mut row = vec![format!("{:.3}", s.time)];
     let floats = s
@@ -128,6 +139,11 @@ fn write_csv_row(out: &mut dyn Write, sim: &Simulation, gait: &OpenLoopGait, tar
     row.extend(floats.map(|v| format!("{v:.6}")));
     row.extend(sim.health().0.iter().map(|h| h.label().to_string()));
     row.extend(s.foot_contacts.iter().map(|c| u8::from(*c).to_string()));
-    row.extend(gait.oscillators().observation().iter().map(|v| format!("{v:.6}")));
+    row.extend(
+        gait.oscillators()
+            .observation()
+            .iter()
+            .map(|v| format!("{v:.6}")),
+    );
     writeln!(out, "{}", row.join(","))
 }

@@ -20,7 +20,11 @@ fn default_walk(seconds: f64) -> WalkSpec {
 #[test]
 fn the_default_trot_walks_a_metre_in_ten_seconds_without_falling() {
     let report = run_walk(&default_walk(10.0), None).unwrap();
-    assert!(report.distance_m >= 1.0, "walked only {} m", report.distance_m);
+    assert!(
+        report.distance_m >= 1.0,
+        "walked only {} m",
+        report.distance_m
+    );
     assert!(!report.fell);
     assert!(report.min_base_height_m > 0.15);
     assert_eq!(report.sim_seconds, 10.0);
@@ -28,13 +32,22 @@ fn the_default_trot_walks_a_metre_in_ten_seconds_without_falling() {
 
 #[test]
 fn the_default_trot_also_walks_on_rough_terrain() {
-    let spec = WalkSpec { sim: SimConfig { terrain: TerrainKind::PAPER_ROUGH, ..SimConfig::default() }, ..default_walk(10.0) };
+    let spec = WalkSpec {
+        sim: SimConfig {
+            terrain: TerrainKind::PAPER_ROUGH,
+            ..SimConfig::default()
+        },
+        ..default_walk(10.0)
+    };
     let report = run_walk(&spec, None).unwrap();
     assert!(report.distance_m >= 1.0 && !report.fell, "{report:?}");
 }
 
 fn ftcpg(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_ftcpg")).args(args).output().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_ftcpg"))
+        .args(args)
+        .output()
+        .unwrap();
     (
         out.status.code().unwrap_or(-1),
         String::from_utf8(out.stdout).unwrap(),
@@ -44,10 +57,24 @@ fn ftcpg(args: &[&str]) -> (i32, String, String) {
 
 #[test]
 fn json_has_the_documented_fields() {
-    let (code, out, err) = ftcpg(&["walk", "--seconds", "1", "--json", "--fault", "FL_calf=lock@0.5"]);
+    let (code, out, err) = ftcpg(&[
+        "walk",
+        "--seconds",
+        "1",
+        "--json",
+        "--fault",
+        "FL_calf=lock@0.5",
+    ]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
-    for key in ["distance_m", "mean_vx", "min_base_height_m", "fell", "sim_seconds", "wall_seconds"] {
+    for key in [
+        "distance_m",
+        "mean_vx",
+        "min_base_height_m",
+        "fell",
+        "sim_seconds",
+        "wall_seconds",
+    ] {
         assert!(v.get(key).is_some(), "missing {key} in {out}");
     }
     assert_eq!(v["sim_seconds"], 1.0);
@@ -57,7 +84,15 @@ fn json_has_the_documented_fields() {
 #[test]
 fn csv_has_one_row_per_step_and_a_column_per_signal() {
     let path = std::env::temp_dir().join(format!("ftcpg-walk-{}.csv", std::process::id()));
-    let (code, _, err) = ftcpg(&["walk", "--seconds", "0.5", "--csv", path.to_str().unwrap(), "--fault", "HR=222@0.2"]);
+    let (code, _, err) = ftcpg(&[
+        "walk",
+        "--seconds",
+        "0.5",
+        "--csv",
+        path.to_str().unwrap(),
+        "--fault",
+        "HR=222@0.2",
+    ]);
     assert_eq!(code, 0, "{err}");
     let text = std::fs::read_to_string(&path).unwrap();
     std::fs::remove_file(&path).unwrap();
@@ -65,7 +100,11 @@ fn csv_has_one_row_per_step_and_a_column_per_signal() {
     assert_eq!(lines.len(), 1 + 100);
     let header: Vec<&str> = lines[0].split(',').collect();
     assert_eq!(header.len(), 14 + 4 * 12 + 4 + 24);
-    assert!(header.contains(&"q_FL_calf") && header.contains(&"theta_HR") && header.contains(&"contact_FL"));
+    assert!(
+        header.contains(&"q_FL_calf")
+            && header.contains(&"theta_HR")
+            && header.contains(&"contact_FL")
+    );
     let last: Vec<&str> = lines[100].split(',').collect();
     assert_eq!(last.len(), header.len());
     let health = header.iter().position(|h| *h == "health_HR_calf").unwrap();
@@ -91,7 +130,10 @@ fn bad_input_is_one_line_naming_the_bad_value() {
         assert!(out.is_empty(), "{args:?} printed {out}");
         let lines: Vec<&str> = err.lines().collect();
         assert_eq!(lines.len(), 1, "{args:?}: {err}");
-        assert!(lines[0].contains(needle) && lines[0].starts_with("error:"), "{args:?}: {err}");
+        assert!(
+            lines[0].contains(needle) && lines[0].starts_with("error:"),
+            "{args:?}: {err}"
+        );
         assert!(!err.contains("panicked"));
     }
 }

@@ -1,0 +1,155 @@
+//! The checks behind `cargo xtask test`.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+use anyhow::{Context, Result, bail};
+
+/// Crates that the browser runs: they must build for wasm32 and obey the wasm clippy rules.
+pub const WASM_SAFE: &[&str] = &["ftcpg-robot", "ftcpg-cpg", "ftcpg-sim"];
+/// Crates that must never reach the wasm-safe ones.
+const NATIVE_ONLY_DEPS: &[&str] = &["rayon", "tokio", "axum", "tract-onnx", "clap"];
+
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("xtask sits in the workspace")
+        .to_path_buf()
+}
+
+/// Runs a command in the workspace root, echoing it, and fails on a non-zero exit.
+pub fn run(program: &str, args: &[&str]) -> Result<()> {
+    run_with_env(program, args, &[])
+}
+
+pub fn run_with_env(program: &str, args: &[&str], env: &[(&str, &str)]) -> Result<()> {
+    eprintln!("+ {program} {}", args.join(" "));
+    let status = Command::new(program)
+        .args(args)
+        .envs(env.iter().copied())
+        .current_dir(root())
+        .status()
+        .with_context(|| format!("cannot start {program}"))?;
+    if !status.success() {
+        bail!("`{program} {}` failed with {status}", args.join(" "));
+    }
+    Ok(())
+}
+
+pub fn output(program: &str, args: &[&str]) -> Result<String> {
+    let out = Command::new(program)
+        .args(args)
+        .current_dir(root())
+        .output()
+        .with_context(|| format!("cannot start {program}"))?;
+    if !out.status.success() {
+        bail!(
+            "`{program} {}` failed with {}: {}",
+            args.join(" "),
+            out.status,
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    Ok(String::from_utf8(out.stdout)?)
+}
+
+/// Installs the wasm targets listed in rust-toolchain.toml when rustup has not yet.
+pub fn ensure_wasm_targets() -> Result<()> {
+    let installed = output("rustup", &["target", "list", "--installed"]).unwrap_or_default();
+    for target in ["wasm32-unknown-unknown", "wasm32-wasip1"] {
+        if !installed.lines().any(|l| l.trim() == target) {
+            run("rustup", &["target", "add", target])?;
+        }
+    }
+    Ok(())
+}
+
+fn package_args(flag_each: &str) -> Vec<&str> {
+    WASM_SAFE.iter().flat_map(|p| [flag_each, *p]).collect()
+}
+
+/// The wasm-safe crates build for the browser, follow the wasm clippy rules, pull in no
+/// native-only dependency, and replay the pinned scenario bit for bit under Node.
+pub fn wasm_check() -> Result<()> {
+    ensure_wasm_targets()?;
+    let mut args = vec!["clippy", "--target", "wasm32-unknown-unknown"];
+    args.extend(package_args("-p"));
+    args.extend(["--", "-D", "warnings"]);
+    let conf = root().join("xtask/clippy-wasm");
+    run_with_env(
+        "cargo",
+        &args,
+        &[("CLIPPY_CONF_DIR", conf.to_str().expect("utf-8 path"))],
+    )?;
+
+    for package in WASM_SAFE {
+        let tree = output(
+            "cargo",
+            &[
+                "tree",
+                "-p",
+                package,
+                "--target",
+                "wasm32-unknown-unknown",
+                "-e",
+                "normal",
+                "--prefix",
+                "none",
+            ],
+        )?;
+        for dep in NATIVE_ONLY_DEPS {
+            if tree
+                .lines()
+                .any(|l| l.split_whitespace().next() == Some(dep))
+            {
+                bail!("{package} depends on {dep} when built for wasm32; it must stay wasm-safe");
+            }
+        }
+    }
+
+    run(
+        "cargo",
+        &[
+            "build",
+            "--release",
+            "--target",
+            "wasm32-wasip1",
+            "-p",
+            "ftcpg-sim",
+            "--example",
+            "scenario",
+        ],
+    )?;
+    let wasm = root().join("target/wasm32-wasip1/release/examples/scenario.wasm");
+    let runner = root().join("xtask/js/wasi-run.mjs");
+    // The example exits non-zero when its digest differs from the pinned one.
+    run(
+        "node",
+        &[
+            "--no-warnings",
+            runner.to_str().expect("utf-8"),
+            wasm.to_str().expect("utf-8"),
+        ],
+    )?;
+    eprintln!("wasm32 determinism digest matches the pinned native one");
+    Ok(())
+}
+
+pub fn test() -> Result<()> {
+    run("cargo", &["fmt", "--all", "--", "--check"])?;
+    run(
+        "cargo",
+        &[
+            "clippy",
+            "--workspace",
+            "--all-targets",
+            "--",
+            "-D",
+            "warnings",
+        ],
+    )?;
+    run("cargo", &["test", "--workspace"])?;
+    wasm_check()?;
+    eprintln!("all checks passed");
+    Ok(())
+}
