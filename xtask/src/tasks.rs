@@ -135,21 +135,59 @@ pub fn wasm_check() -> Result<()> {
     Ok(())
 }
 
+/// Runs `cargo test`, echoing its output, and returns the (passed, failed) totals of its
+/// `test result:` lines.
+fn cargo_test(args: &[&str]) -> Result<(u64, u64)> {
+    use std::io::{BufRead, BufReader};
+    eprintln!("+ cargo {}", args.join(" "));
+    let mut child = Command::new("cargo")
+        .args(args)
+        .current_dir(root())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .context("cannot start cargo")?;
+    let (mut passed, mut failed) = (0, 0);
+    for line in BufReader::new(child.stdout.take().expect("piped stdout")).lines() {
+        let line = line?;
+        println!("{line}");
+        if let Some(rest) = line.strip_prefix("test result: ") {
+            // "ok. 5 passed; 0 failed; 0 ignored; ..."
+            for part in rest.split(';') {
+                let mut words = part.split_whitespace().rev();
+                let (word, n) = (
+                    words.next(),
+                    words.next().and_then(|n| n.parse::<u64>().ok()),
+                );
+                match (word, n) {
+                    (Some("passed"), Some(n)) => passed += n,
+                    (Some("failed"), Some(n)) => failed += n,
+                    _ => {}
+                }
+            }
+        }
+    }
+    let status = child.wait()?;
+    if !status.success() {
+        println!("tests: {passed} passed, {failed} failed");
+        bail!("`cargo {}` failed with {status}", args.join(" "));
+    }
+    Ok((passed, failed))
+}
+
 pub fn test() -> Result<()> {
     run("cargo", &["fmt", "--all", "--", "--check"])?;
-    run(
-        "cargo",
-        &[
-            "clippy",
-            "--workspace",
-            "--all-targets",
-            "--",
-            "-D",
-            "warnings",
-        ],
-    )?;
-    run("cargo", &["test", "--workspace"])?;
+    let clippy = [
+        "clippy",
+        "--workspace",
+        "--all-targets",
+        "--",
+        "-D",
+        "warnings",
+    ];
+    run("cargo", &clippy)?;
+    let (passed, failed) = cargo_test(&["test", "--workspace"])?;
     wasm_check()?;
-    eprintln!("all checks passed");
+    // The closing line CI reads: every cargo test binary's totals, plus the wasm check.
+    println!("tests: {} passed, {failed} failed", passed + 1);
     Ok(())
 }
