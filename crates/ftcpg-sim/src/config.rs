@@ -73,7 +73,7 @@ impl Default for SimConfig {
             kp: 30.0,
             kd: 0.6,
             solver_iterations: 1,
-            lock_stiffness: 2.0e4,
+            lock_stiffness: 1.0e5,
             joint_damping: 0.1,
             power_loss_damping: 0.1,
             contact_threshold: 10.0,

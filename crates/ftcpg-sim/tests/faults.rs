@@ -23,6 +23,7 @@ fn a_locked_joint_holds_its_angle_through_five_seconds_of_trotting() {
             worst = worst.max((sim.sensors().q[joint.index()] - lock).abs());
             assert_eq!(sim.sensors().torque[joint.index()], 0.0);
         }
+        eprintln!("{joint}: worst lock drift {:.3} mrad", worst * 1e3);
         assert!(
             worst < 3e-3,
             "{joint} drifted {worst} rad from its lock angle"
