@@ -6,7 +6,10 @@ use std::str::FromStr;
 
 /// A gait, given by each leg's phase offset ψ (FL, FR, HL, HR). The coupling's phase bias is
 /// φ_ij = ψ_j − ψ_i, so eq. (3) pulls θ_j − θ_i towards it.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "lowercase")]
 pub enum Gait {
     /// Diagonal pairs together: FL+HR, FR+HL.
     #[default]

@@ -8,7 +8,8 @@ use crate::gait::Gait;
 /// The paper states ω ∈ [0, 120] Hz, which no leg can follow; we read 120 as a unit slip and
 /// clip at 4.5 Hz like CPG-RL. `omega_range` is configurable for anyone who wants the literal
 /// range.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct CpgParams {
     /// Convergence factor a_x of eq. (1) (paper: 100).
     pub convergence_x: f32,

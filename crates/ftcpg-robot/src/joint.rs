@@ -9,11 +9,17 @@ pub const NUM_LEGS: usize = 4;
 pub const NUM_JOINTS: usize = 12;
 
 /// A leg, in the paper's order (FL is i = 1 there, index 0 here).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
 pub enum Leg {
+    #[serde(rename = "FL")]
     FrontLeft,
+    #[serde(rename = "FR")]
     FrontRight,
+    #[serde(rename = "HL")]
     HindLeft,
+    #[serde(rename = "HR")]
     HindRight,
 }
 

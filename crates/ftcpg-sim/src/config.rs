@@ -4,7 +4,8 @@ use std::fmt;
 use std::str::FromStr;
 
 /// The ground under the robot.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase", deny_unknown_fields)]
 pub enum TerrainKind {
     Flat,
     /// Smooth seeded undulations within ±`amplitude` metres (the paper: ±4 cm).
@@ -40,7 +41,8 @@ impl FromStr for TerrainKind {
 }
 
 /// Physics and actuator settings.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct SimConfig {
     /// Physics step, s (the paper: 5 ms, 200 Hz).
     pub dt: f32,

@@ -1,0 +1,184 @@
+//! The environment's settings, as the trainer's TOML gives them.
+
+use ftcpg_cpg::{CpgParams, ParamError};
+use ftcpg_robot::Leg;
+use ftcpg_sim::{SimConfig, SimConfigError, TerrainKind};
+use serde::{Deserialize, Serialize};
+
+use crate::command::CommandRanges;
+use crate::reward::RewardScales;
+
+/// Which joints fail at each episode start.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum FaultSampling {
+    /// Phase 1: always healthy.
+    #[default]
+    None,
+    /// Phase 2: every joint of this leg healthy / locked / power loss with probability 1:1:1.
+    Leg(Leg),
+}
+
+/// Domain randomisation, drawn at every reset.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Randomization {
+    /// [lo, hi] of the friction coefficient of feet and ground.
+    pub friction: [f32; 2],
+    /// [lo, hi] of a mass added to the trunk, kg (payload, battery).
+    pub added_trunk_mass: [f32; 2],
+    /// [lo, hi] of a factor on Kp and Kd (motor strength).
+    pub motor_strength: [f32; 2],
+}
+
+impl Default for Randomization {
+    fn default() -> Self {
+        Self {
+            friction: [0.6, 1.2],
+            added_trunk_mass: [-0.5, 1.5],
+            motor_strength: [0.9, 1.1],
+        }
+    }
+}
+
+impl Randomization {
+    /// No randomisation: the nominal robot (evaluation uses this).
+    pub fn none() -> Self {
+        Self {
+            friction: [0.8, 0.8],
+            added_trunk_mass: [0.0, 0.0],
+            motor_strength: [1.0, 1.0],
+        }
+    }
+}
+
+/// Everything that defines the MDP.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct EnvConfig {
+    pub sim: SimConfig,
+    pub cpg: CpgParams,
+    /// Physics steps per policy step (the paper: 4, i.e. 200 Hz physics, 50 Hz policy).
+    pub decimation: usize,
+    pub episode_seconds: f32,
+    pub commands: CommandRanges,
+    pub rewards: RewardScales,
+    pub randomization: Randomization,
+    pub faults: FaultSampling,
+}
+
+impl Default for EnvConfig {
+    fn default() -> Self {
+        Self {
+            sim: SimConfig {
+                terrain: TerrainKind::PAPER_ROUGH,
+                ..SimConfig::default()
+            },
+            cpg: CpgParams::default(),
+            decimation: 4,
+            episode_seconds: 20.0,
+            commands: CommandRanges::default(),
+            rewards: RewardScales::default(),
+            randomization: Randomization::default(),
+            faults: FaultSampling::None,
+        }
+    }
+}
+
+/// An environment setting that cannot work.
+#[derive(Debug, thiserror::Error)]
+pub enum EnvConfigError {
+    #[error(transparent)]
+    Sim(#[from] SimConfigError),
+    #[error(transparent)]
+    Cpg(#[from] ParamError),
+    #[error("env setting {name} = {value} is out of range: {reason}")]
+    Range {
+        name: &'static str,
+        value: String,
+        reason: &'static str,
+    },
+}
+
+impl EnvConfig {
+    pub fn policy_dt(&self) -> f32 {
+        self.sim.dt * self.decimation as f32
+    }
+
+    pub fn episode_steps(&self) -> u32 {
+        (self.episode_seconds / self.policy_dt()).round() as u32
+    }
+
+    pub fn validate(&self) -> Result<(), EnvConfigError> {
+        self.sim.validate()?;
+        self.cpg.validate()?;
+        let range = |name, value: String, reason| {
+            Err(EnvConfigError::Range {
+                name,
+                value,
+                reason,
+            })
+        };
+        if !(1..=20).contains(&self.decimation) {
+            return range(
+                "decimation",
+                self.decimation.to_string(),
+                "must be within 1–20",
+            );
+        }
+        if !(self.episode_seconds.is_finite()
+            && self.episode_seconds > 0.0
+            && self.episode_seconds <= 600.0)
+        {
+            return range(
+                "episode_seconds",
+                self.episode_seconds.to_string(),
+                "must be within (0, 600]",
+            );
+        }
+        let c = &self.commands;
+        for (name, v) in [
+            ("commands.vx", c.vx),
+            ("commands.vy", c.vy),
+            ("commands.wz", c.wz),
+        ] {
+            if !(v.is_finite() && (0.0..=3.0).contains(&v)) {
+                return range(name, v.to_string(), "must be a half-width within [0, 3]");
+            }
+        }
+        if !(0.0..=1.0).contains(&c.zero_probability) {
+            return range(
+                "commands.zero_probability",
+                c.zero_probability.to_string(),
+                "must be a probability",
+            );
+        }
+        if !(c.resample_seconds.is_finite() && c.resample_seconds > 0.0) {
+            return range(
+                "commands.resample_seconds",
+                c.resample_seconds.to_string(),
+                "must be positive",
+            );
+        }
+        let r = &self.randomization;
+        for (name, [lo, hi], min, max) in [
+            ("randomization.friction", r.friction, 0.05, 3.0),
+            (
+                "randomization.added_trunk_mass",
+                r.added_trunk_mass,
+                -3.0,
+                10.0,
+            ),
+            ("randomization.motor_strength", r.motor_strength, 0.1, 3.0),
+        ] {
+            if !(lo.is_finite() && hi.is_finite() && min <= lo && lo <= hi && hi <= max) {
+                return range(
+                    name,
+                    format!("[{lo}, {hi}]"),
+                    "needs lo <= hi within the allowed range",
+                );
+            }
+        }
+        Ok(())
+    }
+}

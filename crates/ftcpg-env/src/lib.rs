@@ -1,0 +1,17 @@
+//! The FT-CPG MDP (Section III.D): observations s^h / s^f, actions a^h / a^f, the CPG-RL
+//! reward, terminations, command sampling, resets with domain randomisation, and [`VecEnv`].
+
+mod action;
+mod command;
+mod config;
+mod env;
+pub mod layout;
+mod reward;
+mod vec_env;
+
+pub use action::{FaultAction, healthy_modulation};
+pub use command::{CommandRanges, VelocityCommand};
+pub use config::{EnvConfig, EnvConfigError, FaultSampling, Randomization};
+pub use env::{LocomotionEnv, StepOutcome};
+pub use reward::{RewardScales, RewardTerms};
+pub use vec_env::{EpisodeStats, VecEnv, VecStep};

@@ -1,0 +1,81 @@
+//! The CPG-RL reward (Bellegarda et al.), which FT-CPG uses unchanged: tracking of v_x, v_y,
+//! ω_z with f(x) = exp(−x²/σ), penalties on v_z, roll/pitch rates and power; all × dt.
+
+use ftcpg_sim::Sensors;
+use serde::{Deserialize, Serialize};
+
+use crate::command::VelocityCommand;
+
+/// Scale of every reward term (per second: each is multiplied by the policy step).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RewardScales {
+    /// σ of f(x) = exp(−x²/σ).
+    pub tracking_sigma: f32,
+    pub tracking_vx: f32,
+    pub tracking_vy: f32,
+    pub tracking_yaw_rate: f32,
+    /// × v_z².
+    pub vertical_velocity: f32,
+    /// × (ω_x² + ω_y²).
+    pub roll_pitch_rate: f32,
+    /// × Σ |τ · q̇|.
+    pub power: f32,
+}
+
+impl Default for RewardScales {
+    fn default() -> Self {
+        Self {
+            tracking_sigma: 0.25,
+            tracking_vx: 0.75,
+            tracking_vy: 0.75,
+            tracking_yaw_rate: 0.5,
+            vertical_velocity: -2.0,
+            roll_pitch_rate: -0.05,
+            power: -0.001,
+        }
+    }
+}
+
+/// One policy step's reward, term by term (already × dt).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RewardTerms {
+    pub tracking_vx: f32,
+    pub tracking_vy: f32,
+    pub tracking_yaw_rate: f32,
+    pub vertical_velocity: f32,
+    pub roll_pitch_rate: f32,
+    pub power: f32,
+}
+
+impl RewardTerms {
+    pub fn total(&self) -> f32 {
+        self.tracking_vx
+            + self.tracking_vy
+            + self.tracking_yaw_rate
+            + self.vertical_velocity
+            + self.roll_pitch_rate
+            + self.power
+    }
+
+    /// `power` is the mean of Σ|τ·q̇| over the physics steps of this policy step.
+    pub fn compute(
+        scales: &RewardScales,
+        cmd: VelocityCommand,
+        s: &Sensors,
+        power: f32,
+        dt: f32,
+    ) -> Self {
+        let f = |err: f32| libm::expf(-err * err / scales.tracking_sigma);
+        let v = s.base_linear_velocity;
+        let w = s.base_angular_velocity;
+        Self {
+            tracking_vx: dt * scales.tracking_vx * f(cmd.vx - v[0]),
+            tracking_vy: dt * scales.tracking_vy * f(cmd.vy - v[1]),
+            tracking_yaw_rate: dt * scales.tracking_yaw_rate * f(cmd.wz - w[2]),
+            vertical_velocity: dt * scales.vertical_velocity * v[2] * v[2],
+            roll_pitch_rate: dt * scales.roll_pitch_rate * (w[0] * w[0] + w[1] * w[1]),
+            power: dt * scales.power * power,
+        }
+    }
+}

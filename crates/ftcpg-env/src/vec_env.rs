@@ -1,0 +1,127 @@
+//! Many independent environments stepped together, with automatic reset.
+
+use crate::config::{EnvConfig, EnvConfigError};
+use crate::env::{LocomotionEnv, StepOutcome};
+use crate::layout::{HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM};
+
+/// One finished episode.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EpisodeStats {
+    pub reward: f32,
+    pub steps: u32,
+    pub fell: bool,
+    /// RMS velocity-tracking error over the episode, v_x, v_y, ω_z.
+    pub tracking_rmse: [f32; 3],
+}
+
+/// Per-environment results of one vectorised step.
+#[derive(Clone, Debug, Default)]
+pub struct VecStep {
+    pub rewards: Vec<f32>,
+    pub terminated: Vec<bool>,
+    pub truncated: Vec<bool>,
+    /// Episodes that ended in this step (their environments were reset).
+    pub finished: Vec<EpisodeStats>,
+}
+
+#[derive(Debug, Default, Clone, Copy)]
+struct Running {
+    reward: f32,
+    steps: u32,
+    sq_error: [f32; 3],
+}
+
+/// `n` environments with seeds `seed`, `seed + 1`, …
+#[derive(Debug)]
+pub struct VecEnv {
+    envs: Vec<LocomotionEnv>,
+    running: Vec<Running>,
+}
+
+impl VecEnv {
+    pub fn new(config: EnvConfig, n: usize, seed: u64) -> Result<Self, EnvConfigError> {
+        let envs = (0..n as u64)
+            .map(|i| LocomotionEnv::new(config, seed.wrapping_add(i.wrapping_mul(0x9E37_79B9))))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Self {
+            running: vec![Running::default(); envs.len()],
+            envs,
+        })
+    }
+
+    pub fn len(&self) -> usize {
+        self.envs.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.envs.is_empty()
+    }
+
+    pub fn envs(&self) -> &[LocomotionEnv] {
+        &self.envs
+    }
+
+    /// Writes every environment's s^h into `out` (n × 73, row-major).
+    pub fn healthy_observations(&self, out: &mut [f32]) {
+        for (env, row) in self.envs.iter().zip(out.chunks_exact_mut(HEALTHY_OBS_DIM)) {
+            row.copy_from_slice(&env.healthy_observation());
+        }
+    }
+
+    /// Steps every environment with its row of `actions` (n × 12); ended episodes reset.
+    pub fn step_healthy(&mut self, actions: &[f32]) -> VecStep {
+        assert_eq!(
+            actions.len(),
+            self.envs.len() * HEALTHY_ACTION_DIM,
+            "one action row per env"
+        );
+        let step_one = |(env, action): (&mut LocomotionEnv, &[f32])| -> StepOutcome {
+            let a: &[f32; HEALTHY_ACTION_DIM] = action.try_into().expect("chunk of 12");
+            let outcome = env.step(a, None);
+            if outcome.terminated || outcome.truncated {
+                // The caller reads the next observation from the new episode.
+                env.reset();
+            }
+            outcome
+        };
+        #[cfg(feature = "parallel")]
+        let outcomes: Vec<StepOutcome> = {
+            use rayon::prelude::*;
+            self.envs
+                .par_iter_mut()
+                .zip(actions.par_chunks_exact(HEALTHY_ACTION_DIM))
+                .map(step_one)
+                .collect()
+        };
+        #[cfg(not(feature = "parallel"))]
+        let outcomes: Vec<StepOutcome> = self
+            .envs
+            .iter_mut()
+            .zip(actions.chunks_exact(HEALTHY_ACTION_DIM))
+            .map(step_one)
+            .collect();
+
+        let mut result = VecStep::default();
+        for (o, run) in outcomes.iter().zip(&mut self.running) {
+            run.reward += o.reward;
+            run.steps += 1;
+            for k in 0..3 {
+                run.sq_error[k] += o.tracking_sq_error[k];
+            }
+            if o.terminated || o.truncated {
+                let n = run.steps.max(1) as f32;
+                result.finished.push(EpisodeStats {
+                    reward: run.reward,
+                    steps: run.steps,
+                    fell: o.terminated,
+                    tracking_rmse: run.sq_error.map(|e| libm::sqrtf(e / n)),
+                });
+                *run = Running::default();
+            }
+            result.rewards.push(o.reward);
+            result.terminated.push(o.terminated);
+            result.truncated.push(o.truncated);
+        }
+        result
+    }
+}

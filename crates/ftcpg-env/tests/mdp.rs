@@ -1,0 +1,137 @@
+//! The MDP's contracts: layout, actions reaching the CPG, phase-2 fault sampling, auto-reset.
+
+use ftcpg_env::layout::{self, FAULT_OBS_DIM, HEALTHY_OBS_DIM};
+use ftcpg_env::{EnvConfig, FaultSampling, LocomotionEnv, VecEnv, VelocityCommand};
+use ftcpg_robot::{Leg, LegState};
+use ftcpg_sim::TerrainKind;
+
+fn flat() -> EnvConfig {
+    let mut c = EnvConfig::default();
+    c.sim.terrain = TerrainKind::Flat;
+    c
+}
+
+/// a^h that asks the CPG for μ_x = 1.85, μ_y = 1.5, ω = 2 Hz on every leg.
+fn forward_action(config: &EnvConfig) -> [f32; 12] {
+    let to_unit = |v: f32, [lo, hi]: [f32; 2]| 2.0 * (v - lo) / (hi - lo) - 1.0;
+    let mut a = [0.0; 12];
+    for i in 0..4 {
+        a[i] = to_unit(1.85, config.cpg.mu_range);
+        a[4 + i] = to_unit(1.5, config.cpg.mu_range);
+        a[8 + i] = to_unit(2.0, config.cpg.omega_range);
+    }
+    a
+}
+
+#[test]
+fn observations_follow_the_documented_layout() {
+    let env = LocomotionEnv::new(EnvConfig::default(), 1).unwrap();
+    let o = env.healthy_observation();
+    assert_eq!(o.len(), HEALTHY_OBS_DIM);
+    let g = &o[layout::PROJECTED_GRAVITY];
+    assert!((g[2] + 1.0).abs() < 0.05, "{g:?}");
+    assert_eq!(&o[layout::COMMAND], &env.command().to_array());
+    assert_eq!(&o[layout::CPG_STATE], &env.oscillators().observation());
+    assert_eq!(&o[layout::JOINT_POSITIONS], &env.sim().sensors().q);
+    let f = env.fault_observation();
+    assert_eq!(f.len(), FAULT_OBS_DIM);
+    assert_eq!(&f[..HEALTHY_OBS_DIM], &o[..]);
+    assert_eq!(
+        &f[layout::LEG_STATE],
+        &[1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0]
+    );
+}
+
+#[test]
+fn a_forward_action_walks_forward_and_earns_tracking_reward() {
+    let config = flat();
+    let mut env = LocomotionEnv::new(config, 2).unwrap();
+    env.set_command(VelocityCommand::new(0.4, 0.0, 0.0));
+    let a = forward_action(&config);
+    let x0 = env.sim().sensors().base_position[0];
+    let mut tracking = 0.0;
+    for _ in 0..250 {
+        let out = env.step(&a, None);
+        env.set_command(VelocityCommand::new(0.4, 0.0, 0.0));
+        assert!(!out.terminated);
+        tracking += out.terms.tracking_vx;
+    }
+    let dx = env.sim().sensors().base_position[0] - x0;
+    assert!(dx > 0.5, "walked {dx} m in 5 s");
+    assert!(tracking > 0.5 * 0.75 * 5.0, "tracking reward {tracking}");
+    assert_eq!(&env.healthy_observation()[layout::LAST_ACTION], &a);
+}
+
+#[test]
+fn phase_two_draws_every_leg_state_and_reports_it_in_z() {
+    let mut config = flat();
+    config.faults = FaultSampling::Leg(Leg::HindRight);
+    let mut env = LocomotionEnv::new(config, 3).unwrap();
+    let mut seen = [0u32; LegState::COUNT];
+    for _ in 0..540 {
+        env.reset();
+        let state = env.sim().health().leg(Leg::HindRight);
+        seen[state.index()] += 1;
+        assert!(env.sim().health().leg(Leg::FrontLeft).is_healthy());
+        let z = state.matrix().concat();
+        assert_eq!(&env.fault_observation()[layout::LEG_STATE], &z[..]);
+    }
+    // 540 draws of 27 states: each expected 20 times.
+    assert!(seen.iter().all(|n| (5..=40).contains(n)), "{seen:?}");
+}
+
+#[test]
+fn vec_env_resets_finished_episodes() {
+    let mut config = flat();
+    config.episode_seconds = 0.2;
+    let mut envs = VecEnv::new(config, 3, 4).unwrap();
+    let actions = forward_action(&config).repeat(3);
+    let mut finished = 0;
+    for step in 1..=25 {
+        let out = envs.step_healthy(&actions);
+        assert_eq!(out.rewards.len(), 3);
+        if step % 10 == 0 {
+            assert!(out.truncated.iter().all(|t| *t));
+            finished += out.finished.len();
+        } else {
+            assert!(out.finished.is_empty());
+        }
+    }
+    assert_eq!(finished, 6);
+    let mut obs = vec![0.0; 3 * HEALTHY_OBS_DIM];
+    envs.healthy_observations(&mut obs);
+    assert!(obs.iter().all(|v| v.is_finite()));
+}
+
+#[test]
+fn the_same_seed_replays_the_same_episode() {
+    let run = || {
+        let mut env = LocomotionEnv::new(EnvConfig::default(), 9).unwrap();
+        let a = forward_action(env.config());
+        for _ in 0..50 {
+            env.step(&a, None);
+        }
+        env.healthy_observation()
+    };
+    assert_eq!(run(), run());
+}
+
+#[test]
+fn bad_settings_are_rejected_with_their_name() {
+    let mut c = EnvConfig::default();
+    c.decimation = 0;
+    assert!(
+        LocomotionEnv::new(c, 0)
+            .unwrap_err()
+            .to_string()
+            .contains("decimation")
+    );
+    let mut c = EnvConfig::default();
+    c.randomization.friction = [2.0, 1.0];
+    assert!(
+        LocomotionEnv::new(c, 0)
+            .unwrap_err()
+            .to_string()
+            .contains("friction")
+    );
+}
