@@ -225,7 +225,7 @@ impl LocomotionEnv {
         let resample = (cfg.commands.resample_seconds / cfg.policy_dt())
             .round()
             .max(1.0) as u32;
-        if self.steps % resample == 0 {
+        if self.steps.is_multiple_of(resample) {
             self.command = cfg.commands.sample(&mut self.rng);
         }
         outcome
