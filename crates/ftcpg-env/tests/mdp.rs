@@ -118,8 +118,7 @@ fn the_same_seed_replays_the_same_episode() {
 
 #[test]
 fn bad_settings_are_rejected_with_their_name() {
-    let mut c = EnvConfig::default();
-    c.decimation = 0;
+    let c = EnvConfig { decimation: 0, ..EnvConfig::default() };
     assert!(
         LocomotionEnv::new(c, 0)
             .unwrap_err()
