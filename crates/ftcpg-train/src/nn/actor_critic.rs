@@ -1,0 +1,290 @@
+//! The PPO model: a Gaussian policy (MLP mean, learned state-independent log-std) and a value
+//! MLP, with the clipped-surrogate loss and its analytic gradients.
+
+use serde::{Deserialize, Serialize};
+
+use super::mlp::{Mlp, MlpCache};
+use ftcpg_sim::SplitMix64;
+
+const LOG_2PI: f32 = 1.837_877_1;
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ActorCritic {
+    pub actor: Mlp,
+    pub critic: Mlp,
+    pub log_std: Vec<f32>,
+}
+
+/// One minibatch of PPO data (observations already normalised).
+#[derive(Clone, Copy, Debug)]
+pub struct PpoBatch<'a> {
+    pub obs: &'a [f32],
+    pub actions: &'a [f32],
+    pub old_log_prob: &'a [f32],
+    pub old_mean: &'a [f32],
+    /// The policy's log-std when the data was collected.
+    pub old_log_std: &'a [f32],
+    pub old_values: &'a [f32],
+    pub advantages: &'a [f32],
+    pub returns: &'a [f32],
+}
+
+/// The loss coefficients of rsl_rl's PPO.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LossCoefficients {
+    pub clip: f32,
+    pub value: f32,
+    pub entropy: f32,
+    pub clipped_value_loss: bool,
+}
+
+/// Gradients of the PPO loss, shaped like the model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Gradients {
+    pub actor: Vec<f32>,
+    pub critic: Vec<f32>,
+    pub log_std: Vec<f32>,
+}
+
+/// Means over the minibatch.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct LossStats {
+    pub loss: f32,
+    pub surrogate: f32,
+    pub value: f32,
+    pub entropy: f32,
+    /// KL(old ‖ new), the adaptive learning rate's signal.
+    pub kl: f32,
+    /// Fraction of samples whose ratio was clipped.
+    pub clip_fraction: f32,
+}
+
+impl ActorCritic {
+    pub fn new(obs_dim: usize, act_dim: usize, hidden: &[usize], init_std: f32, rng: &mut SplitMix64) -> Self {
+        let sizes = |out: usize| [&[obs_dim][..], hidden, &[out]].concat();
+        Self {
+            actor: Mlp::new(&sizes(act_dim), 0.01, rng),
+            critic: Mlp::new(&sizes(1), 1.0, rng),
+            log_std: vec![libm::logf(init_std); act_dim],
+        }
+    }
+
+    pub fn act_dim(&self) -> usize {
+        self.log_std.len()
+    }
+
+    pub fn obs_dim(&self) -> usize {
+        self.actor.input_dim()
+    }
+
+    pub fn mean(&self, obs: &[f32], batch: usize) -> Vec<f32> {
+        self.actor.forward(obs, batch, None)
+    }
+
+    pub fn value(&self, obs: &[f32], batch: usize) -> Vec<f32> {
+        self.critic.forward(obs, batch, None)
+    }
+
+    /// log π(a | mean, σ) of each row.
+    pub fn log_prob(&self, mean: &[f32], actions: &[f32]) -> Vec<f32> {
+        let d = self.act_dim();
+        let base: f32 = -self.log_std.iter().sum::<f32>() - 0.5 * d as f32 * LOG_2PI;
+        mean.chunks_exact(d)
+            .zip(actions.chunks_exact(d))
+            .map(|(m, a)| {
+                let q: f32 = (0..d)
+                    .map(|i| {
+                        let z = (a[i] - m[i]) * libm::expf(-self.log_std[i]);
+                        z * z
+                    })
+                    .sum();
+                base - 0.5 * q
+            })
+            .collect()
+    }
+
+    pub fn entropy(&self) -> f32 {
+        self.log_std.iter().map(|s| s + 0.5 * (LOG_2PI + 1.0)).sum()
+    }
+
+    /// The PPO loss on one minibatch and its gradient with respect to every parameter.
+    pub fn ppo_loss(&self, b: &PpoBatch, c: &LossCoefficients) -> (LossStats, Gradients) {
+        let d = self.act_dim();
+        let n = b.returns.len();
+        let nf = n as f32;
+        let (mut actor_cache, mut critic_cache) = (MlpCache::default(), MlpCache::default());
+        let mean = self.actor.forward(b.obs, n, Some(&mut actor_cache));
+        let values = self.critic.forward(b.obs, n, Some(&mut critic_cache));
+        let log_prob = self.log_prob(&mean, b.actions);
+        let inv_var: Vec<f32> = self.log_std.iter().map(|s| libm::expf(-2.0 * s)).collect();
+
+        let mut stats = LossStats { entropy: self.entropy(), ..LossStats::default() };
+        let mut d_mean = vec![0.0; n * d];
+        let mut d_log_std = vec![0.0; d];
+        let mut d_value = vec![0.0; n];
+        for k in 0..n {
+            let ratio = libm::expf(log_prob[k] - b.old_log_prob[k]);
+            let adv = b.advantages[k];
+            let clipped = ratio.clamp(1.0 - c.clip, 1.0 + c.clip);
+            let (unclipped_loss, clipped_loss) = (-adv * ratio, -adv * clipped);
+            stats.surrogate += unclipped_loss.max(clipped_loss) / nf;
+            if clipped != ratio {
+                stats.clip_fraction += 1.0 / nf;
+            }
+            // The max picks the unclipped term, or the clipped one whose slope is 0 when the
+            // ratio is outside the clip range and the same as unclipped inside it.
+            let d_logp = if unclipped_loss >= clipped_loss || clipped == ratio { -adv * ratio / nf } else { 0.0 };
+            for i in 0..d {
+                let diff = b.actions[k * d + i] - mean[k * d + i];
+                d_mean[k * d + i] = d_logp * diff * inv_var[i];
+                d_log_std[i] += d_logp * (diff * diff * inv_var[i] - 1.0);
+            }
+
+            let (v, v_old, ret) = (values[k], b.old_values[k], b.returns[k]);
+            let plain = (v - ret) * (v - ret);
+            let dv = if c.clipped_value_loss {
+                let v_clip = v_old + (v - v_old).clamp(-c.clip, c.clip);
+                let clipped_sq = (v_clip - ret) * (v_clip - ret);
+                stats.value += plain.max(clipped_sq) / nf;
+                if plain >= clipped_sq {
+                    2.0 * (v - ret)
+                } else if (v - v_old).abs() < c.clip {
+                    2.0 * (v_clip - ret)
+                } else {
+                    0.0
+                }
+            } else {
+                stats.value += plain / nf;
+                2.0 * (v - ret)
+            };
+            d_value[k] = c.value * dv / nf;
+
+            // KL(old ‖ new) of diagonal Gaussians.
+            let mut kl = 0.0;
+            for i in 0..d {
+                let (s_old, s_new) = (b.old_log_std[i], self.log_std[i]);
+                let dm = b.old_mean[k * d + i] - mean[k * d + i];
+                kl += s_new - s_old + (libm::expf(2.0 * s_old) + dm * dm) * 0.5 * inv_var[i] - 0.5;
+            }
+            stats.kl += kl / nf;
+        }
+        for g in &mut d_log_std {
+            *g -= c.entropy;
+        }
+        stats.loss = stats.surrogate + c.value * stats.value - c.entropy * stats.entropy;
+
+        let mut grads = Gradients {
+            actor: vec![0.0; self.actor.params.len()],
+            critic: vec![0.0; self.critic.params.len()],
+            log_std: d_log_std,
+        };
+        self.actor.backward(&actor_cache, &d_mean, &mut grads.actor);
+        self.critic.backward(&critic_cache, &d_value, &mut grads.critic);
+        (stats, grads)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct Data {
+        obs: Vec<f32>,
+        actions: Vec<f32>,
+        old_log_prob: Vec<f32>,
+        old_mean: Vec<f32>,
+        old_log_std: Vec<f32>,
+        old_values: Vec<f32>,
+        advantages: Vec<f32>,
+        returns: Vec<f32>,
+    }
+
+    impl Data {
+        fn batch(&self) -> PpoBatch<'_> {
+            PpoBatch {
+                obs: &self.obs,
+                actions: &self.actions,
+                old_log_prob: &self.old_log_prob,
+                old_mean: &self.old_mean,
+                old_log_std: &self.old_log_std,
+                old_values: &self.old_values,
+                advantages: &self.advantages,
+                returns: &self.returns,
+            }
+        }
+    }
+
+    /// Data whose old policy is a perturbed copy of `model`, so ratios are near 1 and a few
+    /// samples fall on either side of the clip range.
+    fn data(model: &ActorCritic, n: usize, rng: &mut SplitMix64) -> Data {
+        let (od, ad) = (model.obs_dim(), model.act_dim());
+        let obs: Vec<f32> = (0..n * od).map(|_| rng.range(-1.5, 1.5)).collect();
+        let mut old = model.clone();
+        old.actor.params.iter_mut().for_each(|p| *p += rng.range(-0.05, 0.05));
+        old.log_std.iter_mut().for_each(|s| *s += rng.range(-0.1, 0.1));
+        let old_mean = old.mean(&obs, n);
+        let actions: Vec<f32> = old_mean.iter().map(|m| m + rng.range(-0.8, 0.8)).collect();
+        let old_values: Vec<f32> = model.value(&obs, n).iter().map(|v| v + rng.range(-0.3, 0.3)).collect();
+        Data {
+            old_log_prob: old.log_prob(&old_mean, &actions),
+            old_mean,
+            old_log_std: old.log_std.clone(),
+            returns: (0..n).map(|_| rng.range(-1.0, 1.0)).collect(),
+            advantages: (0..n).map(|_| rng.range(-1.0, 1.0)).collect(),
+            obs,
+            actions,
+            old_values,
+        }
+    }
+
+    #[test]
+    fn ppo_gradients_match_central_differences() {
+        let mut rng = SplitMix64::new(5);
+        let mut model = ActorCritic::new(4, 3, &[6, 5], 0.7, &mut rng);
+        // A larger last layer than the near-zero default, so the actor's gradients are not tiny.
+        model.actor.params.iter_mut().for_each(|p| *p *= 3.0);
+        let d = data(&model, 16, &mut rng);
+        let c = LossCoefficients { clip: 0.2, value: 1.0, entropy: 0.01, clipped_value_loss: true };
+        let (_, g) = model.ppo_loss(&d.batch(), &c);
+        let loss = |m: &ActorCritic| m.ppo_loss(&d.batch(), &c).0.loss as f64;
+        let h = 1e-3f32;
+        // Central differences of every parameter, group by group.
+        let numeric = |get: &dyn Fn(&mut ActorCritic) -> &mut Vec<f32>| -> Vec<f64> {
+            let len = get(&mut model.clone()).len();
+            (0..len)
+                .map(|i| {
+                    let (mut up, mut down) = (model.clone(), model.clone());
+                    get(&mut up)[i] += h;
+                    get(&mut down)[i] -= h;
+                    (loss(&up) - loss(&down)) / (2.0 * h as f64)
+                })
+                .collect()
+        };
+        for (name, num, analytic) in [
+            ("actor", numeric(&|m| &mut m.actor.params), &g.actor),
+            ("critic", numeric(&|m| &mut m.critic.params), &g.critic),
+            ("log_std", numeric(&|m| &mut m.log_std), &g.log_std),
+        ] {
+            // f32 rounding makes single small entries noisy: compare whole vectors.
+            let diff: f64 = num.iter().zip(analytic).map(|(n, a)| (n - *a as f64).powi(2)).sum::<f64>().sqrt();
+            let norm: f64 = analytic.iter().map(|a| (*a as f64).powi(2)).sum::<f64>().sqrt();
+            assert!(norm > 1e-4, "{name}: gradient vanished");
+            assert!(diff / norm < 1e-2, "{name}: relative gradient error {}", diff / norm);
+        }
+    }
+
+    #[test]
+    fn log_prob_is_a_normalised_gaussian() {
+        let mut rng = SplitMix64::new(1);
+        let model = ActorCritic::new(2, 1, &[4], 0.5, &mut rng);
+        // ∫ exp(log π) da over a fine grid ≈ 1.
+        let mean = [0.3];
+        let total: f32 = (-4000..4000)
+            .map(|i| {
+                let a = [0.3 + i as f32 * 1e-3];
+                libm::expf(model.log_prob(&mean, &a)[0]) * 1e-3
+            })
+            .sum();
+        assert!((total - 1.0).abs() < 1e-3, "{total}");
+    }
+}

@@ -1,0 +1,169 @@
+//! A multilayer perceptron (linear → ELU → … → linear) with flat parameters and an analytic
+//! backward pass.
+
+use serde::{Deserialize, Serialize};
+
+use super::matmul::{MatRef, matmul};
+use ftcpg_sim::SplitMix64;
+
+/// Layer sizes and all weights and biases in one vector: for each layer, W [out × in]
+/// (row-major, the NNEF/ONNX `linear` layout) then b [out].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Mlp {
+    pub sizes: Vec<usize>,
+    pub params: Vec<f32>,
+}
+
+/// Activations kept by [`Mlp::forward`] for [`Mlp::backward`].
+#[derive(Clone, Debug, Default)]
+pub struct MlpCache {
+    batch: usize,
+    /// Input of each layer (the network input, then each hidden activation).
+    inputs: Vec<Vec<f32>>,
+}
+
+pub fn elu(x: f32) -> f32 {
+    if x > 0.0 { x } else { libm::expm1f(x) }
+}
+
+impl Mlp {
+    /// PyTorch's default initialisation: weights and biases uniform in ±1/√fan_in.
+    /// `output_scale` shrinks the last layer (a near-zero initial action mean).
+    pub fn new(sizes: &[usize], output_scale: f32, rng: &mut SplitMix64) -> Self {
+        assert!(sizes.len() >= 2 && sizes.iter().all(|s| *s > 0), "an MLP needs an input and an output size");
+        let mut params = Vec::new();
+        for (l, w) in sizes.windows(2).enumerate() {
+            let bound = 1.0 / (w[0] as f32).sqrt();
+            let scale = if l + 2 == sizes.len() { output_scale } else { 1.0 };
+            params.extend((0..w[0] * w[1] + w[1]).map(|_| scale * rng.range(-bound, bound)));
+        }
+        Self { sizes: sizes.to_vec(), params }
+    }
+
+    pub fn input_dim(&self) -> usize {
+        self.sizes[0]
+    }
+
+    pub fn output_dim(&self) -> usize {
+        *self.sizes.last().expect("at least two sizes")
+    }
+
+    pub fn num_layers(&self) -> usize {
+        self.sizes.len() - 1
+    }
+
+    /// (offset of W, offset of b, fan in, fan out) of layer `l`.
+    pub fn layer(&self, l: usize) -> (usize, usize, usize, usize) {
+        let mut offset = 0;
+        for w in self.sizes.windows(2).take(l) {
+            offset += w[0] * w[1] + w[1];
+        }
+        let (fan_in, fan_out) = (self.sizes[l], self.sizes[l + 1]);
+        (offset, offset + fan_in * fan_out, fan_in, fan_out)
+    }
+
+    /// Forward pass of `batch` rows; with `cache`, keeps what backward needs.
+    pub fn forward(&self, x: &[f32], batch: usize, mut cache: Option<&mut MlpCache>) -> Vec<f32> {
+        assert_eq!(x.len(), batch * self.input_dim(), "input rows do not match the network");
+        if let Some(c) = cache.as_deref_mut() {
+            c.batch = batch;
+            c.inputs.clear();
+        }
+        let mut h = x.to_vec();
+        for l in 0..self.num_layers() {
+            let (w, b, fan_in, fan_out) = self.layer(l);
+            let mut y = vec![0.0; batch * fan_out];
+            for row in y.chunks_exact_mut(fan_out) {
+                row.copy_from_slice(&self.params[b..b + fan_out]);
+            }
+            matmul(&mut y, MatRef::new(&h, batch, fan_in), MatRef::new(&self.params[w..b], fan_out, fan_in).t(), true);
+            if l + 1 < self.num_layers() {
+                y.iter_mut().for_each(|v| *v = elu(*v));
+            }
+            if let Some(c) = cache.as_deref_mut() {
+                c.inputs.push(std::mem::replace(&mut h, y));
+            } else {
+                h = y;
+            }
+        }
+        h
+    }
+
+    /// Adds ∂loss/∂params to `grad` given ∂loss/∂output `d_out`; returns ∂loss/∂input.
+    pub fn backward(&self, cache: &MlpCache, d_out: &[f32], grad: &mut [f32]) -> Vec<f32> {
+        let batch = cache.batch;
+        assert_eq!(grad.len(), self.params.len());
+        assert_eq!(d_out.len(), batch * self.output_dim());
+        let mut delta = d_out.to_vec();
+        for l in (0..self.num_layers()).rev() {
+            let (w, b, fan_in, fan_out) = self.layer(l);
+            let input = &cache.inputs[l];
+            // dW += δᵀ · input ; db += Σ_rows δ
+            matmul(&mut grad[w..b], MatRef::new(&delta, batch, fan_out).t(), MatRef::new(input, batch, fan_in), true);
+            for row in delta.chunks_exact(fan_out) {
+                for (g, d) in grad[b..b + fan_out].iter_mut().zip(row) {
+                    *g += d;
+                }
+            }
+            let mut d_in = vec![0.0; batch * fan_in];
+            matmul(&mut d_in, MatRef::new(&delta, batch, fan_out), MatRef::new(&self.params[w..b], fan_out, fan_in), false);
+            if l > 0 {
+                // The input of layer l is ELU(z) = y; dELU/dz is 1 where y > 0, else y + 1.
+                for (d, y) in d_in.iter_mut().zip(input) {
+                    if *y <= 0.0 {
+                        *d *= y + 1.0;
+                    }
+                }
+            }
+            delta = d_in;
+        }
+        delta
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// loss = Σ c_ij · out_ij for fixed random c, so ∂loss/∂out = c.
+    fn loss(mlp: &Mlp, x: &[f32], batch: usize, c: &[f32]) -> f64 {
+        mlp.forward(x, batch, None).iter().zip(c).map(|(o, c)| (*o as f64) * (*c as f64)).sum()
+    }
+
+    #[test]
+    fn backward_matches_central_differences() {
+        let mut rng = SplitMix64::new(11);
+        let mut mlp = Mlp::new(&[5, 8, 6, 3], 1.0, &mut rng);
+        let batch = 4;
+        let x: Vec<f32> = (0..batch * 5).map(|_| rng.range(-2.0, 2.0)).collect();
+        let c: Vec<f32> = (0..batch * 3).map(|_| rng.range(-1.0, 1.0)).collect();
+        let mut cache = MlpCache::default();
+        mlp.forward(&x, batch, Some(&mut cache));
+        let mut grad = vec![0.0; mlp.params.len()];
+        let d_in = mlp.backward(&cache, &c, &mut grad);
+        let h = 1e-2f32;
+        let mut worst: f64 = 0.0;
+        for i in 0..mlp.params.len() {
+            let keep = mlp.params[i];
+            mlp.params[i] = keep + h;
+            let up = loss(&mlp, &x, batch, &c);
+            mlp.params[i] = keep - h;
+            let down = loss(&mlp, &x, batch, &c);
+            mlp.params[i] = keep;
+            let numeric = (up - down) / (2.0 * h as f64);
+            worst = worst.max((numeric - grad[i] as f64).abs() / (1e-3 + numeric.abs().max(grad[i].abs() as f64)));
+        }
+        assert!(worst < 2e-2, "parameter gradient relative error {worst}");
+        let mut xs = x.clone();
+        for i in 0..xs.len() {
+            let keep = xs[i];
+            xs[i] = keep + h;
+            let up = loss(&mlp, &xs, batch, &c);
+            xs[i] = keep - h;
+            let down = loss(&mlp, &xs, batch, &c);
+            xs[i] = keep;
+            let numeric = (up - down) / (2.0 * h as f64);
+            assert!((numeric - d_in[i] as f64).abs() < 2e-2 * (1e-3 + numeric.abs()), "input {i}: {numeric} vs {}", d_in[i]);
+        }
+    }
+}

@@ -1,0 +1,12 @@
+//! Hand-written layers with analytic gradients, on `gemm`.
+
+pub mod actor_critic;
+pub mod adam;
+pub mod matmul;
+pub mod mlp;
+pub mod normalizer;
+
+pub use actor_critic::{ActorCritic, Gradients, LossCoefficients, LossStats, PpoBatch};
+pub use adam::{Adam, clip_grad_norm};
+pub use mlp::{Mlp, MlpCache, elu};
+pub use normalizer::Normalizer;
