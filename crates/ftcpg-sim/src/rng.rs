@@ -9,6 +9,18 @@ impl SplitMix64 {
         Self(seed)
     }
 
+    /// The generator's whole state, for checkpoints; [`SplitMix64::new`] restores it.
+    pub fn state(&self) -> u64 {
+        self.0
+    }
+
+    /// A standard normal sample (Box–Muller, `libm` so every platform draws the same).
+    pub fn normal(&mut self) -> f32 {
+        let u1 = (self.next_f32() + 0.5 / (1u64 << 24) as f32).min(1.0);
+        let u2 = self.next_f32();
+        libm::sqrtf(-2.0 * libm::logf(u1)) * libm::cosf(core::f32::consts::TAU * u2)
+    }
+
     pub fn next_u64(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.0;

@@ -1,0 +1,9 @@
+//! Proximal policy optimisation, after rsl_rl.
+
+mod algorithm;
+mod config;
+mod env;
+
+pub use algorithm::{IterationStats, Ppo};
+pub use config::{PpoConfig, PpoConfigError, Schedule};
+pub use env::VecEnvironment;
