@@ -118,7 +118,10 @@ fn the_same_seed_replays_the_same_episode() {
 
 #[test]
 fn bad_settings_are_rejected_with_their_name() {
-    let c = EnvConfig { decimation: 0, ..EnvConfig::default() };
+    let c = EnvConfig {
+        decimation: 0,
+        ..EnvConfig::default()
+    };
     assert!(
         LocomotionEnv::new(c, 0)
             .unwrap_err()

@@ -111,18 +111,12 @@ pub(crate) fn build(
             links[id.index()] = body;
             parents[id.index()] = parent;
             axes[id.index()] = axis;
-            // Thin capsules along thigh and calf so that a collapsed leg rests on the ground
-            // instead of sinking into it; the foot sphere below the calf's capsule is separate.
-            let length = if kind == JointKind::Thigh {
-                -leg.joints[2].origin[2]
-            } else {
-                -leg.foot_offset[2]
-            };
-            if kind != JointKind::Hip {
-                let half = 0.5 * length;
+            // A knee ball, so that a collapsed leg rests on its knee instead of sinking into the
+            // ground. (Capsules along thigh and calf did the same but cost 35 % of a step on
+            // rough terrain: each overlaps many heightfield cells.)
+            if kind == JointKind::Calf {
                 world.insert_collider(
-                    ColliderBuilder::capsule_z(0.75 * half, 0.015)
-                        .translation(Vector::new(0.0, 0.0, -half))
+                    ColliderBuilder::ball(0.02)
                         .density(0.0)
                         .friction(friction)
                         .collision_groups(groups(LIMB, GROUND)),

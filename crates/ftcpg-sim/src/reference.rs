@@ -55,4 +55,4 @@ pub const DETERMINISM_STEPS: u64 = 1000;
 
 /// The digest [`determinism_digest`] gives after [`DETERMINISM_STEPS`], natively and in wasm.
 /// A change to the model, solver settings or rapier version changes it: re-pin it on purpose.
-pub const DETERMINISM_DIGEST: u64 = 0x389d_3f8a_8f3c_bc78;
+pub const DETERMINISM_DIGEST: u64 = 0x7a2e_08f2_f75e_1953;

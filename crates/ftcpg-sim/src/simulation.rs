@@ -315,6 +315,24 @@ impl Simulation {
         };
     }
 
+    /// Solver contact points in the world now (a diagnostic of contact cost).
+    pub fn num_contacts(&self) -> usize {
+        self.world
+            .narrow_phase
+            .contact_pairs()
+            .flat_map(|p| p.manifolds())
+            .map(|m| m.data.num_active_contacts())
+            .sum()
+    }
+
+    pub fn num_manifolds(&self) -> usize {
+        self.world
+            .narrow_phase
+            .contact_pairs()
+            .map(|p| p.manifolds().len())
+            .sum()
+    }
+
     /// World poses of the trunk (first) and the 12 joint child links (hip, thigh, calf per leg).
     pub fn link_poses(&self) -> Vec<LinkPose> {
         core::iter::once(self.model.trunk)

@@ -1,4 +1,7 @@
 //! Training for FT-CPG: hand-written layers with analytic gradients, Adam, PPO, checkpoints.
 
+pub mod checkpoint;
+pub mod config;
 pub mod nn;
 pub mod ppo;
+pub mod runner;

@@ -16,7 +16,13 @@ struct PointMass {
 
 impl PointMass {
     fn new(n: usize) -> Self {
-        let mut env = Self { pos: vec![[0.0; 2]; n], target: vec![[0.0; 2]; n], steps: vec![0; n], returns: vec![0.0; n], rng: SplitMix64::new(3) };
+        let mut env = Self {
+            pos: vec![[0.0; 2]; n],
+            target: vec![[0.0; 2]; n],
+            steps: vec![0; n],
+            returns: vec![0.0; n],
+            rng: SplitMix64::new(3),
+        };
         for k in 0..n {
             env.reset(k);
         }
@@ -48,7 +54,12 @@ impl VecEnvironment for PointMass {
     }
     fn observe(&self, out: &mut [f32]) {
         for (k, row) in out.chunks_exact_mut(4).enumerate() {
-            row.copy_from_slice(&[self.pos[k][0], self.pos[k][1], self.target[k][0], self.target[k][1]]);
+            row.copy_from_slice(&[
+                self.pos[k][0],
+                self.pos[k][1],
+                self.target[k][0],
+                self.target[k][1],
+            ]);
         }
     }
     fn step(&mut self, actions: &[f32]) -> VecStep {
@@ -62,7 +73,12 @@ impl VecEnvironment for PointMass {
             self.steps[k] += 1;
             let truncated = self.steps[k] >= EPISODE;
             if truncated {
-                out.finished.push(EpisodeStats { reward: self.returns[k], steps: EPISODE, fell: false, tracking_rmse: [self.distance(k), 0.0, 0.0] });
+                out.finished.push(EpisodeStats {
+                    reward: self.returns[k],
+                    steps: EPISODE,
+                    fell: false,
+                    tracking_rmse: [self.distance(k), 0.0, 0.0],
+                });
                 self.reset(k);
             }
             out.rewards.push(reward);
@@ -76,7 +92,11 @@ impl VecEnvironment for PointMass {
 #[test]
 fn ppo_learns_to_reach_a_target() {
     let mut env = PointMass::new(64);
-    let config = PpoConfig { hidden: vec![32, 32], init_noise_std: 0.5, ..PpoConfig::default() };
+    let config = PpoConfig {
+        hidden: vec![32, 32],
+        init_noise_std: 0.5,
+        ..PpoConfig::default()
+    };
     let mut ppo = Ppo::new(config, 4, 2, 1);
     let mut first = None;
     let mut last = None;
@@ -91,6 +111,12 @@ fn ppo_learns_to_reach_a_target() {
     eprintln!("episode reward {first} -> {last}, final distance {final_distance}");
     // A random policy ends about 0.75 from the target and collects about −2.2; reaching it
     // within ~10 steps and staying there collects about −0.6.
-    assert!(last > first + 0.8, "episode reward went from {first} to {last}");
-    assert!(final_distance < 0.25, "ends {final_distance} from the target");
+    assert!(
+        last > first + 0.8,
+        "episode reward went from {first} to {last}"
+    );
+    assert!(
+        final_distance < 0.25,
+        "ends {final_distance} from the target"
+    );
 }

@@ -1,4 +1,5 @@
 //! The `ftcpg` command line's jobs as functions, so tests can run them without a process.
 
 pub mod bench;
+pub mod train;
 pub mod walk;

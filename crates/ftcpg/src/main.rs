@@ -8,6 +8,7 @@ use std::process::ExitCode;
 use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand};
 use ftcpg::bench::{SimBenchOptions, run_sim_bench};
+use ftcpg::train::{TrainArgs, train};
 use ftcpg::walk::{WalkSpec, run_walk};
 use ftcpg_cpg::{CpgParams, Gait, Modulation};
 use ftcpg_sim::{FaultEvent, SimConfig, TerrainKind};
@@ -27,6 +28,8 @@ struct Cli {
 enum Command {
     /// Walk the Go1 with an open-loop CPG gait (no policy), optionally with joint faults.
     Walk(WalkArgs),
+    /// Train a policy with PPO from a TOML config (chunked and resumable).
+    Train(TrainArgs),
     /// Benchmarks.
     Bench {
         #[command(subcommand)]
@@ -212,6 +215,7 @@ fn main() -> ExitCode {
     };
     let result = match &cli.command {
         Command::Walk(args) => walk(args),
+        Command::Train(args) => train(args),
         Command::Bench {
             what: BenchWhat::Sim(opts),
         } => run_sim_bench(opts),

@@ -60,7 +60,13 @@ pub struct LossStats {
 }
 
 impl ActorCritic {
-    pub fn new(obs_dim: usize, act_dim: usize, hidden: &[usize], init_std: f32, rng: &mut SplitMix64) -> Self {
+    pub fn new(
+        obs_dim: usize,
+        act_dim: usize,
+        hidden: &[usize],
+        init_std: f32,
+        rng: &mut SplitMix64,
+    ) -> Self {
         let sizes = |out: usize| [&[obs_dim][..], hidden, &[out]].concat();
         Self {
             actor: Mlp::new(&sizes(act_dim), 0.01, rng),
@@ -118,7 +124,10 @@ impl ActorCritic {
         let log_prob = self.log_prob(&mean, b.actions);
         let inv_var: Vec<f32> = self.log_std.iter().map(|s| libm::expf(-2.0 * s)).collect();
 
-        let mut stats = LossStats { entropy: self.entropy(), ..LossStats::default() };
+        let mut stats = LossStats {
+            entropy: self.entropy(),
+            ..LossStats::default()
+        };
         let mut d_mean = vec![0.0; n * d];
         let mut d_log_std = vec![0.0; d];
         let mut d_value = vec![0.0; n];
@@ -133,7 +142,11 @@ impl ActorCritic {
             }
             // The max picks the unclipped term, or the clipped one whose slope is 0 when the
             // ratio is outside the clip range and the same as unclipped inside it.
-            let d_logp = if unclipped_loss >= clipped_loss || clipped == ratio { -adv * ratio / nf } else { 0.0 };
+            let d_logp = if unclipped_loss >= clipped_loss || clipped == ratio {
+                -adv * ratio / nf
+            } else {
+                0.0
+            };
             for i in 0..d {
                 let diff = b.actions[k * d + i] - mean[k * d + i];
                 d_mean[k * d + i] = d_logp * diff * inv_var[i];
@@ -179,7 +192,8 @@ impl ActorCritic {
             log_std: d_log_std,
         };
         self.actor.backward(&actor_cache, &d_mean, &mut grads.actor);
-        self.critic.backward(&critic_cache, &d_value, &mut grads.critic);
+        self.critic
+            .backward(&critic_cache, &d_value, &mut grads.critic);
         (stats, grads)
     }
 }
@@ -220,11 +234,20 @@ mod tests {
         let (od, ad) = (model.obs_dim(), model.act_dim());
         let obs: Vec<f32> = (0..n * od).map(|_| rng.range(-1.5, 1.5)).collect();
         let mut old = model.clone();
-        old.actor.params.iter_mut().for_each(|p| *p += rng.range(-0.05, 0.05));
-        old.log_std.iter_mut().for_each(|s| *s += rng.range(-0.1, 0.1));
+        old.actor
+            .params
+            .iter_mut()
+            .for_each(|p| *p += rng.range(-0.05, 0.05));
+        old.log_std
+            .iter_mut()
+            .for_each(|s| *s += rng.range(-0.1, 0.1));
         let old_mean = old.mean(&obs, n);
         let actions: Vec<f32> = old_mean.iter().map(|m| m + rng.range(-0.8, 0.8)).collect();
-        let old_values: Vec<f32> = model.value(&obs, n).iter().map(|v| v + rng.range(-0.3, 0.3)).collect();
+        let old_values: Vec<f32> = model
+            .value(&obs, n)
+            .iter()
+            .map(|v| v + rng.range(-0.3, 0.3))
+            .collect();
         Data {
             old_log_prob: old.log_prob(&old_mean, &actions),
             old_mean,
@@ -244,7 +267,12 @@ mod tests {
         // A larger last layer than the near-zero default, so the actor's gradients are not tiny.
         model.actor.params.iter_mut().for_each(|p| *p *= 3.0);
         let d = data(&model, 16, &mut rng);
-        let c = LossCoefficients { clip: 0.2, value: 1.0, entropy: 0.01, clipped_value_loss: true };
+        let c = LossCoefficients {
+            clip: 0.2,
+            value: 1.0,
+            entropy: 0.01,
+            clipped_value_loss: true,
+        };
         let (_, g) = model.ppo_loss(&d.batch(), &c);
         let loss = |m: &ActorCritic| m.ppo_loss(&d.batch(), &c).0.loss as f64;
         let h = 1e-3f32;
@@ -266,10 +294,23 @@ mod tests {
             ("log_std", numeric(&|m| &mut m.log_std), &g.log_std),
         ] {
             // f32 rounding makes single small entries noisy: compare whole vectors.
-            let diff: f64 = num.iter().zip(analytic).map(|(n, a)| (n - *a as f64).powi(2)).sum::<f64>().sqrt();
-            let norm: f64 = analytic.iter().map(|a| (*a as f64).powi(2)).sum::<f64>().sqrt();
+            let diff: f64 = num
+                .iter()
+                .zip(analytic)
+                .map(|(n, a)| (n - *a as f64).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            let norm: f64 = analytic
+                .iter()
+                .map(|a| (*a as f64).powi(2))
+                .sum::<f64>()
+                .sqrt();
             assert!(norm > 1e-4, "{name}: gradient vanished");
-            assert!(diff / norm < 1e-2, "{name}: relative gradient error {}", diff / norm);
+            assert!(
+                diff / norm < 1e-2,
+                "{name}: relative gradient error {}",
+                diff / norm
+            );
         }
     }
 

@@ -15,7 +15,14 @@ pub struct Adam {
 
 impl Adam {
     pub fn new(len: usize) -> Self {
-        Self { m: vec![0.0; len], v: vec![0.0; len], t: 0, beta1: 0.9, beta2: 0.999, eps: 1e-8 }
+        Self {
+            m: vec![0.0; len],
+            v: vec![0.0; len],
+            t: 0,
+            beta1: 0.9,
+            beta2: 0.999,
+            eps: 1e-8,
+        }
     }
 
     /// One update of `params` along `grad` with learning rate `lr`.
@@ -36,10 +43,18 @@ impl Adam {
 /// Scales all gradients together so their global L2 norm is at most `max_norm`; returns the
 /// norm before scaling.
 pub fn clip_grad_norm(grads: &mut [&mut [f32]], max_norm: f32) -> f32 {
-    let norm = libm::sqrtf(grads.iter().flat_map(|g| g.iter()).map(|g| g * g).sum::<f32>());
+    let norm = libm::sqrtf(
+        grads
+            .iter()
+            .flat_map(|g| g.iter())
+            .map(|g| g * g)
+            .sum::<f32>(),
+    );
     if norm > max_norm && norm.is_finite() {
         let s = max_norm / (norm + 1e-6);
-        grads.iter_mut().for_each(|g| g.iter_mut().for_each(|v| *v *= s));
+        grads
+            .iter_mut()
+            .for_each(|g| g.iter_mut().for_each(|v| *v *= s));
     }
     norm
 }
@@ -56,7 +71,10 @@ mod tests {
             let g = vec![2.0 * (p[0] - 1.0), 20.0 * (p[1] + 0.5)];
             adam.step(&mut p, &g, 0.01);
         }
-        assert!((p[0] - 1.0).abs() < 1e-2 && (p[1] + 0.5).abs() < 1e-2, "{p:?}");
+        assert!(
+            (p[0] - 1.0).abs() < 1e-2 && (p[1] + 0.5).abs() < 1e-2,
+            "{p:?}"
+        );
     }
 
     #[test]

@@ -15,22 +15,42 @@ pub struct MatRef<'a> {
 
 impl<'a> MatRef<'a> {
     pub fn new(data: &'a [f32], rows: usize, cols: usize) -> Self {
-        assert_eq!(data.len(), rows * cols, "matrix data does not match its shape");
-        Self { data, rows, cols, transposed: false }
+        assert_eq!(
+            data.len(),
+            rows * cols,
+            "matrix data does not match its shape"
+        );
+        Self {
+            data,
+            rows,
+            cols,
+            transposed: false,
+        }
     }
 
     pub fn t(self) -> Self {
-        Self { transposed: !self.transposed, ..self }
+        Self {
+            transposed: !self.transposed,
+            ..self
+        }
     }
 
     /// Shape as read: (rows, cols) after the transpose.
     fn shape(&self) -> (usize, usize) {
-        if self.transposed { (self.cols, self.rows) } else { (self.rows, self.cols) }
+        if self.transposed {
+            (self.cols, self.rows)
+        } else {
+            (self.rows, self.cols)
+        }
     }
 
     /// (row stride, column stride) as read.
     fn strides(&self) -> (isize, isize) {
-        if self.transposed { (1, self.cols as isize) } else { (self.cols as isize, 1) }
+        if self.transposed {
+            (1, self.cols as isize)
+        } else {
+            (self.cols as isize, 1)
+        }
     }
 }
 
@@ -39,7 +59,11 @@ pub fn matmul(out: &mut [f32], a: MatRef, b: MatRef, accumulate: bool) {
     let (m, k) = a.shape();
     let (k2, n) = b.shape();
     assert_eq!(k, k2, "inner dimensions differ");
-    assert_eq!(out.len(), m * n, "output does not match the product's shape");
+    assert_eq!(
+        out.len(),
+        m * n,
+        "output does not match the product's shape"
+    );
     if m == 0 || n == 0 {
         return;
     }
@@ -52,8 +76,15 @@ pub fn matmul(out: &mut [f32], a: MatRef, b: MatRef, accumulate: bool) {
     let (a_rs, a_cs) = a.strides();
     let (b_rs, b_cs) = b.strides();
     // Big products use every core; tiny ones are faster on one.
-    let parallelism = if m * n * k >= 1 << 18 { Parallelism::Rayon(0) } else { Parallelism::None };
-    #[allow(unsafe_code, reason = "gemm takes raw pointers; shapes and strides are checked above")]
+    let parallelism = if m * n * k >= 1 << 18 {
+        Parallelism::Rayon(0)
+    } else {
+        Parallelism::None
+    };
+    #[allow(
+        unsafe_code,
+        reason = "gemm takes raw pointers; shapes and strides are checked above"
+    )]
     // SAFETY: `out` holds m × n values with strides (n, 1); `a` holds m × k values read with
     // strides (a_rs, a_cs) within its slice and `b` k × n values likewise, as the asserts and
     // `MatRef::new` guarantee. `out` does not alias `a` or `b` (it is a unique borrow).
@@ -114,8 +145,16 @@ mod tests {
         let expected = naive(&a, &b, m, k, n);
         let (at, bt) = (transpose(&a, m, k), transpose(&b, k, n));
         for (ta, tb) in [(false, false), (true, false), (false, true), (true, true)] {
-            let ma = if ta { MatRef::new(&at, k, m).t() } else { MatRef::new(&a, m, k) };
-            let mb = if tb { MatRef::new(&bt, n, k).t() } else { MatRef::new(&b, k, n) };
+            let ma = if ta {
+                MatRef::new(&at, k, m).t()
+            } else {
+                MatRef::new(&a, m, k)
+            };
+            let mb = if tb {
+                MatRef::new(&bt, n, k).t()
+            } else {
+                MatRef::new(&b, k, n)
+            };
             let mut out = vec![1.0; m * n];
             matmul(&mut out, ma, mb, false);
             for (o, e) in out.iter().zip(&expected) {

@@ -30,14 +30,24 @@ impl Mlp {
     /// PyTorch's default initialisation: weights and biases uniform in ±1/√fan_in.
     /// `output_scale` shrinks the last layer (a near-zero initial action mean).
     pub fn new(sizes: &[usize], output_scale: f32, rng: &mut SplitMix64) -> Self {
-        assert!(sizes.len() >= 2 && sizes.iter().all(|s| *s > 0), "an MLP needs an input and an output size");
+        assert!(
+            sizes.len() >= 2 && sizes.iter().all(|s| *s > 0),
+            "an MLP needs an input and an output size"
+        );
         let mut params = Vec::new();
         for (l, w) in sizes.windows(2).enumerate() {
             let bound = 1.0 / (w[0] as f32).sqrt();
-            let scale = if l + 2 == sizes.len() { output_scale } else { 1.0 };
+            let scale = if l + 2 == sizes.len() {
+                output_scale
+            } else {
+                1.0
+            };
             params.extend((0..w[0] * w[1] + w[1]).map(|_| scale * rng.range(-bound, bound)));
         }
-        Self { sizes: sizes.to_vec(), params }
+        Self {
+            sizes: sizes.to_vec(),
+            params,
+        }
     }
 
     pub fn input_dim(&self) -> usize {
@@ -64,7 +74,11 @@ impl Mlp {
 
     /// Forward pass of `batch` rows; with `cache`, keeps what backward needs.
     pub fn forward(&self, x: &[f32], batch: usize, mut cache: Option<&mut MlpCache>) -> Vec<f32> {
-        assert_eq!(x.len(), batch * self.input_dim(), "input rows do not match the network");
+        assert_eq!(
+            x.len(),
+            batch * self.input_dim(),
+            "input rows do not match the network"
+        );
         if let Some(c) = cache.as_deref_mut() {
             c.batch = batch;
             c.inputs.clear();
@@ -76,7 +90,12 @@ impl Mlp {
             for row in y.chunks_exact_mut(fan_out) {
                 row.copy_from_slice(&self.params[b..b + fan_out]);
             }
-            matmul(&mut y, MatRef::new(&h, batch, fan_in), MatRef::new(&self.params[w..b], fan_out, fan_in).t(), true);
+            matmul(
+                &mut y,
+                MatRef::new(&h, batch, fan_in),
+                MatRef::new(&self.params[w..b], fan_out, fan_in).t(),
+                true,
+            );
             if l + 1 < self.num_layers() {
                 y.iter_mut().for_each(|v| *v = elu(*v));
             }
@@ -99,14 +118,24 @@ impl Mlp {
             let (w, b, fan_in, fan_out) = self.layer(l);
             let input = &cache.inputs[l];
             // dW += δᵀ · input ; db += Σ_rows δ
-            matmul(&mut grad[w..b], MatRef::new(&delta, batch, fan_out).t(), MatRef::new(input, batch, fan_in), true);
+            matmul(
+                &mut grad[w..b],
+                MatRef::new(&delta, batch, fan_out).t(),
+                MatRef::new(input, batch, fan_in),
+                true,
+            );
             for row in delta.chunks_exact(fan_out) {
                 for (g, d) in grad[b..b + fan_out].iter_mut().zip(row) {
                     *g += d;
                 }
             }
             let mut d_in = vec![0.0; batch * fan_in];
-            matmul(&mut d_in, MatRef::new(&delta, batch, fan_out), MatRef::new(&self.params[w..b], fan_out, fan_in), false);
+            matmul(
+                &mut d_in,
+                MatRef::new(&delta, batch, fan_out),
+                MatRef::new(&self.params[w..b], fan_out, fan_in),
+                false,
+            );
             if l > 0 {
                 // The input of layer l is ELU(z) = y; dELU/dz is 1 where y > 0, else y + 1.
                 for (d, y) in d_in.iter_mut().zip(input) {
@@ -127,7 +156,11 @@ mod tests {
 
     /// loss = Σ c_ij · out_ij for fixed random c, so ∂loss/∂out = c.
     fn loss(mlp: &Mlp, x: &[f32], batch: usize, c: &[f32]) -> f64 {
-        mlp.forward(x, batch, None).iter().zip(c).map(|(o, c)| (*o as f64) * (*c as f64)).sum()
+        mlp.forward(x, batch, None)
+            .iter()
+            .zip(c)
+            .map(|(o, c)| (*o as f64) * (*c as f64))
+            .sum()
     }
 
     #[test]
@@ -151,7 +184,9 @@ mod tests {
             let down = loss(&mlp, &x, batch, &c);
             mlp.params[i] = keep;
             let numeric = (up - down) / (2.0 * h as f64);
-            worst = worst.max((numeric - grad[i] as f64).abs() / (1e-3 + numeric.abs().max(grad[i].abs() as f64)));
+            worst = worst.max(
+                (numeric - grad[i] as f64).abs() / (1e-3 + numeric.abs().max(grad[i].abs() as f64)),
+            );
         }
         assert!(worst < 2e-2, "parameter gradient relative error {worst}");
         let mut xs = x.clone();
@@ -163,7 +198,11 @@ mod tests {
             let down = loss(&mlp, &xs, batch, &c);
             xs[i] = keep;
             let numeric = (up - down) / (2.0 * h as f64);
-            assert!((numeric - d_in[i] as f64).abs() < 2e-2 * (1e-3 + numeric.abs()), "input {i}: {numeric} vs {}", d_in[i]);
+            assert!(
+                (numeric - d_in[i] as f64).abs() < 2e-2 * (1e-3 + numeric.abs()),
+                "input {i}: {numeric} vs {}",
+                d_in[i]
+            );
         }
     }
 }

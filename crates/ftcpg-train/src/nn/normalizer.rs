@@ -12,7 +12,11 @@ pub struct Normalizer {
 
 impl Normalizer {
     pub fn new(dim: usize) -> Self {
-        Self { mean: vec![0.0; dim], var: vec![1.0; dim], count: 1e-4 }
+        Self {
+            mean: vec![0.0; dim],
+            var: vec![1.0; dim],
+            count: 1e-4,
+        }
     }
 
     pub fn dim(&self) -> usize {
@@ -33,14 +37,20 @@ impl Normalizer {
             let total = self.count + n;
             let delta = mean - self.mean[j];
             self.mean[j] += delta * n / total;
-            self.var[j] = (self.var[j] * self.count + var * n + delta * delta * self.count * n / total) / total;
+            self.var[j] =
+                (self.var[j] * self.count + var * n + delta * delta * self.count * n / total)
+                    / total;
         }
         self.count += n;
     }
 
     /// (mean, 1/std) per feature, as f32 for the networks.
     pub fn affine(&self) -> (Vec<f32>, Vec<f32>) {
-        let inv_std = self.var.iter().map(|v| (1.0 / (v + 1e-8).sqrt()) as f32).collect();
+        let inv_std = self
+            .var
+            .iter()
+            .map(|v| (1.0 / (v + 1e-8).sqrt()) as f32)
+            .collect();
         (self.mean.iter().map(|m| *m as f32).collect(), inv_std)
     }
 
@@ -62,12 +72,17 @@ mod tests {
     #[test]
     fn batches_give_the_statistics_of_all_rows() {
         let mut n = Normalizer::new(2);
-        let rows: Vec<f32> = (0..200).map(|i| if i % 2 == 0 { i as f32 } else { 5.0 }).collect();
+        let rows: Vec<f32> = (0..200)
+            .map(|i| if i % 2 == 0 { i as f32 } else { 5.0 })
+            .collect();
         n.update(&rows[..60]);
         n.update(&rows[60..]);
         assert!((n.mean[0] - 99.0).abs() < 1e-3, "{}", n.mean[0]);
         assert!((n.mean[1] - 5.0).abs() < 1e-3);
-        let var0 = (0..100).map(|k| (2.0 * k as f64 - 99.0).powi(2)).sum::<f64>() / 100.0;
+        let var0 = (0..100)
+            .map(|k| (2.0 * k as f64 - 99.0).powi(2))
+            .sum::<f64>()
+            / 100.0;
         assert!((n.var[0] - var0).abs() / var0 < 1e-3);
         assert!(n.var[1] < 1e-3);
     }

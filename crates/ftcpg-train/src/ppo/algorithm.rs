@@ -9,7 +9,9 @@ use serde::{Deserialize, Serialize};
 
 use super::config::{PpoConfig, Schedule};
 use super::env::VecEnvironment;
-use crate::nn::{ActorCritic, Adam, LossCoefficients, LossStats, Normalizer, PpoBatch, clip_grad_norm};
+use crate::nn::{
+    ActorCritic, Adam, LossCoefficients, LossStats, Normalizer, PpoBatch, clip_grad_norm,
+};
 
 /// Everything that training state consists of: a checkpoint is this, serialised.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -58,8 +60,18 @@ struct Rollout {
 impl Ppo {
     pub fn new(config: PpoConfig, obs_dim: usize, act_dim: usize, seed: u64) -> Self {
         let mut rng = SplitMix64::new(seed);
-        let model = ActorCritic::new(obs_dim, act_dim, &config.hidden, config.init_noise_std, &mut rng);
-        let adam = [Adam::new(model.actor.params.len()), Adam::new(model.critic.params.len()), Adam::new(act_dim)];
+        let model = ActorCritic::new(
+            obs_dim,
+            act_dim,
+            &config.hidden,
+            config.init_noise_std,
+            &mut rng,
+        );
+        let adam = [
+            Adam::new(model.actor.params.len()),
+            Adam::new(model.critic.params.len()),
+            Adam::new(act_dim),
+        ];
         Self {
             learning_rate: config.learning_rate,
             normalizer: Normalizer::new(obs_dim),
@@ -72,7 +84,12 @@ impl Ppo {
         }
     }
 
-    fn collect(&mut self, env: &mut dyn VecEnvironment, rng: &mut SplitMix64, finished: &mut Vec<EpisodeStats>) -> (Rollout, Vec<f32>) {
+    fn collect(
+        &mut self,
+        env: &mut dyn VecEnvironment,
+        rng: &mut SplitMix64,
+        finished: &mut Vec<EpisodeStats>,
+    ) -> (Rollout, Vec<f32>) {
         let (n, od, ad) = (env.num_envs(), env.obs_dim(), env.act_dim());
         let t = self.config.steps_per_env;
         let mut r = Rollout {
@@ -92,7 +109,11 @@ impl Ppo {
             self.normalizer.apply(&mut obs);
             let mean = self.model.mean(&obs, n);
             let values = self.model.value(&obs, n);
-            let actions: Vec<f32> = mean.iter().enumerate().map(|(k, m)| m + std[k % ad] * rng.normal()).collect();
+            let actions: Vec<f32> = mean
+                .iter()
+                .enumerate()
+                .map(|(k, m)| m + std[k % ad] * rng.normal())
+                .collect();
             let step = env.step(&actions);
             for k in 0..n {
                 let mut reward = step.rewards[k];
@@ -127,7 +148,11 @@ impl Ppo {
             for k in 0..n {
                 let i = step * n + k;
                 let not_done = if r.dones[i] { 0.0 } else { 1.0 };
-                let next_value = if step + 1 == t { last_values[k] } else { r.values[i + n] };
+                let next_value = if step + 1 == t {
+                    last_values[k]
+                } else {
+                    r.values[i + n]
+                };
                 let delta = r.rewards[i] + gamma * next_value * not_done - r.values[i];
                 gae[k] = delta + gamma * lambda * not_done * gae[k];
                 adv[i] = gae[k];
@@ -135,12 +160,19 @@ impl Ppo {
         }
         let returns: Vec<f32> = adv.iter().zip(&r.values).map(|(a, v)| a + v).collect();
         let mean = adv.iter().sum::<f32>() / adv.len() as f32;
-        let std = (adv.iter().map(|a| (a - mean) * (a - mean)).sum::<f32>() / adv.len() as f32).sqrt();
+        let std =
+            (adv.iter().map(|a| (a - mean) * (a - mean)).sum::<f32>() / adv.len() as f32).sqrt();
         adv.iter_mut().for_each(|a| *a = (*a - mean) / (std + 1e-8));
         (adv, returns)
     }
 
-    fn learn(&mut self, r: &Rollout, adv: &[f32], returns: &[f32], rng: &mut SplitMix64) -> LossStats {
+    fn learn(
+        &mut self,
+        r: &Rollout,
+        adv: &[f32],
+        returns: &[f32],
+        rng: &mut SplitMix64,
+    ) -> LossStats {
         let total = returns.len();
         let (od, ad) = (self.model.obs_dim(), self.model.act_dim());
         let mb_size = (total / self.config.minibatches).max(1);
@@ -160,9 +192,16 @@ impl Ppo {
             }
             for chunk in order.chunks(mb_size) {
                 let gather = |src: &[f32], w: usize| -> Vec<f32> {
-                    chunk.iter().flat_map(|&i| src[i * w..(i + 1) * w].iter().copied()).collect()
+                    chunk
+                        .iter()
+                        .flat_map(|&i| src[i * w..(i + 1) * w].iter().copied())
+                        .collect()
                 };
-                let (obs, actions, mean) = (gather(&r.obs, od), gather(&r.actions, ad), gather(&r.mean, ad));
+                let (obs, actions, mean) = (
+                    gather(&r.obs, od),
+                    gather(&r.actions, ad),
+                    gather(&r.mean, ad),
+                );
                 let (log_prob, values) = (gather(&r.log_prob, 1), gather(&r.values, 1));
                 let (advantages, rets) = (gather(adv, 1), gather(returns, 1));
                 let batch = PpoBatch {
@@ -184,7 +223,10 @@ impl Ppo {
                         self.learning_rate = (self.learning_rate * 1.5).min(1e-2);
                     }
                 }
-                clip_grad_norm(&mut [&mut g.actor, &mut g.critic, &mut g.log_std], self.config.max_grad_norm);
+                clip_grad_norm(
+                    &mut [&mut g.actor, &mut g.critic, &mut g.log_std],
+                    self.config.max_grad_norm,
+                );
                 let lr = self.learning_rate;
                 self.adam[0].step(&mut self.model.actor.params, &g.actor, lr);
                 self.adam[1].step(&mut self.model.critic.params, &g.critic, lr);
@@ -237,11 +279,19 @@ impl Ppo {
             mean_episode_steps: mean_of(&|e| e.steps as f32),
             fall_rate: mean_of(&|e| if e.fell { 1.0 } else { 0.0 }),
             tracking_rmse: (episodes > 0).then(|| {
-                core::array::from_fn(|k| finished.iter().map(|e| e.tracking_rmse[k]).sum::<f32>() / episodes as f32)
+                core::array::from_fn(|k| {
+                    finished.iter().map(|e| e.tracking_rmse[k]).sum::<f32>() / episodes as f32
+                })
             }),
             loss,
             learning_rate: self.learning_rate,
-            mean_noise_std: self.model.log_std.iter().map(|s| libm::expf(*s)).sum::<f32>() / self.model.act_dim() as f32,
+            mean_noise_std: self
+                .model
+                .log_std
+                .iter()
+                .map(|s| libm::expf(*s))
+                .sum::<f32>()
+                / self.model.act_dim() as f32,
             collect_seconds,
             learn_seconds,
         }

@@ -65,12 +65,26 @@ pub struct PpoConfigError {
 
 impl PpoConfig {
     pub fn validate(&self) -> Result<(), PpoConfigError> {
-        let bad = |name, value: String, reason| Err(PpoConfigError { name, value, reason });
+        let bad = |name, value: String, reason| {
+            Err(PpoConfigError {
+                name,
+                value,
+                reason,
+            })
+        };
         if self.hidden.is_empty() || self.hidden.iter().any(|h| !(1..=4096).contains(h)) {
-            return bad("hidden", format!("{:?}", self.hidden), "needs 1+ layers of 1–4096 units");
+            return bad(
+                "hidden",
+                format!("{:?}", self.hidden),
+                "needs 1+ layers of 1–4096 units",
+            );
         }
         let unit = |name, v: f32, lo: f32, hi: f32| -> Result<(), PpoConfigError> {
-            if v.is_finite() && v >= lo && v <= hi { Ok(()) } else { bad(name, v.to_string(), "outside its sensible range") }
+            if v.is_finite() && v >= lo && v <= hi {
+                Ok(())
+            } else {
+                bad(name, v.to_string(), "outside its sensible range")
+            }
         };
         unit("init_noise_std", self.init_noise_std, 1e-3, 10.0)?;
         unit("gamma", self.gamma, 0.0, 1.0)?;
@@ -81,7 +95,11 @@ impl PpoConfig {
         unit("value_coef", self.value_coef, 0.0, 100.0)?;
         unit("entropy_coef", self.entropy_coef, 0.0, 1.0)?;
         unit("max_grad_norm", self.max_grad_norm, 1e-6, 1e6)?;
-        for (name, v) in [("steps_per_env", self.steps_per_env), ("epochs", self.epochs), ("minibatches", self.minibatches)] {
+        for (name, v) in [
+            ("steps_per_env", self.steps_per_env),
+            ("epochs", self.epochs),
+            ("minibatches", self.minibatches),
+        ] {
             if !(1..=10_000).contains(&v) {
                 return bad(name, v.to_string(), "must be within 1–10000");
             }

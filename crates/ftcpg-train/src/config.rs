@@ -1,0 +1,167 @@
+//! The trainer's TOML config: run settings, PPO hyper-parameters and the environment.
+
+use std::path::Path;
+
+use ftcpg_env::{EnvConfig, EnvConfigError};
+use serde::{Deserialize, Serialize};
+
+use crate::ppo::{PpoConfig, PpoConfigError};
+
+/// How long and how wide to train, and where progress is saved.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RunConfig {
+    /// Name of the run (the default output folder is `runs/<name>`).
+    pub name: String,
+    pub seed: u64,
+    /// Environments stepped in parallel.
+    pub num_envs: usize,
+    /// Total PPO iterations.
+    pub iterations: u64,
+    /// Save a checkpoint every this many iterations.
+    pub checkpoint_every: u64,
+}
+
+impl Default for RunConfig {
+    fn default() -> Self {
+        Self {
+            name: "healthy".into(),
+            seed: 1,
+            num_envs: 64,
+            iterations: 1000,
+            checkpoint_every: 25,
+        }
+    }
+}
+
+/// The whole training config, as in `configs/*.toml`.
+#[derive(Clone, Debug, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TrainConfig {
+    pub run: RunConfig,
+    pub ppo: PpoConfig,
+    pub env: EnvConfig,
+}
+
+/// Why a config was refused.
+#[derive(Debug, thiserror::Error)]
+pub enum ConfigError {
+    #[error("cannot read config {path}: {source}")]
+    Read {
+        path: String,
+        source: std::io::Error,
+    },
+    #[error("bad config: {0}")]
+    Toml(#[from] toml::de::Error),
+    #[error("bad config: {0}")]
+    Env(#[from] EnvConfigError),
+    #[error("bad config: {0}")]
+    Ppo(#[from] PpoConfigError),
+    #[error("bad config: run.{name} = {value}: {reason}")]
+    Run {
+        name: &'static str,
+        value: String,
+        reason: &'static str,
+    },
+}
+
+impl TrainConfig {
+    /// Parses and validates TOML text; unknown keys are errors that name the key.
+    pub fn from_toml(text: &str) -> Result<Self, ConfigError> {
+        let config: TrainConfig = toml::from_str(text)?;
+        config.validate()?;
+        Ok(config)
+    }
+
+    pub fn load(path: &Path) -> Result<Self, ConfigError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Read {
+            path: path.display().to_string(),
+            source,
+        })?;
+        Self::from_toml(&text)
+    }
+
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).expect("configs always serialise")
+    }
+
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        self.env.validate()?;
+        self.ppo.validate()?;
+        let run = &self.run;
+        let bad = |name, value: String, reason| {
+            Err(ConfigError::Run {
+                name,
+                value,
+                reason,
+            })
+        };
+        if !(1..=16384).contains(&run.num_envs) {
+            return bad(
+                "num_envs",
+                run.num_envs.to_string(),
+                "must be within 1–16384",
+            );
+        }
+        if run.iterations == 0 {
+            return bad("iterations", "0".into(), "must be at least 1");
+        }
+        if run.checkpoint_every == 0 {
+            return bad("checkpoint_every", "0".into(), "must be at least 1");
+        }
+        let safe = !run.name.is_empty()
+            && run.name.len() <= 64
+            && run
+                .name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
+            && !run.name.starts_with('.');
+        if !safe {
+            return bad(
+                "name",
+                format!("'{}'", run.name),
+                "use 1–64 of A–Z a–z 0–9 - _ . (not starting with .)",
+            );
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bad_configs_name_the_key() {
+        let err = TrainConfig::from_toml("[ppo]\nlearnin_rate = 0.1\n")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("learnin_rate"), "{err}");
+        let err = TrainConfig::from_toml("[env]\ndecimation = 0\n")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("decimation"), "{err}");
+        let err = TrainConfig::from_toml("[ppo]\nclip = -1.0\n")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("clip"), "{err}");
+        let err = TrainConfig::from_toml("[run]\nnum_envs = \"many\"\n")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("num_envs"), "{err}");
+        let err = TrainConfig::from_toml("[run]\nname = \"../x\"\n")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("name"), "{err}");
+        let err = TrainConfig::from_toml("[env.sim]\nkp = 1e9\n")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("kp"), "{err}");
+    }
+
+    #[test]
+    fn configs_round_trip_through_toml() {
+        let c = TrainConfig::default();
+        assert_eq!(TrainConfig::from_toml(&c.to_toml()).unwrap(), c);
+    }
+}

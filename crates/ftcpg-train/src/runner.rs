@@ -1,0 +1,168 @@
+//! The training loop behind `ftcpg train`: iterate PPO, log metrics, checkpoint, stop cleanly.
+
+use std::fs::OpenOptions;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+use ftcpg_env::VecEnv;
+use serde::Serialize;
+
+use crate::checkpoint::{Checkpoint, CheckpointError};
+use crate::config::TrainConfig;
+use crate::ppo::{IterationStats, Ppo};
+
+/// Files of a run folder.
+pub const CHECKPOINT_FILE: &str = "checkpoint.bin";
+pub const METRICS_FILE: &str = "metrics.jsonl";
+pub const CONFIG_FILE: &str = "config.toml";
+
+#[derive(Debug, thiserror::Error)]
+pub enum TrainError {
+    #[error(transparent)]
+    Checkpoint(#[from] CheckpointError),
+    #[error(transparent)]
+    Config(#[from] crate::config::ConfigError),
+    #[error("cannot write {path}: {source}")]
+    Io {
+        path: String,
+        source: std::io::Error,
+    },
+    #[error("{0}")]
+    Env(#[from] ftcpg_env::EnvConfigError),
+}
+
+/// How the loop ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StopReason {
+    Finished,
+    TimeLimit,
+    Interrupted,
+}
+
+/// One metrics line: the iteration's stats plus throughput.
+#[derive(Serialize)]
+struct MetricsLine<'a> {
+    #[serde(flatten)]
+    stats: &'a IterationStats,
+    wall_seconds: f64,
+    samples_per_second: f64,
+}
+
+/// A run in progress.
+#[derive(Debug)]
+pub struct Run {
+    pub config: TrainConfig,
+    pub dir: PathBuf,
+    pub ppo: Ppo,
+    /// Wall-clock seconds of earlier chunks.
+    pub prior_seconds: f64,
+}
+
+impl Run {
+    /// A fresh run in `dir`; refuses to overwrite a folder that already holds a checkpoint.
+    pub fn start(config: TrainConfig, dir: &Path) -> Result<Self, TrainError> {
+        config.validate()?;
+        if dir.join(CHECKPOINT_FILE).exists() {
+            return Err(TrainError::Io {
+                path: dir.display().to_string(),
+                source: std::io::Error::new(
+                    std::io::ErrorKind::AlreadyExists,
+                    "holds a run already; use --resume or another --out",
+                ),
+            });
+        }
+        let io = |source| TrainError::Io {
+            path: dir.display().to_string(),
+            source,
+        };
+        std::fs::create_dir_all(dir).map_err(io)?;
+        crate::checkpoint::write_atomic(&dir.join(CONFIG_FILE), config.to_toml().as_bytes())
+            .map_err(io)?;
+        let ppo = Ppo::new(
+            config.ppo.clone(),
+            ftcpg_env::layout::HEALTHY_OBS_DIM,
+            ftcpg_env::layout::HEALTHY_ACTION_DIM,
+            config.run.seed,
+        );
+        Ok(Self {
+            config,
+            dir: dir.to_path_buf(),
+            ppo,
+            prior_seconds: 0.0,
+        })
+    }
+
+    /// Continues the run saved in `dir`, with the config it was started with.
+    pub fn resume(dir: &Path) -> Result<Self, TrainError> {
+        let checkpoint = Checkpoint::load(&dir.join(CHECKPOINT_FILE))?;
+        let config = TrainConfig::from_toml(&checkpoint.config_toml)?;
+        Ok(Self {
+            config,
+            dir: dir.to_path_buf(),
+            ppo: checkpoint.ppo,
+            prior_seconds: checkpoint.wall_seconds,
+        })
+    }
+
+    pub fn save(&self, wall_seconds: f64) -> Result<(), TrainError> {
+        Checkpoint::new(self.config.to_toml(), self.ppo.clone(), wall_seconds)
+            .save(&self.dir.join(CHECKPOINT_FILE))?;
+        Ok(())
+    }
+
+    /// Trains until the configured iterations, `max_seconds` of this chunk, or `stop`; saves a
+    /// checkpoint every `checkpoint_every` iterations and when it stops.
+    pub fn train(
+        &mut self,
+        max_seconds: Option<f64>,
+        stop: &AtomicBool,
+        mut progress: impl FnMut(&IterationStats, f64),
+    ) -> Result<StopReason, TrainError> {
+        let run = self.config.run.clone();
+        // Each chunk draws new episodes: the env seed moves with the iteration it starts at.
+        let env_seed = run.seed ^ self.ppo.iteration.wrapping_mul(0x2545_F491_4F6C_DD1D);
+        let mut envs = VecEnv::new(self.config.env, run.num_envs, env_seed)?;
+        let metrics_path = self.dir.join(METRICS_FILE);
+        let io = |source| TrainError::Io {
+            path: metrics_path.display().to_string(),
+            source,
+        };
+        let mut metrics = OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(&metrics_path)
+            .map_err(io)?;
+        let clock = Instant::now();
+        let reason = loop {
+            if self.ppo.iteration >= run.iterations {
+                break StopReason::Finished;
+            }
+            if stop.load(Ordering::SeqCst) {
+                break StopReason::Interrupted;
+            }
+            if max_seconds.is_some_and(|m| clock.elapsed().as_secs_f64() >= m) {
+                break StopReason::TimeLimit;
+            }
+            let stats = self.ppo.iterate(&mut envs);
+            let wall = self.prior_seconds + clock.elapsed().as_secs_f64();
+            let line = MetricsLine {
+                stats: &stats,
+                wall_seconds: wall,
+                samples_per_second: (run.num_envs * self.config.ppo.steps_per_env) as f64
+                    / (stats.collect_seconds + stats.learn_seconds),
+            };
+            let text = serde_json::to_string(&line).expect("metrics serialise");
+            writeln!(metrics, "{text}").map_err(io)?;
+            progress(&stats, wall);
+            if self.ppo.iteration.is_multiple_of(run.checkpoint_every) {
+                self.save(wall)?;
+            }
+        };
+        metrics.flush().map_err(io)?;
+        self.save(self.prior_seconds + clock.elapsed().as_secs_f64())?;
+        Ok(reason)
+    }
+}

@@ -1,0 +1,128 @@
+//! `ftcpg train`: PPO from a TOML config, chunked and resumable.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use ftcpg_train::config::TrainConfig;
+use ftcpg_train::ppo::IterationStats;
+use ftcpg_train::runner::{Run, StopReason};
+
+#[derive(Args, Debug)]
+pub struct TrainArgs {
+    /// Training config (TOML), e.g. configs/healthy.toml.
+    #[arg(long, required_unless_present = "resume", conflicts_with = "resume")]
+    pub config: Option<PathBuf>,
+    /// Continue the run saved in this folder (its checkpoint, optimiser, normaliser and RNG).
+    #[arg(long, value_name = "RUN_DIR")]
+    pub resume: Option<PathBuf>,
+    /// Output folder of a new run (default: runs/<run.name>).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Stop (with a checkpoint) after this many minutes of this chunk.
+    #[arg(long)]
+    pub max_minutes: Option<f64>,
+    /// Override run.iterations (total, counting earlier chunks).
+    #[arg(long)]
+    pub iterations: Option<u64>,
+}
+
+fn status_line(s: &IterationStats, total: u64, wall: f64, samples_per_iter: f64) -> String {
+    let rate = samples_per_iter / (s.collect_seconds + s.learn_seconds).max(1e-9);
+    let per_iter = wall / s.iteration.max(1) as f64;
+    let eta_min = per_iter * (total.saturating_sub(s.iteration)) as f64 / 60.0;
+    let episode = match (s.mean_episode_reward, s.tracking_rmse, s.fall_rate) {
+        (Some(r), Some([vx, vy, wz]), Some(f)) => {
+            format!(
+                "ep reward {r:7.3} | rmse vx {vx:.3} vy {vy:.3} wz {wz:.3} | falls {:3.0}%",
+                f * 100.0
+            )
+        }
+        _ => "no episode ended".to_owned(),
+    };
+    format!(
+        "it {:5}/{total} | step reward {:.4} | {episode} | std {:.2} | lr {:.1e} | {:5.0} samples/s | {:.1} min, ETA {:.0} min",
+        s.iteration,
+        s.mean_step_reward,
+        s.mean_noise_std,
+        s.learning_rate,
+        rate,
+        wall / 60.0,
+        eta_min
+    )
+}
+
+pub fn train(args: &TrainArgs) -> Result<()> {
+    let mut run = match (&args.resume, &args.config) {
+        (Some(dir), _) => {
+            Run::resume(dir).with_context(|| format!("cannot resume {}", dir.display()))?
+        }
+        (None, Some(path)) => {
+            let config = TrainConfig::load(path)?;
+            let dir = args
+                .out
+                .clone()
+                .unwrap_or_else(|| PathBuf::from("runs").join(&config.run.name));
+            Run::start(config, &dir)?
+        }
+        (None, None) => bail!("give --config FILE or --resume RUN_DIR"),
+    };
+    if let Some(n) = args.iterations {
+        run.config.run.iterations = n;
+    }
+    if let Some(m) = args.max_minutes
+        && !(m.is_finite() && m > 0.0)
+    {
+        bail!("--max-minutes {m} must be a positive number");
+    }
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = stop.clone();
+        // A second Ctrl-C while saving kills the process the usual way.
+        ctrlc::set_handler(move || {
+            if stop.swap(true, Ordering::SeqCst) {
+                std::process::exit(130);
+            }
+        })
+        .context("cannot install the Ctrl-C handler")?;
+    }
+    let total = run.config.run.iterations;
+    let samples_per_iter = (run.config.run.num_envs * run.config.ppo.steps_per_env) as f64;
+    let tty = std::io::stderr().is_terminal();
+    eprintln!(
+        "training {} in {} from iteration {} to {total}, {} envs",
+        run.config.run.name,
+        run.dir.display(),
+        run.ppo.iteration,
+        run.config.run.num_envs
+    );
+    let reason = run.train(args.max_minutes.map(|m| m * 60.0), &stop, |s, wall| {
+        let line = status_line(s, total, wall, samples_per_iter);
+        if tty {
+            eprint!("\r{line}\x1b[K");
+        } else if s.iteration % 10 == 0 || s.iteration == total {
+            eprintln!("{line}");
+        }
+    })?;
+    if tty {
+        eprintln!();
+    }
+    let what = match reason {
+        StopReason::Finished => "finished",
+        StopReason::TimeLimit => "stopped at the time limit",
+        StopReason::Interrupted => "interrupted",
+    };
+    eprintln!(
+        "{what} at iteration {} ({} samples); checkpoint saved in {}",
+        run.ppo.iteration,
+        run.ppo.samples,
+        run.dir.display()
+    );
+    if reason != StopReason::Finished {
+        eprintln!("continue with: ftcpg train --resume {}", run.dir.display());
+    }
+    Ok(())
+}
