@@ -2,6 +2,12 @@
 
 use serde::{Deserialize, Serialize};
 
+/// Normalised values are clipped to ±this, so a rare spike cannot dominate a layer.
+pub const CLIP: f32 = 5.0;
+/// Added to the standard deviation: features that barely vary (a contact that is always on,
+/// a first batch of zero actions) are not blown up by 1/std.
+pub const STD_EPS: f64 = 1e-2;
+
 /// Per-feature running mean and variance (Chan et al.'s parallel update).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Normalizer {
@@ -54,12 +60,13 @@ impl Normalizer {
         (self.mean.iter().map(|m| *m as f32).collect(), inv_std)
     }
 
-    /// Normalises rows in place.
+    /// Normalises rows in place: clip((x − mean) / (std + eps), ±CLIP).
     pub fn apply(&self, rows: &mut [f32]) {
         let (mean, inv_std) = self.affine();
         for row in rows.chunks_exact_mut(self.dim()) {
             for j in 0..row.len() {
-                row[j] = (row[j] - mean[j]) * inv_std[j];
+                let v = (row[j] - mean[j]) * inv_std[j];
+                row[j] = if v.is_finite() { v.clamp(-CLIP, CLIP) } else { 0.0 };
             }
         }
     }
@@ -85,5 +92,10 @@ mod tests {
             / 100.0;
         assert!((n.var[0] - var0).abs() / var0 < 1e-3);
         assert!(n.var[1] < 1e-3);
+        // A constant feature maps to 0 and a spike in it stays bounded.
+        let mut row = vec![99.0, 5.0 + 1.0];
+        n.apply(&mut row);
+        assert!(row[0].abs() < 1e-3);
+        assert_eq!(row[1], CLIP);
     }
 }
