@@ -6,7 +6,14 @@ use std::process::Command;
 use anyhow::{Context, Result, bail};
 
 /// Crates that the browser runs: they must build for wasm32 and obey the wasm clippy rules.
-pub const WASM_SAFE: &[&str] = &["ftcpg-robot", "ftcpg-cpg", "ftcpg-sim"];
+pub const WASM_SAFE: &[&str] = &[
+    "ftcpg-robot",
+    "ftcpg-cpg",
+    "ftcpg-sim",
+    "ftcpg-env",
+    "ftcpg-nn",
+    "ftcpg-control",
+];
 /// Crates that must never reach the wasm-safe ones.
 const NATIVE_ONLY_DEPS: &[&str] = &["rayon", "tokio", "axum", "tract-onnx", "clap"];
 

@@ -1,15 +1,13 @@
 //! One FT-CPG environment: a simulated Go1 driven through the CPG by policy actions.
 
-use ftcpg_cpg::{Drive, Oscillators, foot_targets, joint_targets};
-use ftcpg_robot::{
-    JointHealth, JointId, JointKind, Leg, LegGeometry, LegState, NUM_JOINTS, RobotSpec,
-};
+use ftcpg_cpg::Oscillators;
+use ftcpg_robot::{JointHealth, JointId, JointKind, Leg, LegState, NUM_JOINTS, RobotSpec};
 use ftcpg_sim::{Simulation, SplitMix64};
 
-use crate::action::{FaultAction, healthy_modulation};
+use crate::actuator::CpgActuator;
 use crate::command::VelocityCommand;
 use crate::config::{EnvConfig, EnvConfigError, FaultSampling};
-use crate::layout::{self, FAULT_ACTION_DIM, FAULT_OBS_DIM, HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM};
+use crate::layout::{FAULT_ACTION_DIM, FAULT_OBS_DIM, HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM};
 use crate::reward::RewardTerms;
 
 /// What one policy step produced.
@@ -30,23 +28,12 @@ pub struct StepOutcome {
 pub struct LocomotionEnv {
     config: EnvConfig,
     spec: RobotSpec,
-    legs: [LegGeometry; 4],
     sim: Simulation,
-    oscillators: Oscillators,
+    actuator: CpgActuator,
     rng: SplitMix64,
     command: VelocityCommand,
-    last_action: [f32; HEALTHY_ACTION_DIM],
-    last_fault_action: [f32; FAULT_ACTION_DIM],
     fault_leg: Option<Leg>,
     steps: u32,
-}
-
-fn clip(a: f32) -> f32 {
-    if a.is_finite() {
-        a.clamp(-1.0, 1.0)
-    } else {
-        0.0
-    }
 }
 
 impl LocomotionEnv {
@@ -56,15 +43,12 @@ impl LocomotionEnv {
         let spec = RobotSpec::go1();
         let sim = Simulation::new(spec.clone(), config.sim, 0)?;
         let mut env = Self {
-            legs: Leg::ALL.map(|l| spec.leg_geometry(l)),
-            oscillators: Oscillators::at_gait(&config.cpg),
+            actuator: CpgActuator::new(config.cpg, &spec),
             config,
             spec,
             sim,
             rng: SplitMix64::new(seed),
             command: VelocityCommand::default(),
-            last_action: [0.0; HEALTHY_ACTION_DIM],
-            last_fault_action: [0.0; FAULT_ACTION_DIM],
             fault_leg: None,
             steps: 0,
         };
@@ -91,10 +75,8 @@ impl LocomotionEnv {
         let seed = self.rng.next_u64();
         // Randomised values stay inside what validate() allowed; a failure is a bug here.
         self.sim = Simulation::new(spec, sim_config, seed).expect("randomised config stays valid");
-        self.oscillators = Oscillators::at_gait(&self.config.cpg);
+        self.actuator.reset();
         self.command = self.config.commands.sample(&mut self.rng);
-        self.last_action = [0.0; HEALTHY_ACTION_DIM];
-        self.last_fault_action = [0.0; FAULT_ACTION_DIM];
         self.steps = 0;
         self.fault_leg = None;
         if let FaultSampling::Leg(leg) = self.config.faults {
@@ -113,7 +95,11 @@ impl LocomotionEnv {
     }
 
     pub fn oscillators(&self) -> &Oscillators {
-        &self.oscillators
+        self.actuator.oscillators()
+    }
+
+    pub fn actuator(&self) -> &CpgActuator {
+        &self.actuator
     }
 
     pub fn command(&self) -> VelocityCommand {
@@ -145,34 +131,16 @@ impl LocomotionEnv {
         self.steps as f32 * self.config.policy_dt()
     }
 
-    /// s^h, laid out as [`layout`] documents.
+    /// s^h, laid out as [`crate::layout`] documents.
     pub fn healthy_observation(&self) -> [f32; HEALTHY_OBS_DIM] {
-        let s = self.sim.sensors();
-        let mut o = [0.0; HEALTHY_OBS_DIM];
-        o[layout::BASE_ANGULAR_VELOCITY].copy_from_slice(&s.base_angular_velocity);
-        o[layout::PROJECTED_GRAVITY].copy_from_slice(&s.projected_gravity);
-        o[layout::COMMAND].copy_from_slice(&self.command.to_array());
-        o[layout::JOINT_POSITIONS].copy_from_slice(&s.q);
-        o[layout::JOINT_VELOCITIES].copy_from_slice(&s.qd);
-        for (v, c) in o[layout::FOOT_CONTACTS].iter_mut().zip(s.foot_contacts) {
-            *v = if c { 1.0 } else { 0.0 };
-        }
-        o[layout::LAST_ACTION].copy_from_slice(&self.last_action);
-        o[layout::CPG_STATE].copy_from_slice(&self.oscillators.observation());
-        o
+        self.actuator
+            .healthy_observation(self.sim.sensors(), self.command)
     }
 
     /// s^f: s^h, the last fault action, and the true leg-state matrix Z.
     pub fn fault_observation(&self) -> [f32; FAULT_OBS_DIM] {
-        let mut o = [0.0; FAULT_OBS_DIM];
-        o[..HEALTHY_OBS_DIM].copy_from_slice(&self.healthy_observation());
-        o[layout::LAST_FAULT_ACTION].copy_from_slice(&self.last_fault_action);
-        let z = self.leg_state().matrix();
-        for (j, row) in z.iter().enumerate() {
-            o[layout::LEG_STATE.start + 3 * j..layout::LEG_STATE.start + 3 * j + 3]
-                .copy_from_slice(row);
-        }
-        o
+        self.actuator
+            .fault_observation(self.sim.sensors(), self.command, self.leg_state())
     }
 
     /// One policy step: a^h (and in phase 2 a^f) drive the CPG for `decimation` physics steps.
@@ -182,22 +150,10 @@ impl LocomotionEnv {
         fault: Option<&[f32; FAULT_ACTION_DIM]>,
     ) -> StepOutcome {
         let cfg = self.config;
-        self.last_action = healthy.map(clip);
-        let modulation = healthy_modulation(&cfg.cpg, &self.last_action);
-        let fault = fault.map(|a| {
-            self.last_fault_action = a.map(clip);
-            FaultAction::from_action(&cfg.cpg, &self.last_fault_action)
-        });
-        let drive = Drive::new(&cfg.cpg, &modulation, fault.as_ref().map(|f| &f.offsets));
-        let residual = fault.as_ref().map(|f| &f.residual);
+        self.actuator.set_actions(healthy, fault);
         let mut power = 0.0;
         for _ in 0..cfg.decimation {
-            self.oscillators.step(&cfg.cpg, &drive, cfg.sim.dt);
-            let targets = joint_targets(
-                &foot_targets(&cfg.cpg, &self.oscillators),
-                &self.legs,
-                residual,
-            );
+            let targets = self.actuator.joint_targets(cfg.sim.dt);
             self.sim.step(&targets);
             let s = self.sim.sensors();
             power += (0..NUM_JOINTS)

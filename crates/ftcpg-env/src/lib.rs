@@ -2,6 +2,7 @@
 //! reward, terminations, command sampling, resets with domain randomisation, and [`VecEnv`].
 
 mod action;
+mod actuator;
 mod command;
 mod config;
 mod env;
@@ -10,6 +11,7 @@ mod reward;
 mod vec_env;
 
 pub use action::{FaultAction, healthy_modulation};
+pub use actuator::{CpgActuator, CpgPlan};
 pub use command::{CommandRanges, VelocityCommand};
 pub use config::{EnvConfig, EnvConfigError, FaultSampling, Randomization};
 pub use env::{LocomotionEnv, StepOutcome};

@@ -52,7 +52,7 @@ pub enum ConfigError {
         source: std::io::Error,
     },
     #[error("bad config: {0}")]
-    Toml(#[from] toml::de::Error),
+    Toml(String),
     #[error("bad config: {0}")]
     Env(#[from] EnvConfigError),
     #[error("bad config: {0}")]
@@ -65,10 +65,26 @@ pub enum ConfigError {
     },
 }
 
+/// toml's message with its position, on one line (its own Display draws a snippet).
+fn one_line(text: &str, e: &toml::de::Error) -> String {
+    let message = e.message().trim().replace('\n', " ");
+    match e.span() {
+        Some(span) => {
+            let before = &text[..span.start.min(text.len())];
+            let line = before.matches('\n').count() + 1;
+            let column = before.rsplit('\n').next().map_or(0, str::len) + 1;
+            let source = text.lines().nth(line - 1).unwrap_or("").trim();
+            format!("{message} at line {line}, column {column}: `{source}`")
+        }
+        None => message,
+    }
+}
+
 impl TrainConfig {
     /// Parses and validates TOML text; unknown keys are errors that name the key.
     pub fn from_toml(text: &str) -> Result<Self, ConfigError> {
-        let config: TrainConfig = toml::from_str(text)?;
+        let config: TrainConfig =
+            toml::from_str(text).map_err(|e| ConfigError::Toml(one_line(text, &e)))?;
         config.validate()?;
         Ok(config)
     }

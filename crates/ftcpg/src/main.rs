@@ -8,6 +8,8 @@ use std::process::ExitCode;
 use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand};
 use ftcpg::bench::{SimBenchOptions, run_sim_bench};
+use ftcpg::eval::{EvalArgs, eval};
+use ftcpg::export::{ExportArgs, export};
 use ftcpg::train::{TrainArgs, train};
 use ftcpg::walk::{WalkSpec, run_walk};
 use ftcpg_cpg::{CpgParams, Gait, Modulation};
@@ -30,6 +32,10 @@ enum Command {
     Walk(WalkArgs),
     /// Train a policy with PPO from a TOML config (chunked and resumable).
     Train(TrainArgs),
+    /// Export a trained run as a model folder: NNEF, ONNX and a model card.
+    Export(ExportArgs),
+    /// Evaluate a controller with the paper's protocol (Tables I and II).
+    Eval(EvalArgs),
     /// Benchmarks.
     Bench {
         #[command(subcommand)]
@@ -216,6 +222,8 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Walk(args) => walk(args),
         Command::Train(args) => train(args),
+        Command::Export(args) => export(args),
+        Command::Eval(args) => eval(args),
         Command::Bench {
             what: BenchWhat::Sim(opts),
         } => run_sim_bench(opts),

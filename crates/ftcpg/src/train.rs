@@ -103,7 +103,7 @@ pub fn train(args: &TrainArgs) -> Result<()> {
         let line = status_line(s, total, wall, samples_per_iter);
         if tty {
             eprint!("\r{line}\x1b[K");
-        } else if s.iteration % 10 == 0 || s.iteration == total {
+        } else if s.iteration.is_multiple_of(10) || s.iteration == total {
             eprintln!("{line}");
         }
     })?;

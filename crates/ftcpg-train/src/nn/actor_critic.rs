@@ -231,7 +231,7 @@ mod tests {
     /// Data whose old policy is a perturbed copy of `model`, so ratios are near 1 and a few
     /// samples fall on either side of the clip range.
     fn data(model: &ActorCritic, n: usize, rng: &mut SplitMix64) -> Data {
-        let (od, ad) = (model.obs_dim(), model.act_dim());
+        let od = model.obs_dim();
         let obs: Vec<f32> = (0..n * od).map(|_| rng.range(-1.5, 1.5)).collect();
         let mut old = model.clone();
         old.actor

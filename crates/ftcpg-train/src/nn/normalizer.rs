@@ -66,7 +66,11 @@ impl Normalizer {
         for row in rows.chunks_exact_mut(self.dim()) {
             for j in 0..row.len() {
                 let v = (row[j] - mean[j]) * inv_std[j];
-                row[j] = if v.is_finite() { v.clamp(-CLIP, CLIP) } else { 0.0 };
+                row[j] = if v.is_finite() {
+                    v.clamp(-CLIP, CLIP)
+                } else {
+                    0.0
+                };
             }
         }
     }

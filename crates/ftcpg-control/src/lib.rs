@@ -1,0 +1,160 @@
+//! Controllers behind one trait: the open-loop CPG and the healthy CPG policy π^h.
+//!
+//! A controller runs at the policy rate (50 Hz) through [`Controller::update`], which reads the
+//! sensors and the command, and hands out joint targets at the physics rate (200 Hz) through
+//! [`Controller::joint_targets`], because the CPG is integrated every physics step.
+
+use ftcpg_cpg::{CpgParams, Modulation, OpenLoopGait, ParamError};
+use ftcpg_env::layout::{HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM};
+use ftcpg_env::{CpgActuator, VelocityCommand};
+use ftcpg_nn::{Network, NnError};
+use ftcpg_robot::{NUM_JOINTS, RobotSpec};
+use ftcpg_sim::Sensors;
+
+/// Why a controller could not be built or could not act.
+#[derive(Debug, thiserror::Error)]
+pub enum ControlError {
+    #[error(transparent)]
+    Model(#[from] NnError),
+    #[error(
+        "the {role} model maps {got_in} → {got_out} values; it must map {want_in} → {want_out}"
+    )]
+    Shape {
+        role: &'static str,
+        got_in: usize,
+        got_out: usize,
+        want_in: usize,
+        want_out: usize,
+    },
+    #[error(transparent)]
+    Cpg(#[from] ParamError),
+}
+
+/// Observation in at 50 Hz, joint targets out at 200 Hz.
+pub trait Controller: Send {
+    fn name(&self) -> &str;
+    /// Forgets all internal state (a new episode).
+    fn reset(&mut self);
+    /// A policy step: decide what the next physics steps do.
+    fn update(&mut self, sensors: &Sensors, command: VelocityCommand) -> Result<(), ControlError>;
+    /// Joint targets for the next physics step of `dt` seconds.
+    fn joint_targets(&mut self, dt: f32) -> [f32; NUM_JOINTS];
+}
+
+/// The CPG with fixed settings; ignores sensors and commands.
+#[derive(Clone, Debug)]
+pub struct OpenLoopCpg {
+    gait: OpenLoopGait,
+    initial: OpenLoopGait,
+}
+
+impl OpenLoopCpg {
+    pub fn new(
+        params: CpgParams,
+        modulation: Modulation,
+        spec: &RobotSpec,
+    ) -> Result<Self, ControlError> {
+        let gait = OpenLoopGait::new(params, modulation, spec)?;
+        Ok(Self {
+            initial: gait.clone(),
+            gait,
+        })
+    }
+}
+
+impl Controller for OpenLoopCpg {
+    fn name(&self) -> &str {
+        "open-loop CPG"
+    }
+
+    fn reset(&mut self) {
+        self.gait = self.initial.clone();
+    }
+
+    fn update(&mut self, _: &Sensors, _: VelocityCommand) -> Result<(), ControlError> {
+        Ok(())
+    }
+
+    fn joint_targets(&mut self, dt: f32) -> [f32; NUM_JOINTS] {
+        self.gait.step(dt)
+    }
+}
+
+/// Checks that a network maps `inputs` → `outputs` values.
+pub fn check_shape(
+    net: &Network,
+    role: &'static str,
+    inputs: usize,
+    outputs: usize,
+) -> Result<(), ControlError> {
+    if net.input_dim() == inputs && net.output_dim() == outputs {
+        Ok(())
+    } else {
+        Err(ControlError::Shape {
+            role,
+            got_in: net.input_dim(),
+            got_out: net.output_dim(),
+            want_in: inputs,
+            want_out: outputs,
+        })
+    }
+}
+
+/// Phase 1: π^h sets the CPG's amplitudes and frequencies (eqs. 4–9 with no fault terms).
+#[derive(Clone, Debug)]
+pub struct HealthyCpg {
+    policy: Network,
+    actuator: CpgActuator,
+}
+
+impl HealthyCpg {
+    /// `policy` must map s^h (73) to a^h (12).
+    pub fn new(policy: Network, params: CpgParams, spec: &RobotSpec) -> Result<Self, ControlError> {
+        check_shape(
+            &policy,
+            "healthy policy",
+            HEALTHY_OBS_DIM,
+            HEALTHY_ACTION_DIM,
+        )?;
+        params.validate()?;
+        Ok(Self {
+            policy,
+            actuator: CpgActuator::new(params, spec),
+        })
+    }
+
+    pub fn actuator(&self) -> &CpgActuator {
+        &self.actuator
+    }
+}
+
+impl Controller for HealthyCpg {
+    fn name(&self) -> &str {
+        "healthy CPG policy"
+    }
+
+    fn reset(&mut self) {
+        self.actuator.reset();
+    }
+
+    fn update(&mut self, sensors: &Sensors, command: VelocityCommand) -> Result<(), ControlError> {
+        let obs = self.actuator.healthy_observation(sensors, command);
+        let action = self.policy.run(&obs)?;
+        let action: [f32; HEALTHY_ACTION_DIM] =
+            action
+                .try_into()
+                .map_err(|v: Vec<f32>| ControlError::Shape {
+                    role: "healthy policy",
+                    got_in: HEALTHY_OBS_DIM,
+                    got_out: v.len(),
+                    want_in: HEALTHY_OBS_DIM,
+                    want_out: HEALTHY_ACTION_DIM,
+                })?;
+        self.actuator.set_actions(&action, None);
+        Ok(())
+    }
+
+    fn joint_targets(&mut self, dt: f32) -> [f32; NUM_JOINTS] {
+        self.actuator.joint_targets(dt)
+    }
+}

@@ -1,0 +1,264 @@
+//! The paper's evaluation protocol (Section IV.A): per leg state, N robots on ±4 cm terrain
+//! track 0–5 s v_x = ±0.5 m/s, 5–10 s v_y = ±0.4 m/s, 10–15 s ω_z = ±0.6 rad/s; survival and
+//! RMSE of each axis against the command, as in Tables I and II.
+
+use ftcpg_control::{ControlError, Controller};
+use ftcpg_env::VelocityCommand;
+use ftcpg_robot::{JointId, JointKind, Leg, LegState, RobotSpec};
+use ftcpg_sim::{SimConfig, Simulation, TerrainKind};
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// Length of each command segment, s.
+pub const SEGMENT_SECONDS: f32 = 5.0;
+const POLICY_DT: f32 = 0.02;
+const DECIMATION: usize = 4;
+
+/// The protocol's command at time `t` for a robot whose commands have sign `sign`.
+pub fn protocol_command(t: f32, sign: f32) -> VelocityCommand {
+    match (t / SEGMENT_SECONDS) as u32 {
+        0 => VelocityCommand::new(0.5 * sign, 0.0, 0.0),
+        1 => VelocityCommand::new(0.0, 0.4 * sign, 0.0),
+        _ => VelocityCommand::new(0.0, 0.0, 0.6 * sign),
+    }
+}
+
+/// What to evaluate.
+#[derive(Clone, Debug)]
+pub struct EvalSpec {
+    pub robots: usize,
+    pub seed: u64,
+    /// The leg whose states are evaluated.
+    pub leg: Leg,
+    pub states: Vec<LegState>,
+    pub terrain: TerrainKind,
+}
+
+/// One leg state's figures.
+#[derive(Clone, Debug, Serialize)]
+pub struct StateResult {
+    pub state: String,
+    pub faulty_joints: usize,
+    pub robots: usize,
+    pub survival_pct: f64,
+    /// RMSE of v_x, v_y (m/s) and ω_z (rad/s), pooled over robots while they stand.
+    pub rmse: [f64; 3],
+    pub rmse_avg: f64,
+}
+
+/// States grouped by how many joints failed (the rows of Tables I and II).
+#[derive(Clone, Debug, Serialize)]
+pub struct GroupResult {
+    pub faulty_joints: usize,
+    pub states: usize,
+    pub survival_pct: f64,
+    pub rmse: [f64; 3],
+    pub rmse_avg: f64,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct EvalReport {
+    pub controller: String,
+    pub leg: Leg,
+    pub robots_per_state: usize,
+    pub seed: u64,
+    pub terrain: String,
+    pub states: Vec<StateResult>,
+    pub groups: Vec<GroupResult>,
+    /// Over every evaluated state.
+    pub total: GroupResult,
+}
+
+/// One robot's run: (survived, Σ squared errors per axis, samples).
+fn run_robot(
+    controller: &mut dyn Controller,
+    spec: &EvalSpec,
+    leg_state: LegState,
+    robot: usize,
+) -> Result<(bool, [f64; 3], usize), ControlError> {
+    let config = SimConfig {
+        terrain: spec.terrain,
+        ..SimConfig::default()
+    };
+    let seed = spec.seed.wrapping_add(robot as u64);
+    let mut sim = Simulation::new(RobotSpec::go1(), config, seed).expect("default config is valid");
+    for (kind, health) in JointKind::ALL.into_iter().zip(leg_state.0) {
+        sim.set_joint_health(JointId::new(spec.leg, kind), health);
+    }
+    controller.reset();
+    let sign = if robot.is_multiple_of(2) { 1.0 } else { -1.0 };
+    let steps = (3.0 * SEGMENT_SECONDS / POLICY_DT).round() as usize;
+    let (mut sq, mut n) = ([0.0f64; 3], 0);
+    for k in 0..steps {
+        let command = protocol_command(k as f32 * POLICY_DT, sign);
+        controller.update(sim.sensors(), command)?;
+        for _ in 0..DECIMATION {
+            let targets = controller.joint_targets(config.dt);
+            sim.step(&targets);
+        }
+        let s = sim.sensors();
+        if s.fallen() || !s.is_finite() {
+            return Ok((false, sq, n));
+        }
+        let measured = [
+            s.base_linear_velocity[0],
+            s.base_linear_velocity[1],
+            s.base_angular_velocity[2],
+        ];
+        for (axis, (c, m)) in command.to_array().iter().zip(measured).enumerate() {
+            sq[axis] += ((c - m) as f64).powi(2);
+        }
+        n += 1;
+    }
+    Ok((true, sq, n))
+}
+
+fn group(faulty_joints: usize, parts: &[(usize, usize, [f64; 3], usize)]) -> GroupResult {
+    let robots: usize = parts.iter().map(|p| p.0).sum();
+    let survived: usize = parts.iter().map(|p| p.1).sum();
+    let samples: usize = parts.iter().map(|p| p.3).sum::<usize>().max(1);
+    let rmse: [f64; 3] = core::array::from_fn(|a| {
+        (parts.iter().map(|p| p.2[a]).sum::<f64>() / samples as f64).sqrt()
+    });
+    GroupResult {
+        faulty_joints,
+        states: parts.len(),
+        survival_pct: 100.0 * survived as f64 / robots.max(1) as f64,
+        rmse,
+        rmse_avg: rmse.iter().sum::<f64>() / 3.0,
+    }
+}
+
+/// Runs the protocol; `make` builds one controller per worker.
+pub fn evaluate(
+    name: &str,
+    make: &(dyn Fn() -> Box<dyn Controller> + Sync),
+    spec: &EvalSpec,
+) -> Result<EvalReport, ControlError> {
+    let jobs: Vec<(usize, usize)> = (0..spec.states.len())
+        .flat_map(|s| (0..spec.robots).map(move |r| (s, r)))
+        .collect();
+    let results: Vec<(usize, bool, [f64; 3], usize)> = jobs
+        .par_iter()
+        .map_init(make, |controller, &(s, r)| {
+            run_robot(controller.as_mut(), spec, spec.states[s], r)
+                .map(|(ok, sq, n)| (s, ok, sq, n))
+        })
+        .collect::<Result<_, _>>()?;
+    // (robots, survived, Σ sq, samples) per state.
+    let mut per_state = vec![(0usize, 0usize, [0.0f64; 3], 0usize); spec.states.len()];
+    for (s, ok, sq, n) in results {
+        let p = &mut per_state[s];
+        p.0 += 1;
+        p.1 += usize::from(ok);
+        for a in 0..3 {
+            p.2[a] += sq[a];
+        }
+        p.3 += n;
+    }
+    let states = spec
+        .states
+        .iter()
+        .zip(&per_state)
+        .map(|(state, p)| {
+            let g = group(state.num_faulty(), std::slice::from_ref(p));
+            StateResult {
+                state: state.to_string(),
+                faulty_joints: g.faulty_joints,
+                robots: p.0,
+                survival_pct: g.survival_pct,
+                rmse: g.rmse,
+                rmse_avg: g.rmse_avg,
+            }
+        })
+        .collect();
+    let groups = (0..=3)
+        .filter_map(|k| {
+            let parts: Vec<_> = spec
+                .states
+                .iter()
+                .zip(&per_state)
+                .filter(|(s, _)| s.num_faulty() == k)
+                .map(|(_, p)| *p)
+                .collect();
+            (!parts.is_empty()).then(|| group(k, &parts))
+        })
+        .collect();
+    Ok(EvalReport {
+        controller: name.to_owned(),
+        leg: spec.leg,
+        robots_per_state: spec.robots,
+        seed: spec.seed,
+        terrain: spec.terrain.to_string(),
+        states,
+        groups,
+        total: group(usize::MAX, &per_state),
+    })
+}
+
+impl EvalReport {
+    /// Tables I and II in Markdown: one row per group of faulty joints, then per state.
+    pub fn markdown(&self) -> String {
+        let mut t = format!(
+            "{} — leg {}, {} robots per state, terrain {}, seed {}\n\n| faulty joints | states | survival % | RMSE v_x | RMSE v_y | RMSE ω_z | RMSE avg |\n|---|---|---|---|---|---|---|\n",
+            self.controller, self.leg, self.robots_per_state, self.terrain, self.seed
+        );
+        let row = |label: String, states: usize, g_surv: f64, r: [f64; 3], avg: f64| {
+            format!(
+                "| {label} | {states} | {g_surv:.2} | {:.4} | {:.4} | {:.4} | {avg:.4} |\n",
+                r[0], r[1], r[2]
+            )
+        };
+        for g in &self.groups {
+            t += &row(
+                g.faulty_joints.to_string(),
+                g.states,
+                g.survival_pct,
+                g.rmse,
+                g.rmse_avg,
+            );
+        }
+        t += &row(
+            "all".into(),
+            self.total.states,
+            self.total.survival_pct,
+            self.total.rmse,
+            self.total.rmse_avg,
+        );
+        if self.states.len() > 1 {
+            t += "\n| leg state | survival % | RMSE v_x | RMSE v_y | RMSE ω_z | RMSE avg |\n|---|---|---|---|---|---|\n";
+            for s in &self.states {
+                t += &format!(
+                    "| {} | {:.2} | {:.4} | {:.4} | {:.4} | {:.4} |\n",
+                    s.state, s.survival_pct, s.rmse[0], s.rmse[1], s.rmse[2], s.rmse_avg
+                );
+            }
+        }
+        t
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_command_schedule_is_the_papers() {
+        assert_eq!(
+            protocol_command(0.0, 1.0),
+            VelocityCommand::new(0.5, 0.0, 0.0)
+        );
+        assert_eq!(
+            protocol_command(4.99, -1.0),
+            VelocityCommand::new(-0.5, 0.0, 0.0)
+        );
+        assert_eq!(
+            protocol_command(5.0, 1.0),
+            VelocityCommand::new(0.0, 0.4, 0.0)
+        );
+        assert_eq!(
+            protocol_command(14.99, -1.0),
+            VelocityCommand::new(0.0, 0.0, -0.6)
+        );
+    }
+}

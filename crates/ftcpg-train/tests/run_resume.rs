@@ -1,0 +1,56 @@
+//! A seconds-long training run on the real environment: checkpoints, resume, corrupt files.
+
+use std::sync::atomic::AtomicBool;
+
+use ftcpg_train::checkpoint::Checkpoint;
+use ftcpg_train::config::TrainConfig;
+use ftcpg_train::runner::{CHECKPOINT_FILE, METRICS_FILE, Run, StopReason};
+
+fn tiny_config() -> TrainConfig {
+    let mut c = TrainConfig::from_toml(
+        "[run]\nname = \"smoke\"\nnum_envs = 4\niterations = 2\ncheckpoint_every = 1\n[ppo]\nhidden = [16]\nsteps_per_env = 8\nepochs = 2\nminibatches = 2\n",
+    )
+    .unwrap();
+    c.env.episode_seconds = 0.1;
+    c
+}
+
+#[test]
+fn a_run_saves_resumes_and_refuses_corrupt_checkpoints() {
+    let dir = std::env::temp_dir().join(format!("ftcpg-run-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let stop = AtomicBool::new(false);
+    let mut run = Run::start(tiny_config(), &dir).unwrap();
+    assert_eq!(
+        run.train(None, &stop, |_, _| {}).unwrap(),
+        StopReason::Finished
+    );
+    assert!(
+        Run::start(tiny_config(), &dir).is_err(),
+        "a second start must not overwrite the run"
+    );
+
+    let mut resumed = Run::resume(&dir).unwrap();
+    assert_eq!(resumed.ppo.iteration, 2);
+    assert_eq!(resumed.ppo.normalizer, run.ppo.normalizer);
+    assert_eq!(resumed.ppo.model, run.ppo.model);
+    resumed.config.run.iterations = 3;
+    assert_eq!(
+        resumed.train(None, &stop, |_, _| {}).unwrap(),
+        StopReason::Finished
+    );
+    let metrics = std::fs::read_to_string(dir.join(METRICS_FILE)).unwrap();
+    assert_eq!(metrics.lines().count(), 3);
+    assert!(
+        metrics
+            .lines()
+            .all(|l| serde_json::from_str::<serde_json::Value>(l).is_ok())
+    );
+
+    let path = dir.join(CHECKPOINT_FILE);
+    let bytes = std::fs::read(&path).unwrap();
+    std::fs::write(&path, &bytes[..bytes.len() / 2]).unwrap();
+    let err = Checkpoint::load(&path).unwrap_err().to_string();
+    assert!(err.contains("corrupt"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

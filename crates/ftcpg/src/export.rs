@@ -1,0 +1,145 @@
+//! `ftcpg export`: a trained run → `models/<name>/` with NNEF, ONNX and a model card.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use anyhow::{Context, Result};
+use clap::Args;
+use ftcpg_train::checkpoint::{Checkpoint, write_atomic};
+use ftcpg_train::export::policy_weights;
+use ftcpg_train::runner::CHECKPOINT_FILE;
+use serde::Serialize;
+
+pub const NNEF_FILE: &str = "policy.nnef.tar";
+pub const ONNX_FILE: &str = "policy.onnx";
+pub const CARD_FILE: &str = "card.json";
+
+#[derive(Args, Debug)]
+pub struct ExportArgs {
+    /// Run folder with a checkpoint (from `ftcpg train`).
+    #[arg(long)]
+    pub run: PathBuf,
+    /// Model folder to write (e.g. models/healthy).
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+#[derive(Serialize)]
+struct Training {
+    command: String,
+    config_file: String,
+    seed: u64,
+    iterations: u64,
+    samples: u64,
+    wall_seconds: f64,
+    machine: String,
+}
+
+/// The model card: what the model is and how it was made. `ftcpg eval --card` adds figures.
+#[derive(Serialize)]
+struct Card {
+    name: String,
+    kind: &'static str,
+    input_dim: usize,
+    output_dim: usize,
+    files: [(&'static str, &'static str); 2],
+    git_revision: String,
+    training: Training,
+    config: toml::Value,
+    evaluation: Option<serde_json::Value>,
+}
+
+/// `git describe`-like revision of the working tree, with `-dirty` when it has changes.
+pub fn git_revision() -> String {
+    let out = |args: &[&str]| {
+        Command::new("git")
+            .args(args)
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+    };
+    let rev = out(&["rev-parse", "--short=12", "HEAD"])
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_owned());
+    let dirty = out(&["status", "--porcelain", "--untracked-files=no"])
+        .is_some_and(|o| !o.stdout.is_empty());
+    match rev {
+        Some(r) if dirty => format!("{r}-dirty"),
+        Some(r) => r,
+        None => "unknown".into(),
+    }
+}
+
+pub fn machine() -> String {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .find(|l| l.starts_with("model name"))
+                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_owned())
+        })
+        .unwrap_or_else(|| std::env::consts::ARCH.to_owned());
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    format!("{cores} cores, {cpu}")
+}
+
+pub fn export(args: &ExportArgs) -> Result<()> {
+    let checkpoint = Checkpoint::load(&args.run.join(CHECKPOINT_FILE))?;
+    let weights = policy_weights(&checkpoint.ppo);
+    let nnef = ftcpg_nn::write_nnef(&weights)?;
+    // Refuse to write what tract cannot load.
+    ftcpg_nn::Network::from_nnef(&nnef).context("the exported NNEF does not load back")?;
+    let onnx = ftcpg_nn::write_onnx(&weights)?;
+    let config: toml::Value = toml::from_str(&checkpoint.config_toml)?;
+    let seed = config
+        .get("run")
+        .and_then(|r| r.get("seed"))
+        .and_then(|s| s.as_integer())
+        .unwrap_or(0) as u64;
+    let name = args
+        .out
+        .file_name()
+        .and_then(|n| n.to_str())
+        .unwrap_or("model")
+        .to_owned();
+    let card = Card {
+        name,
+        kind: "healthy",
+        input_dim: weights.input_dim(),
+        output_dim: weights.output_dim(),
+        files: [("nnef", NNEF_FILE), ("onnx", ONNX_FILE)],
+        git_revision: git_revision(),
+        training: Training {
+            command: format!(
+                "ftcpg train --config {}",
+                args.run.join("config.toml").display()
+            ),
+            config_file: "configs/healthy.toml".into(),
+            seed,
+            iterations: checkpoint.ppo.iteration,
+            samples: checkpoint.ppo.samples,
+            wall_seconds: checkpoint.wall_seconds,
+            machine: machine(),
+        },
+        config,
+        evaluation: None,
+    };
+    let write = |file: &str, bytes: &[u8]| -> Result<()> {
+        let path: PathBuf = args.out.join(file);
+        write_atomic(&path, bytes).with_context(|| format!("cannot write {}", path.display()))
+    };
+    write(NNEF_FILE, &nnef)?;
+    write(ONNX_FILE, &onnx)?;
+    write(CARD_FILE, serde_json::to_string_pretty(&card)?.as_bytes())?;
+    eprintln!(
+        "wrote {} ({} → {}, iteration {})",
+        display(&args.out),
+        card.input_dim,
+        card.output_dim,
+        card.training.iterations
+    );
+    Ok(())
+}
+
+fn display(p: &Path) -> String {
+    p.display().to_string()
+}
