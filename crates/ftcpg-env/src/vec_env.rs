@@ -2,7 +2,7 @@
 
 use crate::config::{EnvConfig, EnvConfigError};
 use crate::env::{LocomotionEnv, StepOutcome};
-use crate::layout::{HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM};
+use crate::layout::{FAULT_ACTION_DIM, FAULT_OBS_DIM, HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM};
 
 /// One finished episode.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -68,16 +68,45 @@ impl VecEnv {
         }
     }
 
+    /// Writes every environment's s^f into `out` (n × 106, row-major).
+    pub fn fault_observations(&self, out: &mut [f32]) {
+        for (env, row) in self.envs.iter().zip(out.chunks_exact_mut(FAULT_OBS_DIM)) {
+            row.copy_from_slice(&env.fault_observation());
+        }
+    }
+
     /// Steps every environment with its row of `actions` (n × 12); ended episodes reset.
     pub fn step_healthy(&mut self, actions: &[f32]) -> VecStep {
+        self.step_with(actions, None)
+    }
+
+    /// Phase 2: a^h (n × 12, from the frozen π^h) and a^f (n × 24) for every environment.
+    pub fn step_fault(&mut self, healthy: &[f32], fault: &[f32]) -> VecStep {
         assert_eq!(
-            actions.len(),
+            fault.len(),
+            self.envs.len() * FAULT_ACTION_DIM,
+            "one fault action row per env"
+        );
+        self.step_with(healthy, Some(fault))
+    }
+
+    fn step_with(&mut self, healthy: &[f32], fault: Option<&[f32]>) -> VecStep {
+        assert_eq!(
+            healthy.len(),
             self.envs.len() * HEALTHY_ACTION_DIM,
             "one action row per env"
         );
-        let step_one = |(env, action): (&mut LocomotionEnv, &[f32])| -> StepOutcome {
-            let a: &[f32; HEALTHY_ACTION_DIM] = action.try_into().expect("chunk of 12");
-            let outcome = env.step(a, None);
+        let step_one = |(k, env): (usize, &mut LocomotionEnv)| -> StepOutcome {
+            let h: &[f32; HEALTHY_ACTION_DIM] = healthy[k * HEALTHY_ACTION_DIM..]
+                [..HEALTHY_ACTION_DIM]
+                .try_into()
+                .expect("row of 12");
+            let f: Option<&[f32; FAULT_ACTION_DIM]> = fault.map(|a| {
+                a[k * FAULT_ACTION_DIM..][..FAULT_ACTION_DIM]
+                    .try_into()
+                    .expect("row of 24")
+            });
+            let outcome = env.step(h, f);
             if outcome.terminated || outcome.truncated {
                 // The caller reads the next observation from the new episode.
                 env.reset();
@@ -87,19 +116,10 @@ impl VecEnv {
         #[cfg(feature = "parallel")]
         let outcomes: Vec<StepOutcome> = {
             use rayon::prelude::*;
-            self.envs
-                .par_iter_mut()
-                .zip(actions.par_chunks_exact(HEALTHY_ACTION_DIM))
-                .map(step_one)
-                .collect()
+            self.envs.par_iter_mut().enumerate().map(step_one).collect()
         };
         #[cfg(not(feature = "parallel"))]
-        let outcomes: Vec<StepOutcome> = self
-            .envs
-            .iter_mut()
-            .zip(actions.chunks_exact(HEALTHY_ACTION_DIM))
-            .map(step_one)
-            .collect();
+        let outcomes: Vec<StepOutcome> = self.envs.iter_mut().enumerate().map(step_one).collect();
 
         let mut result = VecStep::default();
         for (o, run) in outcomes.iter().zip(&mut self.running) {

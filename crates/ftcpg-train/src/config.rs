@@ -20,6 +20,9 @@ pub struct RunConfig {
     pub iterations: u64,
     /// Save a checkpoint every this many iterations.
     pub checkpoint_every: u64,
+    /// Phase 2 (`env.faults` names a leg): the frozen π^h, an NNEF file (73 → 12) such as
+    /// `models/healthy/policy.nnef.tar`. A run keeps its own copy, so resuming needs only the run.
+    pub healthy_model: Option<String>,
 }
 
 impl Default for RunConfig {
@@ -30,6 +33,7 @@ impl Default for RunConfig {
             num_envs: 64,
             iterations: 1000,
             checkpoint_every: 25,
+            healthy_model: None,
         }
     }
 }
@@ -125,6 +129,24 @@ impl TrainConfig {
         if run.checkpoint_every == 0 {
             return bad("checkpoint_every", "0".into(), "must be at least 1");
         }
+        let phase_two = self.env.faults != ftcpg_env::FaultSampling::None;
+        match (&run.healthy_model, phase_two) {
+            (None, true) => {
+                return bad(
+                    "healthy_model",
+                    "(missing)".into(),
+                    "phase 2 (env.faults names a leg) trains π^f on top of a frozen π^h: give its NNEF file, e.g. models/healthy/policy.nnef.tar",
+                );
+            }
+            (Some(path), false) => {
+                return bad(
+                    "healthy_model",
+                    format!("'{path}'"),
+                    "is only used in phase 2; set env.faults = { leg = \"FL\" } or remove it",
+                );
+            }
+            _ => {}
+        }
         let safe = !run.name.is_empty()
             && run.name.len() <= 64
             && run
@@ -169,6 +191,10 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(err.contains("name"), "{err}");
+        let err = TrainConfig::from_toml("[env]\nfaults = { leg = \"FL\" }\n")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("healthy_model"), "{err}");
         let err = TrainConfig::from_toml("[env.sim]\nkp = 1e9\n")
             .unwrap_err()
             .to_string();

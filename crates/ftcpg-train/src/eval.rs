@@ -38,20 +38,19 @@ pub struct EvalSpec {
 #[derive(Clone, Debug, Serialize)]
 pub struct StateResult {
     pub state: String,
-    pub faulty_joints: usize,
     pub robots: usize,
-    pub survival_pct: f64,
-    /// RMSE of v_x, v_y (m/s) and ω_z (rad/s), pooled over robots while they stand.
-    pub rmse: [f64; 3],
-    pub rmse_avg: f64,
+    #[serde(flatten)]
+    pub figures: GroupResult,
 }
 
 /// States grouped by how many joints failed (the rows of Tables I and II).
 #[derive(Clone, Debug, Serialize)]
 pub struct GroupResult {
-    pub faulty_joints: usize,
+    /// `None` for the total over every evaluated state.
+    pub faulty_joints: Option<usize>,
     pub states: usize,
     pub survival_pct: f64,
+    /// RMSE of v_x, v_y (m/s) and ω_z (rad/s), pooled over robots while they stand.
     pub rmse: [f64; 3],
     pub rmse_avg: f64,
 }
@@ -113,7 +112,7 @@ fn run_robot(
     Ok((true, sq, n))
 }
 
-fn group(faulty_joints: usize, parts: &[(usize, usize, [f64; 3], usize)]) -> GroupResult {
+fn group(faulty_joints: Option<usize>, parts: &[(usize, usize, [f64; 3], usize)]) -> GroupResult {
     let robots: usize = parts.iter().map(|p| p.0).sum();
     let survived: usize = parts.iter().map(|p| p.1).sum();
     let samples: usize = parts.iter().map(|p| p.3).sum::<usize>().max(1);
@@ -160,16 +159,10 @@ pub fn evaluate(
         .states
         .iter()
         .zip(&per_state)
-        .map(|(state, p)| {
-            let g = group(state.num_faulty(), std::slice::from_ref(p));
-            StateResult {
-                state: state.to_string(),
-                faulty_joints: g.faulty_joints,
-                robots: p.0,
-                survival_pct: g.survival_pct,
-                rmse: g.rmse,
-                rmse_avg: g.rmse_avg,
-            }
+        .map(|(state, p)| StateResult {
+            state: state.to_string(),
+            robots: p.0,
+            figures: group(Some(state.num_faulty()), std::slice::from_ref(p)),
         })
         .collect();
     let groups = (0..=3)
@@ -181,7 +174,7 @@ pub fn evaluate(
                 .filter(|(s, _)| s.num_faulty() == k)
                 .map(|(_, p)| *p)
                 .collect();
-            (!parts.is_empty()).then(|| group(k, &parts))
+            (!parts.is_empty()).then(|| group(Some(k), &parts))
         })
         .collect();
     Ok(EvalReport {
@@ -192,7 +185,7 @@ pub fn evaluate(
         terrain: spec.terrain.to_string(),
         states,
         groups,
-        total: group(usize::MAX, &per_state),
+        total: group(None, &per_state),
     })
 }
 
@@ -211,7 +204,7 @@ impl EvalReport {
         };
         for g in &self.groups {
             t += &row(
-                g.faulty_joints.to_string(),
+                g.faulty_joints.map_or("all".into(), |k| k.to_string()),
                 g.states,
                 g.survival_pct,
                 g.rmse,
@@ -228,9 +221,10 @@ impl EvalReport {
         if self.states.len() > 1 {
             t += "\n| leg state | survival % | RMSE v_x | RMSE v_y | RMSE ω_z | RMSE avg |\n|---|---|---|---|---|---|\n";
             for s in &self.states {
+                let f = &s.figures;
                 t += &format!(
                     "| {} | {:.2} | {:.4} | {:.4} | {:.4} | {:.4} |\n",
-                    s.state, s.survival_pct, s.rmse[0], s.rmse[1], s.rmse[2], s.rmse_avg
+                    s.state, f.survival_pct, f.rmse[0], f.rmse[1], f.rmse[2], f.rmse_avg
                 );
             }
         }

@@ -5,5 +5,6 @@ pub mod config;
 pub mod eval;
 pub mod export;
 pub mod nn;
+pub mod phase;
 pub mod ppo;
 pub mod runner;

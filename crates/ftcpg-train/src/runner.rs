@@ -11,12 +11,15 @@ use serde::Serialize;
 
 use crate::checkpoint::{Checkpoint, CheckpointError};
 use crate::config::TrainConfig;
-use crate::ppo::{IterationStats, Ppo};
+use crate::phase::{FaultPhaseEnv, HEALTHY_POLICY_FILE, Phase, load_healthy_policy};
+use crate::ppo::{IterationStats, Ppo, VecEnvironment};
 
 /// Files of a run folder.
 pub const CHECKPOINT_FILE: &str = "checkpoint.bin";
 pub const METRICS_FILE: &str = "metrics.jsonl";
 pub const CONFIG_FILE: &str = "config.toml";
+/// Every `ftcpg train` invocation of the run, one per line.
+pub const COMMANDS_FILE: &str = "commands.txt";
 
 #[derive(Debug, thiserror::Error)]
 pub enum TrainError {
@@ -31,6 +34,8 @@ pub enum TrainError {
     },
     #[error("{0}")]
     Env(#[from] ftcpg_env::EnvConfigError),
+    #[error(transparent)]
+    Phase(#[from] crate::phase::PhaseError),
 }
 
 /// How the loop ended.
@@ -78,15 +83,27 @@ impl Run {
             path: dir.display().to_string(),
             source,
         };
+        let phase = Phase::of(&config);
+        // Check π^h before anything is written, so a bad path leaves no half-made run.
+        let healthy_policy = match &config.run.healthy_model {
+            Some(path) => {
+                let bytes = std::fs::read(path).map_err(|source| TrainError::Io {
+                    path: path.clone(),
+                    source,
+                })?;
+                load_healthy_policy(&bytes, path)?;
+                Some(bytes)
+            }
+            None => None,
+        };
         std::fs::create_dir_all(dir).map_err(io)?;
         crate::checkpoint::write_atomic(&dir.join(CONFIG_FILE), config.to_toml().as_bytes())
             .map_err(io)?;
-        let ppo = Ppo::new(
-            config.ppo.clone(),
-            ftcpg_env::layout::HEALTHY_OBS_DIM,
-            ftcpg_env::layout::HEALTHY_ACTION_DIM,
-            config.run.seed,
-        );
+        if let Some(bytes) = healthy_policy {
+            crate::checkpoint::write_atomic(&dir.join(HEALTHY_POLICY_FILE), &bytes).map_err(io)?;
+        }
+        let (obs_dim, act_dim) = phase.dims();
+        let ppo = Ppo::new(config.ppo.clone(), obs_dim, act_dim, config.run.seed);
         Ok(Self {
             config,
             dir: dir.to_path_buf(),
@@ -124,7 +141,19 @@ impl Run {
         let run = self.config.run.clone();
         // Each chunk draws new episodes: the env seed moves with the iteration it starts at.
         let env_seed = run.seed ^ self.ppo.iteration.wrapping_mul(0x2545_F491_4F6C_DD1D);
-        let mut envs = VecEnv::new(self.config.env, run.num_envs, env_seed)?;
+        let envs = VecEnv::new(self.config.env, run.num_envs, env_seed)?;
+        let mut envs: Box<dyn VecEnvironment> = match Phase::of(&self.config) {
+            Phase::Healthy => Box::new(envs),
+            Phase::Fault => {
+                let path = self.dir.join(HEALTHY_POLICY_FILE);
+                let bytes = std::fs::read(&path).map_err(|source| TrainError::Io {
+                    path: path.display().to_string(),
+                    source,
+                })?;
+                let healthy = load_healthy_policy(&bytes, &path.display().to_string())?;
+                Box::new(FaultPhaseEnv::new(envs, healthy))
+            }
+        };
         let metrics_path = self.dir.join(METRICS_FILE);
         let io = |source| TrainError::Io {
             path: metrics_path.display().to_string(),
@@ -146,7 +175,7 @@ impl Run {
             if max_seconds.is_some_and(|m| clock.elapsed().as_secs_f64() >= m) {
                 break StopReason::TimeLimit;
             }
-            let stats = self.ppo.iterate(&mut envs);
+            let stats = self.ppo.iterate(envs.as_mut());
             let wall = self.prior_seconds + clock.elapsed().as_secs_f64();
             let line = MetricsLine {
                 stats: &stats,

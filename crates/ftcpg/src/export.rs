@@ -5,9 +5,13 @@ use std::process::Command;
 
 use anyhow::{Context, Result};
 use clap::Args;
+use ftcpg_env::FaultSampling;
+use ftcpg_robot::Leg;
 use ftcpg_train::checkpoint::{Checkpoint, write_atomic};
+use ftcpg_train::config::TrainConfig;
 use ftcpg_train::export::policy_weights;
-use ftcpg_train::runner::CHECKPOINT_FILE;
+use ftcpg_train::phase::Phase;
+use ftcpg_train::runner::{CHECKPOINT_FILE, COMMANDS_FILE};
 use serde::Serialize;
 
 pub const NNEF_FILE: &str = "policy.nnef.tar";
@@ -26,8 +30,8 @@ pub struct ExportArgs {
 
 #[derive(Serialize)]
 struct Training {
-    command: String,
-    config_file: String,
+    /// Every `ftcpg train` invocation that made the run (a first one, then each --resume).
+    commands: Vec<String>,
     seed: u64,
     iterations: u64,
     samples: u64,
@@ -40,6 +44,8 @@ struct Training {
 struct Card {
     name: String,
     kind: &'static str,
+    /// The leg a fault policy was trained for.
+    leg: Option<Leg>,
     input_dim: usize,
     output_dim: usize,
     files: [(&'static str, &'static str); 2],
@@ -90,11 +96,18 @@ pub fn export(args: &ExportArgs) -> Result<()> {
     ftcpg_nn::Network::from_nnef(&nnef).context("the exported NNEF does not load back")?;
     let onnx = ftcpg_nn::write_onnx(&weights)?;
     let config: toml::Value = toml::from_str(&checkpoint.config_toml)?;
-    let seed = config
-        .get("run")
-        .and_then(|r| r.get("seed"))
-        .and_then(|s| s.as_integer())
-        .unwrap_or(0) as u64;
+    let train_config = TrainConfig::from_toml(&checkpoint.config_toml)?;
+    let phase = Phase::of(&train_config);
+    let leg = match train_config.env.faults {
+        FaultSampling::Leg(leg) => Some(leg),
+        FaultSampling::None => None,
+    };
+    let commands_path = args.run.join(COMMANDS_FILE);
+    let commands = std::fs::read_to_string(&commands_path)
+        .with_context(|| format!("cannot read {}", commands_path.display()))?
+        .lines()
+        .map(str::to_owned)
+        .collect();
     let name = args
         .out
         .file_name()
@@ -103,18 +116,15 @@ pub fn export(args: &ExportArgs) -> Result<()> {
         .to_owned();
     let card = Card {
         name,
-        kind: "healthy",
+        kind: phase.kind(),
+        leg,
         input_dim: weights.input_dim(),
         output_dim: weights.output_dim(),
         files: [("nnef", NNEF_FILE), ("onnx", ONNX_FILE)],
         git_revision: git_revision(),
         training: Training {
-            command: format!(
-                "ftcpg train --config {}",
-                args.run.join("config.toml").display()
-            ),
-            config_file: "configs/healthy.toml".into(),
-            seed,
+            commands,
+            seed: train_config.run.seed,
             iterations: checkpoint.ppo.iteration,
             samples: checkpoint.ppo.samples,
             wall_seconds: checkpoint.wall_seconds,

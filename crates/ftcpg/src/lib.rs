@@ -1,6 +1,7 @@
 //! The `ftcpg` command line's jobs as functions, so tests can run them without a process.
 
 pub mod bench;
+pub mod bench_train;
 pub mod eval;
 pub mod export;
 pub mod train;

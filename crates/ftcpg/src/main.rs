@@ -8,6 +8,7 @@ use std::process::ExitCode;
 use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand};
 use ftcpg::bench::{SimBenchOptions, run_sim_bench};
+use ftcpg::bench_train::{TrainBenchOptions, run_train_bench};
 use ftcpg::eval::{EvalArgs, eval};
 use ftcpg::export::{ExportArgs, export};
 use ftcpg::train::{TrainArgs, train};
@@ -47,6 +48,8 @@ enum Command {
 enum BenchWhat {
     /// Physics steps per second: one robot, then one per core in parallel.
     Sim(SimBenchOptions),
+    /// PPO throughput: collection against learning samples per second, and their shares.
+    Train(TrainBenchOptions),
 }
 
 #[derive(Args, Debug)]
@@ -227,6 +230,9 @@ fn main() -> ExitCode {
         Command::Bench {
             what: BenchWhat::Sim(opts),
         } => run_sim_bench(opts),
+        Command::Bench {
+            what: BenchWhat::Train(opts),
+        } => run_train_bench(opts),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

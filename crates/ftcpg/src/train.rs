@@ -1,7 +1,7 @@
 //! `ftcpg train`: PPO from a TOML config, chunked and resumable.
 
-use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -9,7 +9,7 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 use ftcpg_train::config::TrainConfig;
 use ftcpg_train::ppo::IterationStats;
-use ftcpg_train::runner::{Run, StopReason};
+use ftcpg_train::runner::{COMMANDS_FILE, Run, StopReason};
 
 #[derive(Args, Debug)]
 pub struct TrainArgs {
@@ -28,6 +28,23 @@ pub struct TrainArgs {
     /// Override run.iterations (total, counting earlier chunks).
     #[arg(long)]
     pub iterations: Option<u64>,
+}
+
+/// Appends this invocation to the run's `commands.txt`, which model cards quote.
+fn record_command(dir: &Path) -> Result<()> {
+    let line = std::env::args()
+        .enumerate()
+        .map(|(i, a)| if i == 0 { "ftcpg".to_owned() } else { a })
+        .collect::<Vec<_>>()
+        .join(" ");
+    let path = dir.join(COMMANDS_FILE);
+    let mut file = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(&path)
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    writeln!(file, "{line}").with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(())
 }
 
 fn status_line(s: &IterationStats, total: u64, wall: f64, samples_per_iter: f64) -> String {
@@ -73,6 +90,7 @@ pub fn train(args: &TrainArgs) -> Result<()> {
     if let Some(n) = args.iterations {
         run.config.run.iterations = n;
     }
+    record_command(&run.dir)?;
     if let Some(m) = args.max_minutes
         && !(m.is_finite() && m > 0.0)
     {

@@ -1,0 +1,117 @@
+//! The two training phases of Section III.C: what each trains, and the environments it sees.
+
+use ftcpg_env::layout::{FAULT_ACTION_DIM, FAULT_OBS_DIM, HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM};
+use ftcpg_env::{FaultSampling, VecEnv, VecStep};
+use ftcpg_nn::Network;
+use rayon::prelude::*;
+
+use crate::config::TrainConfig;
+use crate::ppo::VecEnvironment;
+
+/// A phase-2 run's own copy of the frozen π^h.
+pub const HEALTHY_POLICY_FILE: &str = "healthy_policy.nnef.tar";
+
+/// Phase 1 trains π^h on the healthy robot; phase 2 trains π^f with π^h frozen.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    Healthy,
+    Fault,
+}
+
+impl Phase {
+    pub fn of(config: &TrainConfig) -> Self {
+        match config.env.faults {
+            FaultSampling::None => Phase::Healthy,
+            FaultSampling::Leg(_) => Phase::Fault,
+        }
+    }
+
+    /// (observation, action) sizes of the policy this phase trains.
+    pub fn dims(self) -> (usize, usize) {
+        match self {
+            Phase::Healthy => (HEALTHY_OBS_DIM, HEALTHY_ACTION_DIM),
+            Phase::Fault => (FAULT_OBS_DIM, FAULT_ACTION_DIM),
+        }
+    }
+
+    pub fn kind(self) -> &'static str {
+        match self {
+            Phase::Healthy => "healthy",
+            Phase::Fault => "fault",
+        }
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum PhaseError {
+    #[error("the healthy policy {path}: {reason}")]
+    HealthyPolicy { path: String, reason: String },
+}
+
+/// Loads the frozen π^h and checks that it maps s^h (73) to a^h (12).
+pub fn load_healthy_policy(bytes: &[u8], path: &str) -> Result<Network, PhaseError> {
+    let bad = |reason: String| PhaseError::HealthyPolicy {
+        path: path.to_owned(),
+        reason,
+    };
+    let net = Network::from_nnef(bytes).map_err(|e| bad(e.to_string()))?;
+    if (net.input_dim(), net.output_dim()) != (HEALTHY_OBS_DIM, HEALTHY_ACTION_DIM) {
+        return Err(bad(format!(
+            "maps {} → {}, but π^h maps {HEALTHY_OBS_DIM} → {HEALTHY_ACTION_DIM}",
+            net.input_dim(),
+            net.output_dim()
+        )));
+    }
+    Ok(net)
+}
+
+/// Phase 2: the agent acts with a^f on s^f while the frozen π^h gives a^h from s^h.
+#[derive(Debug)]
+pub struct FaultPhaseEnv {
+    envs: VecEnv,
+    healthy: Network,
+    healthy_obs: Vec<f32>,
+}
+
+impl FaultPhaseEnv {
+    pub fn new(envs: VecEnv, healthy: Network) -> Self {
+        let healthy_obs = vec![0.0; envs.len() * HEALTHY_OBS_DIM];
+        Self {
+            envs,
+            healthy,
+            healthy_obs,
+        }
+    }
+}
+
+impl VecEnvironment for FaultPhaseEnv {
+    fn num_envs(&self) -> usize {
+        self.envs.len()
+    }
+
+    fn obs_dim(&self) -> usize {
+        FAULT_OBS_DIM
+    }
+
+    fn act_dim(&self) -> usize {
+        FAULT_ACTION_DIM
+    }
+
+    fn observe(&self, out: &mut [f32]) {
+        self.envs.fault_observations(out);
+    }
+
+    fn step(&mut self, actions: &[f32]) -> VecStep {
+        self.envs.healthy_observations(&mut self.healthy_obs);
+        let net = &self.healthy;
+        let healthy: Vec<f32> = self
+            .healthy_obs
+            .par_chunks_exact(HEALTHY_OBS_DIM)
+            .flat_map_iter(|s| {
+                net.run(s)
+                    .expect("π^h was checked to map 73 inputs to 12 when it was loaded")
+            })
+            .collect();
+        self.envs.step_fault(&healthy, actions)
+    }
+}

@@ -1,0 +1,77 @@
+//! Phase 2 end to end in seconds: π^f (106 → 24) trains on top of a frozen π^h loaded from NNEF,
+//! the run keeps its own copy of π^h, and a π^h of the wrong shape is refused before anything
+//! is written.
+
+use std::path::Path;
+use std::sync::atomic::AtomicBool;
+
+use ftcpg_nn::{DenseLayer, MlpWeights, write_nnef};
+use ftcpg_train::config::TrainConfig;
+use ftcpg_train::phase::HEALTHY_POLICY_FILE;
+use ftcpg_train::runner::{CHECKPOINT_FILE, Run, StopReason};
+
+fn policy(inputs: usize, outputs: usize) -> Vec<u8> {
+    let w = MlpWeights {
+        input_mean: vec![0.0; inputs],
+        input_scale: vec![1.0; inputs],
+        input_clip: 5.0,
+        layers: vec![DenseLayer {
+            inputs,
+            outputs,
+            weight: (0..inputs * outputs)
+                .map(|i| 0.01 * ((i % 7) as f32 - 3.0))
+                .collect(),
+            bias: vec![0.1; outputs],
+        }],
+    };
+    write_nnef(&w).unwrap()
+}
+
+fn config(healthy_model: &Path) -> TrainConfig {
+    let mut c = TrainConfig::from_toml(&format!(
+        "[run]\nname = \"fault\"\nnum_envs = 4\niterations = 2\ncheckpoint_every = 1\nhealthy_model = \"{}\"\n[ppo]\nhidden = [16]\nsteps_per_env = 8\nepochs = 2\nminibatches = 2\n[env]\nfaults = {{ leg = \"HR\" }}\n",
+        healthy_model.display()
+    ))
+    .unwrap();
+    c.env.episode_seconds = 0.1;
+    c
+}
+
+#[test]
+fn the_fault_policy_trains_on_a_frozen_healthy_policy() {
+    let root = std::env::temp_dir().join(format!("ftcpg-fault-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    std::fs::create_dir_all(&root).unwrap();
+
+    let wrong = root.join("wrong.nnef.tar");
+    std::fs::write(&wrong, policy(106, 24)).unwrap();
+    let refused = Run::start(config(&wrong), &root.join("refused")).unwrap_err();
+    assert!(refused.to_string().contains("73"), "{refused}");
+    assert!(
+        !root.join("refused").exists(),
+        "a refused run writes nothing"
+    );
+
+    let healthy = root.join("healthy.nnef.tar");
+    std::fs::write(&healthy, policy(73, 12)).unwrap();
+    let dir = root.join("run");
+    let mut run = Run::start(config(&healthy), &dir).unwrap();
+    assert_eq!(
+        (run.ppo.model.obs_dim(), run.ppo.model.act_dim()),
+        (106, 24)
+    );
+    // The run must not depend on the original file any more.
+    std::fs::remove_file(&healthy).unwrap();
+    let stop = AtomicBool::new(false);
+    assert_eq!(
+        run.train(None, &stop, |_, _| {}).unwrap(),
+        StopReason::Finished
+    );
+    assert!(dir.join(CHECKPOINT_FILE).exists());
+    assert!(dir.join(HEALTHY_POLICY_FILE).exists());
+    let mut resumed = Run::resume(&dir).unwrap();
+    resumed.config.run.iterations = 3;
+    resumed.train(None, &stop, |_, _| {}).unwrap();
+    assert_eq!(resumed.ppo.iteration, 3);
+    std::fs::remove_dir_all(&root).unwrap();
+}
