@@ -2,13 +2,20 @@
 //! simulation benchmarks natively, in wasm under Node, and beside MuJoCo when it is installed.
 
 mod bench;
+mod browser;
+mod static_server;
 mod tasks;
+mod web;
 
 use std::process::ExitCode;
 
-const USAGE: &str = "usage: cargo xtask <test | bench-sim | wasm-check>
-  test        formatting, clippy (native and wasm rules), all tests, the wasm32 builds and the
-              native/wasm determinism check; installs the wasm targets if missing
+const USAGE: &str = "usage: cargo xtask <serve | test | build-web | bench-sim | wasm-check>
+  serve       builds the playground for the browser and serves it on http://127.0.0.1:8080/
+              (--port N, --no-build)
+  build-web   only the browser bundle, into target/web
+  test        formatting, clippy (native and wasm rules), all tests, the wasm32 builds, the
+              native/wasm determinism check and the browser tests (headless Chromium); installs
+              the wasm targets, chromium, npm tools and the wasm-bindgen test runner if missing
   bench-sim   physics speed: rapier settings, parallel scaling, wasm/native, MuJoCo ratio
   wasm-check  only the wasm32 builds and the determinism digest under Node";
 
@@ -16,6 +23,8 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("test") => tasks::test(),
+        Some("serve") => web::serve(&args[1..]),
+        Some("build-web") => web::build_web().map(|_| ()),
         Some("bench-sim") => bench::bench_sim(&args[1..]),
         Some("wasm-check") => tasks::wasm_check(),
         Some("-h" | "--help" | "help") => {

@@ -194,7 +194,24 @@ pub fn test() -> Result<()> {
     run("cargo", &clippy)?;
     let (passed, failed) = cargo_test(&["test", "--workspace"])?;
     wasm_check()?;
-    // The closing line CI reads: every cargo test binary's totals, plus the wasm check.
-    println!("tests: {} passed, {failed} failed", passed + 1);
+    // The playground itself is not on the deterministic path, so ordinary clippy rules.
+    run(
+        "cargo",
+        &[
+            "clippy",
+            "-p",
+            "ftcpg-app",
+            "--target",
+            "wasm32-unknown-unknown",
+            "--all-targets",
+            "--",
+            "-D",
+            "warnings",
+        ],
+    )?;
+    let browser = crate::browser::browser_tests()?;
+    // The closing line CI reads: every cargo test binary's totals, the wasm determinism
+    // check, and the two browser tests.
+    println!("tests: {} passed, {failed} failed", passed + 1 + browser);
     Ok(())
 }

@@ -1,14 +1,17 @@
-//! Controllers behind one trait: the open-loop CPG and the healthy CPG policy π^h.
+//! Controllers behind one trait: the open-loop CPG, the healthy CPG policy π^h, and FT-CPG.
 //!
 //! A controller runs at the policy rate (50 Hz) through [`Controller::update`], which reads the
 //! sensors and the command, and hands out joint targets at the physics rate (200 Hz) through
 //! [`Controller::joint_targets`], because the CPG is integrated every physics step.
 
-use ftcpg_cpg::{CpgParams, Modulation, OpenLoopGait, ParamError};
+use ftcpg_cpg::{CpgParams, Modulation, OpenLoopGait, Oscillators, ParamError};
 use ftcpg_env::layout::{HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM};
 use ftcpg_env::{CpgActuator, VelocityCommand};
 use ftcpg_nn::{Network, NnError};
-use ftcpg_robot::{NUM_JOINTS, RobotSpec};
+use ftcpg_robot::{NUM_JOINTS, RobotHealth, RobotSpec};
+
+mod ft_cpg;
+pub use ft_cpg::{DISCRIMINATOR_HISTORY, FtCpg, FtCpgOptions, LegStateSource, masked_fault_action};
 use ftcpg_sim::Sensors;
 
 /// Why a controller could not be built or could not act.
@@ -39,6 +42,11 @@ pub trait Controller: Send {
     fn update(&mut self, sensors: &Sensors, command: VelocityCommand) -> Result<(), ControlError>;
     /// Joint targets for the next physics step of `dt` seconds.
     fn joint_targets(&mut self, dt: f32) -> [f32; NUM_JOINTS];
+    /// The CPG's settings and oscillator state, for plots and the phase circle.
+    fn cpg(&self) -> (&CpgParams, &Oscillators);
+    /// The true joint health, before each update. Only a diagnostic controller (oracle leg
+    /// state) acts on it; the others ignore it.
+    fn observe_faults(&mut self, _health: RobotHealth) {}
 }
 
 /// The CPG with fixed settings; ignores sensors and commands.
@@ -77,6 +85,28 @@ impl Controller for OpenLoopCpg {
 
     fn joint_targets(&mut self, dt: f32) -> [f32; NUM_JOINTS] {
         self.gait.step(dt)
+    }
+
+    fn cpg(&self) -> (&CpgParams, &Oscillators) {
+        (self.gait.params(), self.gait.oscillators())
+    }
+}
+
+impl OpenLoopCpg {
+    /// New CPG settings (the playground's CPG lab); the oscillators keep their state.
+    pub fn set_params(&mut self, params: CpgParams) -> Result<(), ControlError> {
+        self.gait.set_params(params)?;
+        self.initial.set_params(params)?;
+        Ok(())
+    }
+
+    pub fn set_modulation(&mut self, modulation: Modulation) {
+        self.gait.set_modulation(modulation);
+        self.initial.set_modulation(modulation);
+    }
+
+    pub fn modulation(&self) -> &Modulation {
+        self.gait.modulation()
     }
 }
 
@@ -156,5 +186,9 @@ impl Controller for HealthyCpg {
 
     fn joint_targets(&mut self, dt: f32) -> [f32; NUM_JOINTS] {
         self.actuator.joint_targets(dt)
+    }
+
+    fn cpg(&self) -> (&CpgParams, &Oscillators) {
+        (self.actuator.params(), self.actuator.oscillators())
     }
 }

@@ -23,6 +23,11 @@ pub fn protocol_command(t: f32, sign: f32) -> VelocityCommand {
     }
 }
 
+/// Planar velocity error below which a robot counts as recovered from a sudden fault, m/s.
+pub const RECOVERY_ERROR: f32 = 0.15;
+/// The error is averaged over this window first, so the gait's own sway does not count, s.
+const RECOVERY_WINDOW: f32 = 0.5;
+
 /// What to evaluate.
 #[derive(Clone, Debug)]
 pub struct EvalSpec {
@@ -32,6 +37,22 @@ pub struct EvalSpec {
     pub leg: Leg,
     pub states: Vec<LegState>,
     pub terrain: TerrainKind,
+    /// Sudden faults (Section IV.B): the leg is healthy until this time, then takes its state.
+    pub fault_at: Option<f32>,
+    /// A constant command instead of the protocol's schedule (e.g. 0.5 m/s forward).
+    pub command: Option<VelocityCommand>,
+}
+
+/// How robots recovered from a sudden fault.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct Recovery {
+    /// Robots whose 0.5 s mean planar velocity error fell below 0.15 m/s after the fault.
+    pub recovered: usize,
+    pub robots: usize,
+    /// Seconds from the fault to recovery, over the robots that recovered.
+    pub mean_seconds: Option<f64>,
+    pub median_seconds: Option<f64>,
+    pub max_seconds: Option<f64>,
 }
 
 /// One leg state's figures.
@@ -41,6 +62,8 @@ pub struct StateResult {
     pub robots: usize,
     #[serde(flatten)]
     pub figures: GroupResult,
+    /// Only with sudden faults.
+    pub recovery: Option<Recovery>,
 }
 
 /// States grouped by how many joints failed (the rows of Tables I and II).
@@ -68,28 +91,58 @@ pub struct EvalReport {
     pub total: GroupResult,
 }
 
-/// One robot's run: (survived, Σ squared errors per axis, samples).
+/// One robot's run.
+struct RobotRun {
+    survived: bool,
+    sq: [f64; 3],
+    samples: usize,
+    /// Seconds from a sudden fault until the robot tracked again.
+    recovery: Option<f32>,
+}
+
 fn run_robot(
     controller: &mut dyn Controller,
     spec: &EvalSpec,
     leg_state: LegState,
     robot: usize,
-) -> Result<(bool, [f64; 3], usize), ControlError> {
+) -> Result<RobotRun, ControlError> {
     let config = SimConfig {
         terrain: spec.terrain,
         ..SimConfig::default()
     };
     let seed = spec.seed.wrapping_add(robot as u64);
     let mut sim = Simulation::new(RobotSpec::go1(), config, seed).expect("default config is valid");
-    for (kind, health) in JointKind::ALL.into_iter().zip(leg_state.0) {
-        sim.set_joint_health(JointId::new(spec.leg, kind), health);
+    let apply_faults = |sim: &mut Simulation| {
+        for (kind, health) in JointKind::ALL.into_iter().zip(leg_state.0) {
+            sim.set_joint_health(JointId::new(spec.leg, kind), health);
+        }
+    };
+    if spec.fault_at.is_none() {
+        apply_faults(&mut sim);
     }
     controller.reset();
     let sign = if robot.is_multiple_of(2) { 1.0 } else { -1.0 };
     let steps = (3.0 * SEGMENT_SECONDS / POLICY_DT).round() as usize;
-    let (mut sq, mut n) = ([0.0f64; 3], 0);
+    let window = (RECOVERY_WINDOW / POLICY_DT).round() as usize;
+    let mut recent: std::collections::VecDeque<f32> = Default::default();
+    let mut run = RobotRun {
+        survived: true,
+        sq: [0.0; 3],
+        samples: 0,
+        recovery: None,
+    };
+    let mut faulted_at = None;
     for k in 0..steps {
-        let command = protocol_command(k as f32 * POLICY_DT, sign);
+        let t = k as f32 * POLICY_DT;
+        if let Some(at) = spec.fault_at
+            && faulted_at.is_none()
+            && t >= at
+        {
+            apply_faults(&mut sim);
+            faulted_at = Some(t);
+        }
+        let command = spec.command.unwrap_or_else(|| protocol_command(t, sign));
+        controller.observe_faults(sim.health());
         controller.update(sim.sensors(), command)?;
         for _ in 0..DECIMATION {
             let targets = controller.joint_targets(config.dt);
@@ -97,19 +150,50 @@ fn run_robot(
         }
         let s = sim.sensors();
         if s.fallen() || !s.is_finite() {
-            return Ok((false, sq, n));
+            run.survived = false;
+            return Ok(run);
         }
         let measured = [
             s.base_linear_velocity[0],
             s.base_linear_velocity[1],
             s.base_angular_velocity[2],
         ];
-        for (axis, (c, m)) in command.to_array().iter().zip(measured).enumerate() {
-            sq[axis] += ((c - m) as f64).powi(2);
+        let c = command.to_array();
+        for (axis, (c, m)) in c.iter().zip(measured).enumerate() {
+            run.sq[axis] += ((c - m) as f64).powi(2);
         }
-        n += 1;
+        run.samples += 1;
+        if let Some(t0) = faulted_at
+            && run.recovery.is_none()
+        {
+            recent.push_back(libm::hypotf(c[0] - measured[0], c[1] - measured[1]));
+            if recent.len() > window {
+                recent.pop_front();
+            }
+            let mean = recent.iter().sum::<f32>() / recent.len() as f32;
+            if recent.len() == window && mean < RECOVERY_ERROR {
+                // Recovered at the middle of the window that first tracks again.
+                run.recovery = Some((t - t0 - 0.5 * RECOVERY_WINDOW).max(0.0));
+            }
+        }
     }
-    Ok((true, sq, n))
+    Ok(run)
+}
+
+fn recovery_of(runs: &[&RobotRun]) -> Recovery {
+    let mut times: Vec<f64> = runs
+        .iter()
+        .filter_map(|r| r.recovery.map(f64::from))
+        .collect();
+    times.sort_by(f64::total_cmp);
+    let n = times.len();
+    Recovery {
+        recovered: n,
+        robots: runs.len(),
+        mean_seconds: (n > 0).then(|| times.iter().sum::<f64>() / n as f64),
+        median_seconds: (n > 0).then(|| times[n / 2]),
+        max_seconds: times.last().copied(),
+    }
 }
 
 fn group(faulty_joints: Option<usize>, parts: &[(usize, usize, [f64; 3], usize)]) -> GroupResult {
@@ -137,32 +221,40 @@ pub fn evaluate(
     let jobs: Vec<(usize, usize)> = (0..spec.states.len())
         .flat_map(|s| (0..spec.robots).map(move |r| (s, r)))
         .collect();
-    let results: Vec<(usize, bool, [f64; 3], usize)> = jobs
+    let results: Vec<(usize, RobotRun)> = jobs
         .par_iter()
         .map_init(make, |controller, &(s, r)| {
-            run_robot(controller.as_mut(), spec, spec.states[s], r)
-                .map(|(ok, sq, n)| (s, ok, sq, n))
+            run_robot(controller.as_mut(), spec, spec.states[s], r).map(|run| (s, run))
         })
         .collect::<Result<_, _>>()?;
     // (robots, survived, Σ sq, samples) per state.
     let mut per_state = vec![(0usize, 0usize, [0.0f64; 3], 0usize); spec.states.len()];
-    for (s, ok, sq, n) in results {
-        let p = &mut per_state[s];
+    for (s, run) in &results {
+        let p = &mut per_state[*s];
         p.0 += 1;
-        p.1 += usize::from(ok);
+        p.1 += usize::from(run.survived);
         for a in 0..3 {
-            p.2[a] += sq[a];
+            p.2[a] += run.sq[a];
         }
-        p.3 += n;
+        p.3 += run.samples;
     }
     let states = spec
         .states
         .iter()
         .zip(&per_state)
-        .map(|(state, p)| StateResult {
+        .enumerate()
+        .map(|(k, (state, p))| StateResult {
             state: state.to_string(),
             robots: p.0,
             figures: group(Some(state.num_faulty()), std::slice::from_ref(p)),
+            recovery: spec.fault_at.map(|_| {
+                let runs: Vec<&RobotRun> = results
+                    .iter()
+                    .filter(|(s, _)| *s == k)
+                    .map(|(_, r)| r)
+                    .collect();
+                recovery_of(&runs)
+            }),
         })
         .collect();
     let groups = (0..=3)
@@ -226,6 +318,25 @@ impl EvalReport {
                     "| {} | {:.2} | {:.4} | {:.4} | {:.4} | {:.4} |\n",
                     s.state, f.survival_pct, f.rmse[0], f.rmse[1], f.rmse[2], f.rmse_avg
                 );
+            }
+        }
+        if self.states.iter().any(|s| s.recovery.is_some()) {
+            t += &format!(
+                "\n| leg state | recovered (error < {RECOVERY_ERROR} m/s) | mean s | median s | max s |\n|---|---|---|---|---|\n"
+            );
+            let secs = |v: Option<f64>| v.map_or("–".to_owned(), |v| format!("{v:.2}"));
+            for s in &self.states {
+                if let Some(r) = &s.recovery {
+                    t += &format!(
+                        "| {} | {}/{} | {} | {} | {} |\n",
+                        s.state,
+                        r.recovered,
+                        r.robots,
+                        secs(r.mean_seconds),
+                        secs(r.median_seconds),
+                        secs(r.max_seconds)
+                    );
+                }
             }
         }
         t

@@ -4,8 +4,9 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
-use ftcpg_control::{Controller, HealthyCpg, OpenLoopCpg};
+use ftcpg_control::{Controller, FtCpg, FtCpgOptions, HealthyCpg, LegStateSource, OpenLoopCpg};
 use ftcpg_cpg::{CpgParams, Modulation};
+use ftcpg_env::VelocityCommand;
 use ftcpg_nn::Network;
 use ftcpg_robot::{Leg, LegState, RobotSpec};
 use ftcpg_sim::TerrainKind;
@@ -14,10 +15,13 @@ use ftcpg_train::eval::{EvalSpec, evaluate};
 
 use crate::export::{CARD_FILE, NNEF_FILE};
 
-#[derive(Clone, Copy, Debug, ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum ControllerKind {
     /// π^h driving the CPG (needs --model).
     Healthy,
+    /// FT-CPG: π^h (--model) and π^f (--fault-model), masked by the discriminator
+    /// (--discriminator) or by the true leg state (--oracle).
+    FtCpg,
     /// The CPG with the `ftcpg walk` defaults; ignores commands.
     OpenLoop,
 }
@@ -29,6 +33,27 @@ pub struct EvalArgs {
     /// Model folder (with policy.nnef.tar), e.g. models/healthy.
     #[arg(long)]
     pub model: Option<PathBuf>,
+    /// FT-CPG: the fault policy's model folder, e.g. models/fault_FL.
+    #[arg(long)]
+    pub fault_model: Option<PathBuf>,
+    /// FT-CPG: the discriminator's model folder, e.g. models/discriminator_FL.
+    #[arg(long, conflicts_with = "oracle")]
+    pub discriminator: Option<PathBuf>,
+    /// FT-CPG: mask with the true leg state instead of a discriminator (diagnosis).
+    #[arg(long)]
+    pub oracle: bool,
+    /// FT-CPG ablation: drop π^f's residual joint positions Δq.
+    #[arg(long)]
+    pub no_residual: bool,
+    /// FT-CPG ablation: drop π^f's CPG offsets.
+    #[arg(long)]
+    pub no_fault_cpg: bool,
+    /// Sudden faults: the leg is healthy until this many seconds, then takes each state.
+    #[arg(long)]
+    pub fault_at: Option<f32>,
+    /// A constant command vx,vy,wz instead of the protocol's schedule, e.g. 0.5,0,0.
+    #[arg(long, value_parser = parse_command, allow_hyphen_values = true)]
+    pub command: Option<VelocityCommand>,
     /// Robots per leg state.
     #[arg(long, default_value_t = 100)]
     pub robots: usize,
@@ -48,6 +73,23 @@ pub struct EvalArgs {
     /// Record the figures in the model folder's card.json.
     #[arg(long)]
     pub update_card: bool,
+}
+
+fn parse_command(s: &str) -> Result<VelocityCommand, String> {
+    let v: Vec<f32> = s
+        .split(',')
+        .map(|x| x.trim().parse::<f32>().map_err(|e| format!("'{x}': {e}")))
+        .collect::<Result<_, _>>()?;
+    match v[..] {
+        [vx, vy, wz] if v.iter().all(|x| x.is_finite()) => Ok(VelocityCommand::new(vx, vy, wz)),
+        _ => Err(format!("'{s}' must be three numbers vx,vy,wz")),
+    }
+}
+
+fn load_network(dir: &std::path::Path) -> Result<Network> {
+    let path = dir.join(NNEF_FILE);
+    let bytes = std::fs::read(&path).with_context(|| format!("cannot read {}", path.display()))?;
+    Network::from_nnef(&bytes).with_context(|| format!("bad model {}", path.display()))
 }
 
 fn parse_states(s: &str) -> Result<Vec<LegState>> {
@@ -74,11 +116,7 @@ pub fn eval(args: &EvalArgs) -> Result<()> {
                 .model
                 .as_ref()
                 .context("--controller healthy needs --model DIR")?;
-            let path = dir.join(NNEF_FILE);
-            let bytes =
-                std::fs::read(&path).with_context(|| format!("cannot read {}", path.display()))?;
-            let net = Network::from_nnef(&bytes)
-                .with_context(|| format!("bad model {}", path.display()))?;
+            let net = load_network(dir)?;
             // Check the shape once, up front, with a clear error.
             HealthyCpg::new(net.clone(), CpgParams::default(), &spec)?;
             let spec = spec.clone();
@@ -92,6 +130,60 @@ pub fn eval(args: &EvalArgs) -> Result<()> {
                 format!("healthy CPG policy ({})", dir.display()),
                 Box::new(make),
             )
+        }
+        ControllerKind::FtCpg => {
+            let healthy_dir = args
+                .model
+                .as_ref()
+                .context("--controller ft-cpg needs --model DIR (π^h)")?;
+            let fault_dir = args
+                .fault_model
+                .as_ref()
+                .context("--controller ft-cpg needs --fault-model DIR (π^f)")?;
+            let source = match (&args.discriminator, args.oracle) {
+                (Some(d), false) => LegStateSource::Discriminator(load_network(d)?),
+                (None, true) => LegStateSource::Oracle,
+                _ => bail!("--controller ft-cpg needs --discriminator DIR or --oracle"),
+            };
+            let (healthy, fault) = (load_network(healthy_dir)?, load_network(fault_dir)?);
+            let options = FtCpgOptions {
+                residual: !args.no_residual,
+                fault_cpg: !args.no_fault_cpg,
+            };
+            let build = {
+                let spec = spec.clone();
+                let leg = args.leg;
+                move || {
+                    FtCpg::new(
+                        healthy.clone(),
+                        fault.clone(),
+                        source.clone(),
+                        leg,
+                        options,
+                        CpgParams::default(),
+                        &spec,
+                    )
+                }
+            };
+            let first = build()?;
+            let name = format!(
+                "{}{}{} ({}, {})",
+                first.name(),
+                if options.residual {
+                    ""
+                } else {
+                    ", no residual Δq"
+                },
+                if options.fault_cpg {
+                    ""
+                } else {
+                    ", no fault CPG input"
+                },
+                healthy_dir.display(),
+                fault_dir.display()
+            );
+            let make = move || -> Box<dyn Controller> { Box::new(build().expect("checked above")) };
+            (name, Box::new(make))
         }
         ControllerKind::OpenLoop => {
             let make = move || -> Box<dyn Controller> {
@@ -113,6 +205,8 @@ pub fn eval(args: &EvalArgs) -> Result<()> {
         leg: args.leg,
         states,
         terrain: args.terrain,
+        fault_at: args.fault_at,
+        command: args.command,
     };
     let clock = std::time::Instant::now();
     let report = evaluate(&name, make.as_ref(), &eval_spec)?;
@@ -124,27 +218,22 @@ pub fn eval(args: &EvalArgs) -> Result<()> {
         eprintln!("evaluated in {seconds:.1} s");
     }
     if args.update_card {
-        let dir = args
-            .model
-            .as_ref()
-            .context("--update-card needs --model DIR")?;
+        // FT-CPG's figures belong on the fault policy's card.
+        let dir = match args.controller {
+            ControllerKind::FtCpg => args.fault_model.as_ref(),
+            _ => args.model.as_ref(),
+        }
+        .context("--update-card needs a model folder")?;
         let path = dir.join(CARD_FILE);
         let text = std::fs::read_to_string(&path)
             .with_context(|| format!("cannot read {}", path.display()))?;
         let mut card: serde_json::Value =
             serde_json::from_str(&text).with_context(|| format!("bad card {}", path.display()))?;
-        let command = format!(
-            "ftcpg eval --controller healthy --model {} --robots {} --leg {} --states {} --seed {} --terrain {}",
-            dir.display(),
-            args.robots,
-            args.leg,
-            args.states,
-            args.seed,
-            match args.terrain {
-                TerrainKind::Flat => "flat",
-                TerrainKind::Rough { .. } => "rough",
-            }
-        );
+        let command = std::env::args()
+            .enumerate()
+            .map(|(i, a)| if i == 0 { "ftcpg".to_owned() } else { a })
+            .collect::<Vec<_>>()
+            .join(" ");
         card["evaluation"] =
             serde_json::json!({ "command": command, "report": report, "seconds": seconds });
         write_atomic(&path, serde_json::to_string_pretty(&card)?.as_bytes())

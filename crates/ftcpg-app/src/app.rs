@@ -1,0 +1,279 @@
+//! The eframe app: panels around the 3D view, keyboard steering, clicking joints.
+
+use std::sync::{Arc, Mutex};
+
+use eframe::egui::{self, Key, Sense};
+use eframe::egui_wgpu;
+use ftcpg_env::VelocityCommand;
+use ftcpg_robot::{JointHealth, JointId};
+use glam::Vec3;
+
+use crate::camera::OrbitCamera;
+use crate::hook::{HookRequest, Snapshot, TestHook};
+use crate::models::Models;
+use crate::playground::Playground;
+use crate::render::{Globals, GroundMesh, SceneFrame};
+use crate::scene::{self, MARKER_RADIUS};
+
+/// The command ranges of training (Section III.C.1).
+pub const MAX_COMMAND: [f32; 3] = [0.5, 0.4, 0.8];
+
+pub struct PlaygroundApp {
+    pub playground: Playground,
+    camera: OrbitCamera,
+    ground: GroundMesh,
+    ground_version: u64,
+    /// Whether a GPU was found; without one the 3D view says so and the rest still works.
+    has_3d: bool,
+    hovered: Option<JointId>,
+    /// The 3D view's rectangle last frame, in points.
+    view_rect: egui::Rect,
+    frames: u64,
+    hook: Arc<Mutex<TestHook>>,
+    pub(crate) panels: crate::panels::PanelState,
+}
+
+impl std::fmt::Debug for PlaygroundApp {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PlaygroundApp")
+            .field("playground", &self.playground)
+            .field("frames", &self.frames)
+            .finish_non_exhaustive()
+    }
+}
+
+fn ground_of(playground: &Playground, version: u64) -> GroundMesh {
+    let (p, n, i) = scene::terrain_mesh(playground.sim());
+    Arc::new((version, p, n, i))
+}
+
+impl PlaygroundApp {
+    pub fn new(
+        cc: &eframe::CreationContext<'_>,
+        models: Models,
+        hook: Arc<Mutex<TestHook>>,
+    ) -> Self {
+        let has_3d = match cc.wgpu_render_state.as_ref() {
+            Some(rs) => {
+                crate::render::init(rs, Some(crate::DEPTH_FORMAT));
+                true
+            }
+            None => false,
+        };
+        cc.egui_ctx.set_visuals(egui::Visuals::dark());
+        Self::with_playground(Playground::new(models), has_3d, hook)
+    }
+
+    /// The app without a window (tests).
+    pub fn with_playground(
+        playground: Playground,
+        has_3d: bool,
+        hook: Arc<Mutex<TestHook>>,
+    ) -> Self {
+        let ground = ground_of(&playground, 0);
+        Self {
+            playground,
+            camera: OrbitCamera::default(),
+            ground,
+            ground_version: 0,
+            has_3d,
+            hovered: None,
+            view_rect: egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(800.0, 600.0)),
+            frames: 0,
+            hook,
+            panels: Default::default(),
+        }
+    }
+
+    /// Rebuilds the ground mesh after the terrain changed.
+    pub(crate) fn terrain_changed(&mut self) {
+        self.ground_version += 1;
+        self.ground = ground_of(&self.playground, self.ground_version);
+    }
+
+    fn keyboard(&mut self, ctx: &egui::Context) {
+        if ctx.egui_wants_keyboard_input() {
+            return;
+        }
+        let (cmd, space, reset, pause) = ctx.input(|i| {
+            let axis = |plus: Key, minus: Key| {
+                f32::from(u8::from(i.key_down(plus))) - f32::from(u8::from(i.key_down(minus)))
+            };
+            (
+                [
+                    axis(Key::W, Key::S),
+                    axis(Key::A, Key::D),
+                    axis(Key::Q, Key::E),
+                ],
+                i.key_pressed(Key::Space),
+                i.key_pressed(Key::R),
+                i.key_pressed(Key::P),
+            )
+        });
+        let p = &mut self.playground;
+        p.target_command = VelocityCommand::new(
+            cmd[0] * MAX_COMMAND[0],
+            cmd[1] * MAX_COMMAND[1],
+            cmd[2] * MAX_COMMAND[2],
+        );
+        if space {
+            p.target_command = VelocityCommand::default();
+            p.paused = false;
+        }
+        if pause {
+            p.paused = !p.paused;
+        }
+        if reset {
+            p.reset();
+            self.terrain_changed();
+        }
+    }
+
+    fn apply_hook_requests(&mut self) {
+        let requests = match self.hook.lock() {
+            Ok(mut h) => std::mem::take(&mut h.requests),
+            Err(_) => return,
+        };
+        for r in requests {
+            match r {
+                HookRequest::SetJointHealth(id, health) => {
+                    self.playground.set_joint_health(id, health)
+                }
+                HookRequest::CycleJoint(id) => self.playground.cycle_joint(id),
+                HookRequest::Reset => {
+                    self.playground.reset();
+                    self.terrain_changed();
+                }
+            }
+        }
+    }
+
+    fn pick(&self, pointer: egui::Pos2) -> Option<JointId> {
+        let r = self.view_rect;
+        let aspect = r.width() / r.height().max(1.0);
+        let ndc_x = 2.0 * (pointer.x - r.left()) / r.width() - 1.0;
+        let ndc_y = 1.0 - 2.0 * (pointer.y - r.top()) / r.height();
+        let ray = self.camera.ray(ndc_x, ndc_y, aspect);
+        scene::joint_positions(self.playground.sim())
+            .iter()
+            .enumerate()
+            .filter_map(|(i, p)| ray.hit_sphere(*p, MARKER_RADIUS * 1.4).map(|t| (t, i)))
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .and_then(|(_, i)| JointId::from_index(i))
+    }
+
+    /// Where each joint is on the page, in points (CSS pixels on the web).
+    pub fn joint_screen_positions(&self) -> Vec<Option<[f32; 2]>> {
+        let r = self.view_rect;
+        let aspect = r.width() / r.height().max(1.0);
+        scene::joint_positions(self.playground.sim())
+            .iter()
+            .map(|p| {
+                self.camera.project(*p, aspect).map(|[x, y]| {
+                    [
+                        r.left() + 0.5 * (x + 1.0) * r.width(),
+                        r.top() + 0.5 * (1.0 - y) * r.height(),
+                    ]
+                })
+            })
+            .collect()
+    }
+
+    fn view_3d(&mut self, ui: &mut egui::Ui) {
+        let (rect, response) = ui.allocate_exact_size(ui.available_size(), Sense::click_and_drag());
+        self.view_rect = rect;
+        if response.dragged_by(egui::PointerButton::Primary)
+            || response.dragged_by(egui::PointerButton::Secondary)
+        {
+            let d = response.drag_delta();
+            self.camera.orbit(d.x, d.y);
+        }
+        if response.hovered() {
+            let scroll = ui.input(|i| i.smooth_scroll_delta().y);
+            if scroll != 0.0 {
+                self.camera.zoom(scroll);
+            }
+        }
+        self.hovered = response.hover_pos().and_then(|p| self.pick(p));
+        if response.clicked()
+            && let Some(id) = response.interact_pointer_pos().and_then(|p| self.pick(p))
+        {
+            self.playground.cycle_joint(id);
+        }
+        if let Some(id) = self.hovered {
+            let health = self.playground.sim().health().joint(id);
+            response
+                .clone()
+                .on_hover_text(format!("{id}: {} (click to change)", health_name(health)));
+        }
+        let sim = self.playground.sim();
+        let trunk = Vec3::from_array(sim.sensors().base_position);
+        let dt = ui.input(|i| i.stable_dt).min(0.1);
+        self.camera.follow(trunk, dt);
+        if !self.has_3d {
+            ui.painter().text(
+                rect.center(),
+                egui::Align2::CENTER_CENTER,
+                "no GPU adapter: the 3D view is off (the simulation still runs)",
+                egui::FontId::proportional(16.0),
+                ui.visuals().text_color(),
+            );
+            return;
+        }
+        let aspect = rect.width() / rect.height().max(1.0);
+        let shadow_plane = sim.terrain().height(trunk.x, trunk.y);
+        let frame = SceneFrame {
+            globals: Globals {
+                view_proj: self.camera.view_projection(aspect),
+                light_dir: Vec3::new(0.35, 0.25, -1.0).normalize(),
+                shadow_plane,
+                eye: self.camera.eye(),
+            },
+            instances: scene::robot_instances(sim, self.playground.spec(), self.hovered),
+            ground: self.ground.clone(),
+        };
+        ui.painter()
+            .add(egui_wgpu::Callback::new_paint_callback(rect, frame));
+    }
+
+    fn publish_snapshot(&self, fps: f32) {
+        let snapshot = Snapshot::of(self, fps);
+        if let Ok(mut h) = self.hook.lock() {
+            h.snapshot = snapshot;
+        }
+    }
+
+    pub fn frames(&self) -> u64 {
+        self.frames
+    }
+}
+
+pub fn health_name(h: JointHealth) -> &'static str {
+    match h {
+        JointHealth::Healthy => "healthy",
+        JointHealth::Locked => "locked",
+        JointHealth::PowerLoss => "power loss",
+    }
+}
+
+impl eframe::App for PlaygroundApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        let ctx = ui.ctx().clone();
+        self.apply_hook_requests();
+        self.keyboard(&ctx);
+        let dt = ctx.input(|i| i.unstable_dt) as f64;
+        self.playground.advance(dt);
+        crate::panels::top_bar(self, ui);
+        crate::panels::left_panel(self, ui);
+        crate::panels::right_panel(self, ui);
+        egui::CentralPanel::no_frame().show(ui, |ui| self.view_3d(ui));
+        self.frames += 1;
+        self.publish_snapshot(1.0 / (dt as f32).max(1e-3));
+        ctx.request_repaint();
+    }
+
+    #[cfg(target_arch = "wasm32")]
+    fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
+        Some(&mut *self)
+    }
+}

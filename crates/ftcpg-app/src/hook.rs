@@ -1,0 +1,88 @@
+//! A small read-only window onto the app for tests and scripts (`window.ftcpg` on the web):
+//! base pose, command, joint states and where each joint is on screen; plus a few requests.
+
+use ftcpg_robot::{JointHealth, JointId};
+use serde::Serialize;
+
+use crate::app::{PlaygroundApp, health_name};
+
+/// What the app did last frame.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct Snapshot {
+    pub frames: u64,
+    pub fps: f32,
+    /// Simulated seconds.
+    pub time: f64,
+    pub paused: bool,
+    pub controller: String,
+    pub base_position: [f32; 3],
+    pub yaw: f32,
+    pub fallen: bool,
+    /// The command the controller gets (v_x, v_y, ω_z).
+    pub command: [f32; 3],
+    pub joints: Vec<JointSnapshot>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct JointSnapshot {
+    pub name: String,
+    pub health: &'static str,
+    /// Position on the page, in CSS pixels (points); `null` when behind the camera.
+    pub screen: Option<[f32; 2]>,
+}
+
+impl Snapshot {
+    pub fn of(app: &PlaygroundApp, fps: f32) -> Self {
+        let p = &app.playground;
+        let s = p.sim().sensors();
+        let health = p.sim().health();
+        let screen = app.joint_screen_positions();
+        Snapshot {
+            frames: app.frames(),
+            fps,
+            time: s.time,
+            paused: p.paused,
+            controller: p.choice().label().to_owned(),
+            base_position: s.base_position,
+            yaw: s.yaw(),
+            fallen: s.fallen(),
+            command: p.command().to_array(),
+            joints: JointId::all()
+                .zip(screen)
+                .map(|(id, screen)| JointSnapshot {
+                    name: id.to_string(),
+                    health: health_name(health.joint(id)),
+                    screen,
+                })
+                .collect(),
+        }
+    }
+}
+
+/// Something asked of the app from outside, applied at the start of the next frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum HookRequest {
+    SetJointHealth(JointId, JointHealth),
+    CycleJoint(JointId),
+    Reset,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct TestHook {
+    pub snapshot: Snapshot,
+    pub requests: Vec<HookRequest>,
+}
+
+impl TestHook {
+    /// Parses "FL_calf" and "healthy" / "lock" / "power" into a request; errors name the bad part.
+    pub fn request_health(&mut self, joint: &str, state: &str) -> Result<(), String> {
+        let id: JointId = joint.parse().map_err(|e| format!("{e}"))?;
+        let health: JointHealth = state.parse().map_err(|e| format!("{e}"))?;
+        self.requests.push(HookRequest::SetJointHealth(id, health));
+        Ok(())
+    }
+
+    pub fn state_json(&self) -> String {
+        serde_json::to_string(&self.snapshot).unwrap_or_else(|e| format!("{{\"error\":\"{e}\"}}"))
+    }
+}

@@ -1,0 +1,27 @@
+//! The playground: the Go1, its CPG and the FT-CPG policies live, in the browser and natively.
+//!
+//! The same simulation, controllers and models as the trainer run here; `web.rs` is the only
+//! file that knows about the browser.
+
+pub mod app;
+pub mod camera;
+pub mod history;
+pub mod hook;
+pub mod lab;
+pub mod meshes;
+pub mod models;
+pub mod panels;
+pub mod playground;
+pub mod render;
+pub mod scene;
+#[cfg(target_arch = "wasm32")]
+pub mod web;
+
+pub use app::PlaygroundApp;
+pub use hook::TestHook;
+pub use models::Models;
+pub use playground::{ControllerChoice, Playground};
+
+/// Depth bits eframe allocates for the 3D view (and the format that gives).
+pub const DEPTH_BITS: u8 = 24;
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth24Plus;

@@ -1,0 +1,342 @@
+//! The panels around the 3D view: run controls, command, leg cells, live plots, leg state.
+
+use eframe::egui::{self, Color32, RichText};
+use egui_plot::{Legend, Line, Plot, PlotPoints};
+use ftcpg_robot::{JointHealth, JointId, JointKind, Leg, LegState};
+use ftcpg_sim::TerrainKind;
+
+use crate::app::{MAX_COMMAND, PlaygroundApp, health_name};
+use crate::playground::ControllerChoice;
+use crate::scene::health_color;
+
+/// Which plot the right panel shows.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum PlotTab {
+    #[default]
+    Velocity,
+    Cpg,
+    Gait,
+    LegState,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct PanelState {
+    pub tab: PlotTab,
+    pub show_lab: bool,
+}
+
+pub fn color_of(h: JointHealth) -> Color32 {
+    let [r, g, b, _] = health_color(h);
+    Color32::from_rgb((r * 255.0) as u8, (g * 255.0) as u8, (b * 255.0) as u8)
+}
+
+pub fn top_bar(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
+    egui::Panel::top("top").show(ui, |ui| {
+        ui.horizontal_wrapped(|ui| {
+            ui.heading("ftcpg playground");
+            ui.separator();
+            let p = &mut app.playground;
+            let mut choice = p.choice();
+            egui::ComboBox::from_label("controller")
+                .selected_text(choice.label())
+                .show_ui(ui, |ui| {
+                    for c in [ControllerChoice::Healthy, ControllerChoice::OpenLoop] {
+                        let enabled =
+                            c != ControllerChoice::Healthy || p.models().healthy.is_some();
+                        ui.add_enabled_ui(enabled, |ui| {
+                            ui.selectable_value(&mut choice, c, c.label())
+                        });
+                    }
+                    ui.add_enabled(
+                        false,
+                        egui::Button::new("FT-CPG (fault policy + discriminator: not trained yet)"),
+                    );
+                });
+            if choice != p.choice()
+                && let Err(e) = p.set_controller(choice)
+            {
+                p.message = Some(e);
+            }
+            let mut rough = matches!(p.terrain(), TerrainKind::Rough { .. });
+            if ui.checkbox(&mut rough, "rough terrain (±4 cm)").changed() {
+                p.set_terrain(if rough {
+                    TerrainKind::Rough { amplitude: 0.04 }
+                } else {
+                    TerrainKind::Flat
+                });
+                app.terrain_changed();
+            }
+            ui.separator();
+            let p = &mut app.playground;
+            ui.add(
+                egui::Slider::new(&mut p.time_scale, 0.25..=4.0)
+                    .logarithmic(true)
+                    .text("× real time"),
+            );
+            if ui
+                .button(if p.paused {
+                    "▶ run (P)"
+                } else {
+                    "⏸ pause (P)"
+                })
+                .clicked()
+            {
+                p.paused = !p.paused;
+            }
+            if ui
+                .add_enabled(p.paused, egui::Button::new("step 20 ms"))
+                .clicked()
+            {
+                p.single_step();
+            }
+            if ui.button("reset (R)").clicked() {
+                p.reset();
+                app.terrain_changed();
+            }
+            let p = &app.playground;
+            ui.label(format!("t = {:.2} s", p.sim().time()));
+            if p.sim().sensors().fallen() {
+                ui.label(RichText::new("fallen: press R").color(Color32::from_rgb(240, 90, 80)));
+            }
+        });
+    });
+}
+
+fn command_bar(ui: &mut egui::Ui, label: &str, value: f32, max: f32, unit: &str) {
+    ui.horizontal(|ui| {
+        ui.label(format!("{label} {value:+.2} {unit}"));
+        let frac = 0.5 + 0.5 * value / max;
+        ui.add(egui::ProgressBar::new(frac.clamp(0.0, 1.0)).desired_width(110.0));
+    });
+}
+
+pub fn left_panel(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
+    egui::Panel::left("left")
+        .default_size(250.0)
+        .show(ui, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| {
+                let p = &mut app.playground;
+                ui.strong("Command");
+                let c = p.command();
+                command_bar(ui, "vx", c.vx, MAX_COMMAND[0], "m/s");
+                command_bar(ui, "vy", c.vy, MAX_COMMAND[1], "m/s");
+                command_bar(ui, "ωz", c.wz, MAX_COMMAND[2], "rad/s");
+                ui.label("hold W/S forward/back, A/D left/right, Q/E turn; Space stop");
+                if p.choice() == ControllerChoice::OpenLoop {
+                    ui.label(RichText::new("the open-loop CPG ignores the command").italics());
+                }
+                ui.separator();
+                ui.strong("Joints");
+                ui.label("click a cell or a joint in the view: healthy → locked → power loss");
+                egui::Grid::new("legs").spacing([4.0, 4.0]).show(ui, |ui| {
+                    ui.label("");
+                    for kind in JointKind::ALL {
+                        ui.label(kind.name());
+                    }
+                    ui.end_row();
+                    for leg in Leg::ALL {
+                        ui.label(leg.code());
+                        for kind in JointKind::ALL {
+                            let id = JointId::new(leg, kind);
+                            let h = p.sim().health().joint(id);
+                            let cell = egui::Button::new(
+                                RichText::new(health_name(h)).color(Color32::BLACK).small(),
+                            )
+                            .fill(color_of(h))
+                            .min_size(egui::vec2(62.0, 22.0));
+                            if ui.add(cell).on_hover_text(id.to_string()).clicked() {
+                                p.cycle_joint(id);
+                            }
+                        }
+                        ui.end_row();
+                    }
+                });
+                ui.horizontal(|ui| {
+                    if ui.button("random fault on one leg").clicked() {
+                        p.random_leg_fault();
+                    }
+                    if ui.button("clear faults").clicked() {
+                        p.clear_faults();
+                    }
+                });
+                ui.horizontal(|ui| {
+                    for h in [
+                        JointHealth::Healthy,
+                        JointHealth::Locked,
+                        JointHealth::PowerLoss,
+                    ] {
+                        ui.colored_label(color_of(h), "●");
+                        ui.label(health_name(h));
+                    }
+                });
+                ui.separator();
+                ui.strong("Models");
+                match &p.models().healthy_summary {
+                    Some(s) => ui.label(format!("π^h: {s}")),
+                    None if p.models().healthy.is_some() => ui.label("π^h: bundled"),
+                    None => ui.label("π^h: none bundled"),
+                };
+                for problem in &p.models().problems {
+                    ui.colored_label(Color32::from_rgb(240, 160, 60), problem);
+                }
+                if let Some(m) = &p.message {
+                    ui.colored_label(Color32::from_rgb(240, 160, 60), m);
+                }
+                ui.separator();
+                ui.checkbox(&mut app.panels.show_lab, "CPG lab (open-loop gaits)");
+                if app.panels.show_lab {
+                    crate::lab::lab_panel(app, ui);
+                }
+            });
+        });
+}
+
+pub fn right_panel(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
+    egui::Panel::right("right")
+        .default_size(380.0)
+        .show(ui, |ui| {
+            ui.horizontal(|ui| {
+                let tab = &mut app.panels.tab;
+                ui.selectable_value(tab, PlotTab::Velocity, "velocity");
+                ui.selectable_value(tab, PlotTab::Cpg, "CPG");
+                ui.selectable_value(tab, PlotTab::Gait, "gait");
+                ui.selectable_value(tab, PlotTab::LegState, "leg state");
+            });
+            ui.separator();
+            match app.panels.tab {
+                PlotTab::Velocity => velocity_plots(app, ui),
+                PlotTab::Cpg => cpg_plots(app, ui),
+                PlotTab::Gait => gait_diagram(app, ui),
+                PlotTab::LegState => leg_state(app, ui),
+            }
+        });
+}
+
+fn series(app: &PlaygroundApp, f: impl Fn(&crate::history::Sample) -> f32) -> PlotPoints<'static> {
+    app.playground
+        .history
+        .samples()
+        .iter()
+        .map(|s| [s.time, f(s) as f64])
+        .collect()
+}
+
+fn velocity_plots(app: &PlaygroundApp, ui: &mut egui::Ui) {
+    let h = ((ui.available_height() - 40.0) / 3.0).max(80.0);
+    for (axis, name, unit) in [(0, "v_x", "m/s"), (1, "v_y", "m/s"), (2, "ω_z", "rad/s")] {
+        ui.label(format!("{name} ({unit}): command vs measured"));
+        Plot::new(format!("vel{axis}"))
+            .height(h)
+            .legend(Legend::default())
+            .include_y(-1.0)
+            .include_y(1.0)
+            .allow_drag(false)
+            .allow_zoom(false)
+            .allow_scroll(false)
+            .show(ui, |plot| {
+                plot.line(
+                    Line::new("command", series(app, |s| s.command[axis]))
+                        .color(Color32::LIGHT_GRAY),
+                );
+                plot.line(
+                    Line::new("measured", series(app, |s| s.measured[axis]))
+                        .color(Color32::from_rgb(90, 170, 250)),
+                );
+            });
+    }
+}
+
+pub const LEG_COLORS: [Color32; 4] = [
+    Color32::from_rgb(240, 110, 90),
+    Color32::from_rgb(90, 180, 240),
+    Color32::from_rgb(120, 210, 120),
+    Color32::from_rgb(230, 190, 80),
+];
+
+fn cpg_plots(app: &PlaygroundApp, ui: &mut egui::Ui) {
+    ui.label("amplitude r_x per leg (eq. 1)");
+    Plot::new("amp")
+        .height(140.0)
+        .legend(Legend::default())
+        .include_y(1.0)
+        .include_y(2.0)
+        .show(ui, |plot| {
+            for (l, leg) in Leg::ALL.into_iter().enumerate() {
+                plot.line(
+                    Line::new(leg.code(), series(app, |s| s.amplitude_x[l])).color(LEG_COLORS[l]),
+                );
+            }
+        });
+    ui.label("phase θ per leg (eq. 3), wrapped to [0, 2π)");
+    Plot::new("phase")
+        .height(140.0)
+        .include_y(0.0)
+        .include_y(6.3)
+        .show(ui, |plot| {
+            for (l, leg) in Leg::ALL.into_iter().enumerate() {
+                plot.line(Line::new(leg.code(), series(app, |s| s.phase[l])).color(LEG_COLORS[l]));
+            }
+        });
+    crate::lab::phase_circle(app, ui);
+}
+
+fn gait_diagram(app: &PlaygroundApp, ui: &mut egui::Ui) {
+    ui.label("foot contacts (> 10 N) over the last 10 s, as in the paper's Fig. 6");
+    let (rect, _) = ui.allocate_exact_size(
+        egui::vec2(ui.available_width(), 150.0),
+        egui::Sense::hover(),
+    );
+    let painter = ui.painter_at(rect);
+    let history = &app.playground.history;
+    let now = history.last().map_or(0.0, |s| s.time);
+    let t0 = now - crate::history::HISTORY_SECONDS;
+    let row_h = rect.height() / 4.0;
+    let x_of = |t: f64| {
+        rect.left()
+            + 40.0
+            + ((t - t0) / crate::history::HISTORY_SECONDS) as f32 * (rect.width() - 40.0)
+    };
+    for (l, leg) in Leg::ALL.into_iter().enumerate() {
+        let y = rect.top() + l as f32 * row_h;
+        painter.text(
+            egui::pos2(rect.left() + 4.0, y + row_h * 0.5),
+            egui::Align2::LEFT_CENTER,
+            leg.code(),
+            egui::FontId::monospace(12.0),
+            ui.visuals().text_color(),
+        );
+        for [a, b] in history.stance_intervals(l) {
+            let r = egui::Rect::from_min_max(
+                egui::pos2(x_of(a.max(t0)), y + 3.0),
+                egui::pos2(x_of(b), y + row_h - 3.0),
+            );
+            painter.rect_filled(r, 1.0, LEG_COLORS[l]);
+        }
+    }
+}
+
+fn leg_state(app: &PlaygroundApp, ui: &mut egui::Ui) {
+    ui.label("leg state matrix Z (rows: hip, thigh, calf; columns: healthy, locked, power loss)");
+    let health = app.playground.sim().health();
+    for leg in Leg::ALL {
+        let state = LegState(JointKind::ALL.map(|k| health.joint(JointId::new(leg, k))));
+        ui.horizontal(|ui| {
+            ui.monospace(format!("{} z = {}", leg.code(), state));
+            let z = state.matrix();
+            let (rect, _) = ui.allocate_exact_size(egui::vec2(66.0, 66.0), egui::Sense::hover());
+            let cell = rect.width() / 3.0;
+            for (r, row) in z.iter().enumerate() {
+                for (c, v) in row.iter().enumerate() {
+                    let min = rect.min + egui::vec2(c as f32 * cell, r as f32 * cell);
+                    let shade = (40.0 + 200.0 * v) as u8;
+                    ui.painter().rect_filled(
+                        egui::Rect::from_min_size(min, egui::vec2(cell - 2.0, cell - 2.0)),
+                        2.0,
+                        Color32::from_gray(shade),
+                    );
+                }
+            }
+        });
+    }
+    ui.label(RichText::new("The discriminator's Ẑ appears beside the true Z once its models are trained (FT-CPG issue).").italics());
+}

@@ -1,0 +1,347 @@
+//! The playground without any UI: simulation, controller, command, faults and time.
+//!
+//! Physics runs at the simulation's fixed step (5 ms) and the controller at every 4th step
+//! (50 Hz), exactly as in training; an accumulator converts wall-clock frames into whole steps.
+
+use ftcpg_control::{Controller, HealthyCpg, OpenLoopCpg};
+use ftcpg_cpg::{CpgParams, Gait, Modulation};
+use ftcpg_env::VelocityCommand;
+use ftcpg_robot::{JointHealth, JointId, JointKind, Leg, RobotSpec};
+use ftcpg_sim::{SimConfig, Simulation, SplitMix64, TerrainKind};
+
+use crate::history::History;
+use crate::models::Models;
+
+/// Physics steps per controller update (200 Hz / 50 Hz).
+pub const DECIMATION: u64 = 4;
+/// At most this much simulated time per frame, so a stalled tab does not freeze on catch-up.
+const MAX_FRAME_SECONDS: f64 = 0.1;
+
+/// Which controller drives the robot.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ControllerChoice {
+    /// π^h driving the CPG (needs the bundled healthy model).
+    Healthy,
+    /// The CPG with the CPG lab's settings; ignores the command.
+    OpenLoop,
+}
+
+impl ControllerChoice {
+    pub fn label(self) -> &'static str {
+        match self {
+            ControllerChoice::Healthy => "healthy policy π^h",
+            ControllerChoice::OpenLoop => "open-loop CPG",
+        }
+    }
+}
+
+/// The CPG lab's settings: what the open-loop controller runs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LabSettings {
+    pub params: CpgParams,
+    /// g(μ_x), g(μ_y) and g(ω), the same for every leg.
+    pub mu_x: f32,
+    pub mu_y: f32,
+    pub frequency: f32,
+    pub coupling: f32,
+}
+
+impl Default for LabSettings {
+    fn default() -> Self {
+        Self {
+            params: CpgParams::default(),
+            mu_x: 1.85,
+            mu_y: 1.5,
+            frequency: 2.0,
+            coupling: 1.0,
+        }
+    }
+}
+
+impl LabSettings {
+    pub fn modulation(&self) -> Modulation {
+        Modulation {
+            mu_x: [self.mu_x; 4],
+            mu_y: [self.mu_y; 4],
+            omega: [self.frequency; 4],
+        }
+    }
+
+    pub fn cpg_params(&self) -> CpgParams {
+        self.params.with_uniform_coupling(self.coupling)
+    }
+
+    pub fn set_gait(&mut self, gait: Gait) {
+        self.params = self.params.with_gait(gait);
+    }
+}
+
+/// The running controller; an enum so the CPG lab can retune the open-loop CPG in place.
+enum Active {
+    Healthy(Box<HealthyCpg>),
+    OpenLoop(Box<OpenLoopCpg>),
+}
+
+impl Active {
+    fn get(&self) -> &dyn Controller {
+        match self {
+            Active::Healthy(c) => c.as_ref(),
+            Active::OpenLoop(c) => c.as_ref(),
+        }
+    }
+
+    fn get_mut(&mut self) -> &mut dyn Controller {
+        match self {
+            Active::Healthy(c) => c.as_mut(),
+            Active::OpenLoop(c) => c.as_mut(),
+        }
+    }
+}
+
+/// Everything the playground shows and changes.
+pub struct Playground {
+    spec: RobotSpec,
+    sim: Simulation,
+    controller: Active,
+    choice: ControllerChoice,
+    models: Models,
+    pub lab: LabSettings,
+    /// What the keyboard asks for; `command` follows it at a limited rate.
+    pub target_command: VelocityCommand,
+    command: VelocityCommand,
+    pub time_scale: f64,
+    pub paused: bool,
+    accumulator: f64,
+    terrain: TerrainKind,
+    seed: u64,
+    rng: SplitMix64,
+    pub history: History,
+    /// The last problem worth telling the user (a model that failed to run, say).
+    pub message: Option<String>,
+}
+
+impl std::fmt::Debug for Playground {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Playground")
+            .field("time", &self.sim.time())
+            .field("controller", &self.choice)
+            .finish_non_exhaustive()
+    }
+}
+
+fn sim_config(terrain: TerrainKind) -> SimConfig {
+    SimConfig {
+        terrain,
+        ..SimConfig::default()
+    }
+}
+
+impl Playground {
+    /// Starts with the healthy policy when its model is bundled, else the open-loop CPG.
+    pub fn new(models: Models) -> Self {
+        let spec = RobotSpec::go1();
+        let terrain = TerrainKind::Flat;
+        let sim = Simulation::new(spec.clone(), sim_config(terrain), 0)
+            .expect("the default simulation config is valid");
+        let lab = LabSettings::default();
+        let open_loop = open_loop(&spec, &lab).expect("the default CPG settings are valid");
+        let mut playground = Self {
+            spec,
+            sim,
+            controller: Active::OpenLoop(Box::new(open_loop)),
+            choice: ControllerChoice::OpenLoop,
+            models,
+            lab,
+            target_command: VelocityCommand::default(),
+            command: VelocityCommand::default(),
+            time_scale: 1.0,
+            paused: false,
+            accumulator: 0.0,
+            terrain,
+            seed: 0,
+            rng: SplitMix64::new(0x5eed),
+            history: History::default(),
+            message: None,
+        };
+        if playground.models.healthy.is_some() {
+            // The bundled model was checked when it was loaded.
+            let _ = playground.set_controller(ControllerChoice::Healthy);
+        }
+        playground
+    }
+
+    pub fn sim(&self) -> &Simulation {
+        &self.sim
+    }
+
+    pub fn spec(&self) -> &RobotSpec {
+        &self.spec
+    }
+
+    pub fn controller(&self) -> &dyn Controller {
+        self.controller.get()
+    }
+
+    pub fn choice(&self) -> ControllerChoice {
+        self.choice
+    }
+
+    pub fn models(&self) -> &Models {
+        &self.models
+    }
+
+    pub fn command(&self) -> VelocityCommand {
+        self.command
+    }
+
+    pub fn terrain(&self) -> TerrainKind {
+        self.terrain
+    }
+
+    /// Switches controller; the robot keeps its state, the new controller starts its CPG.
+    pub fn set_controller(&mut self, choice: ControllerChoice) -> Result<(), String> {
+        let controller = match choice {
+            ControllerChoice::Healthy => {
+                let net = self
+                    .models
+                    .healthy
+                    .clone()
+                    .ok_or("no healthy model is bundled (train one: see the README)")?;
+                Active::Healthy(Box::new(
+                    HealthyCpg::new(net, CpgParams::default(), &self.spec)
+                        .map_err(|e| e.to_string())?,
+                ))
+            }
+            ControllerChoice::OpenLoop => Active::OpenLoop(Box::new(
+                open_loop(&self.spec, &self.lab).map_err(|e| e.to_string())?,
+            )),
+        };
+        self.controller = controller;
+        self.choice = choice;
+        Ok(())
+    }
+
+    /// Retunes the open-loop CPG to the lab's settings; its oscillators keep their phases, so
+    /// the gait morphs while the robot walks.
+    pub fn apply_lab(&mut self) -> Result<(), String> {
+        if let Active::OpenLoop(c) = &mut self.controller {
+            c.set_params(self.lab.cpg_params())
+                .map_err(|e| e.to_string())?;
+            c.set_modulation(self.lab.modulation());
+        }
+        Ok(())
+    }
+
+    /// A new episode on the current terrain: robot standing, healthy, command zero.
+    pub fn reset(&mut self) {
+        self.seed = self.seed.wrapping_add(1);
+        self.sim = Simulation::new(self.spec.clone(), sim_config(self.terrain), self.seed)
+            .expect("the playground's simulation config is valid");
+        self.controller.get_mut().reset();
+        self.command = VelocityCommand::default();
+        self.target_command = VelocityCommand::default();
+        self.accumulator = 0.0;
+        self.history = History::default();
+        self.message = None;
+    }
+
+    pub fn set_terrain(&mut self, terrain: TerrainKind) {
+        self.terrain = terrain;
+        self.reset();
+    }
+
+    /// healthy → locked → power loss → healthy, effective from the next physics step.
+    pub fn cycle_joint(&mut self, id: JointId) {
+        let next = match self.sim.health().joint(id) {
+            JointHealth::Healthy => JointHealth::Locked,
+            JointHealth::Locked => JointHealth::PowerLoss,
+            JointHealth::PowerLoss => JointHealth::Healthy,
+        };
+        self.sim.set_joint_health(id, next);
+    }
+
+    pub fn set_joint_health(&mut self, id: JointId, health: JointHealth) {
+        self.sim.set_joint_health(id, health);
+    }
+
+    /// Every joint of one random leg gets a random state, at least one of them faulty.
+    pub fn random_leg_fault(&mut self) {
+        let leg = Leg::ALL[self.rng.below(4) as usize];
+        // Leg states 1..27 are the 26 with at least one fault.
+        let index = 1 + self.rng.below(26) as usize;
+        let state = ftcpg_robot::LegState::from_index(index).expect("index below 27");
+        for (kind, health) in JointKind::ALL.into_iter().zip(state.0) {
+            self.sim.set_joint_health(JointId::new(leg, kind), health);
+        }
+    }
+
+    pub fn clear_faults(&mut self) {
+        for id in JointId::all() {
+            self.sim.set_joint_health(id, JointHealth::Healthy);
+        }
+    }
+
+    /// Advances by `real_seconds` of wall clock × the time scale, in whole physics steps.
+    /// Returns the number of physics steps taken.
+    pub fn advance(&mut self, real_seconds: f64) -> u64 {
+        if self.paused || !real_seconds.is_finite() || real_seconds <= 0.0 {
+            return 0;
+        }
+        let dt = self.sim.config().dt as f64;
+        self.accumulator += real_seconds.min(MAX_FRAME_SECONDS) * self.time_scale;
+        let mut steps = 0;
+        while self.accumulator >= dt {
+            self.accumulator -= dt;
+            self.physics_step();
+            steps += 1;
+        }
+        steps
+    }
+
+    /// One controller period (4 physics steps), for single-stepping while paused.
+    pub fn single_step(&mut self) {
+        for _ in 0..DECIMATION {
+            self.physics_step();
+        }
+    }
+
+    fn physics_step(&mut self) {
+        if self.sim.steps().is_multiple_of(DECIMATION) {
+            self.follow_target_command();
+            let command = self.command;
+            if let Err(e) = self
+                .controller
+                .get_mut()
+                .update(self.sim.sensors(), command)
+            {
+                self.message = Some(format!(
+                    "{}: {e}; switched to the open-loop CPG",
+                    self.controller.get().name()
+                ));
+                let _ = self.set_controller(ControllerChoice::OpenLoop);
+            }
+            self.history
+                .record(&self.sim, self.command, self.controller.get());
+        }
+        let dt = self.sim.config().dt;
+        let targets = self.controller.get_mut().joint_targets(dt);
+        self.sim.step(&targets);
+    }
+
+    /// The command moves towards the keyboard's at 2 units/s, as an operator's stick would.
+    fn follow_target_command(&mut self) {
+        let max = 2.0 * DECIMATION as f32 * self.sim.config().dt;
+        let toward = |c: f32, t: f32| c + (t - c).clamp(-max, max);
+        let (c, t) = (self.command, self.target_command);
+        self.command =
+            VelocityCommand::new(toward(c.vx, t.vx), toward(c.vy, t.vy), toward(c.wz, t.wz));
+    }
+}
+
+fn open_loop(
+    spec: &RobotSpec,
+    lab: &LabSettings,
+) -> Result<OpenLoopCpg, ftcpg_control::ControlError> {
+    OpenLoopCpg::new(lab.cpg_params(), lab.modulation(), spec)
+}

@@ -1,0 +1,82 @@
+//! The browser entry point and `window.ftcpg`, the page's read-only test hook.
+
+use std::sync::{Arc, Mutex};
+
+use wasm_bindgen::prelude::*;
+
+use crate::{Models, PlaygroundApp, TestHook};
+
+/// A running playground, as JavaScript holds it.
+#[wasm_bindgen]
+pub struct WebHandle {
+    runner: eframe::WebRunner,
+    hook: Arc<Mutex<TestHook>>,
+}
+
+#[wasm_bindgen]
+impl WebHandle {
+    /// The last frame as JSON: time, base pose, command, controller, joints with health and
+    /// on-page position.
+    pub fn state(&self) -> String {
+        self.hook
+            .lock()
+            .map(|h| h.state_json())
+            .unwrap_or_else(|_| "{\"error\":\"the app stopped\"}".into())
+    }
+
+    /// Sets a joint's health ("FL_calf", "healthy" | "lock" | "power") from the next frame.
+    #[wasm_bindgen(js_name = setJointHealth)]
+    pub fn set_joint_health(&self, joint: &str, state: &str) -> Result<(), JsValue> {
+        let mut hook = self
+            .hook
+            .lock()
+            .map_err(|_| JsValue::from_str("the app stopped"))?;
+        hook.request_health(joint, state)
+            .map_err(|e| JsValue::from_str(&e))
+    }
+
+    /// A message if the app panicked (it then stops drawing).
+    #[wasm_bindgen(js_name = panicMessage)]
+    pub fn panic_message(&self) -> Option<String> {
+        self.runner.panic_summary().map(|s| s.message())
+    }
+}
+
+/// WebGPU when the browser gives an adapter, WebGL2 otherwise.
+fn web_options() -> eframe::WebOptions {
+    eframe::WebOptions {
+        depth_buffer: crate::DEPTH_BITS,
+        ..Default::default()
+    }
+}
+
+/// Starts the playground on the canvas with id `canvas_id`.
+#[wasm_bindgen]
+pub async fn start(canvas_id: &str) -> Result<WebHandle, JsValue> {
+    console_error_panic_hook::set_once();
+    let document = web_sys::window()
+        .and_then(|w| w.document())
+        .ok_or_else(|| JsValue::from_str("no document"))?;
+    let canvas = document
+        .get_element_by_id(canvas_id)
+        .ok_or_else(|| JsValue::from_str(&format!("no element with id {canvas_id}")))?
+        .dyn_into::<web_sys::HtmlCanvasElement>()
+        .map_err(|_| JsValue::from_str(&format!("#{canvas_id} is not a canvas")))?;
+    let hook = Arc::new(Mutex::new(TestHook::default()));
+    let runner = eframe::WebRunner::new();
+    let app_hook = hook.clone();
+    runner
+        .start(
+            canvas,
+            web_options(),
+            Box::new(move |cc| {
+                Ok(Box::new(PlaygroundApp::new(
+                    cc,
+                    Models::bundled(),
+                    app_hook,
+                )))
+            }),
+        )
+        .await?;
+    Ok(WebHandle { runner, hook })
+}

@@ -1,0 +1,90 @@
+//! The playground's logic without a window: the bundled π^h walks where the keyboard says,
+//! faults take effect at once, the accumulator keeps physics on its fixed step, and the CPG
+//! lab retunes the open-loop gait.
+#![cfg(not(target_arch = "wasm32"))]
+
+use ftcpg_app::{ControllerChoice, Models, Playground};
+use ftcpg_cpg::Gait;
+use ftcpg_env::VelocityCommand;
+use ftcpg_robot::{JointHealth, JointId};
+
+fn run_seconds(p: &mut Playground, seconds: f64) {
+    // 60 frames per second of wall clock, as a browser would call it.
+    for _ in 0..(seconds * 60.0) as usize {
+        p.advance(1.0 / 60.0);
+    }
+}
+
+#[test]
+fn the_bundled_policy_walks_where_the_command_says() {
+    let models = Models::bundled();
+    assert!(models.problems.is_empty(), "{:?}", models.problems);
+    let mut p = Playground::new(models);
+    assert_eq!(p.choice(), ControllerChoice::Healthy);
+    run_seconds(&mut p, 1.0);
+    let start = p.sim().sensors().base_position;
+    p.target_command = VelocityCommand::new(0.5, 0.0, 0.0);
+    run_seconds(&mut p, 4.0);
+    let end = p.sim().sensors().base_position;
+    assert!(
+        (p.sim().time() - 5.0).abs() < 0.011,
+        "fixed steps keep real time: {}",
+        p.sim().time()
+    );
+    assert!(end[0] - start[0] > 1.0, "walked {:.2} m", end[0] - start[0]);
+    assert!(!p.sim().sensors().fallen());
+    assert!(
+        (p.command().vx - 0.5).abs() < 1e-6,
+        "the command ramps to the keyboard's"
+    );
+}
+
+#[test]
+fn faults_cycle_and_take_effect_at_once() {
+    let mut p = Playground::new(Models::none());
+    assert_eq!(
+        p.choice(),
+        ControllerChoice::OpenLoop,
+        "no model: the open-loop CPG"
+    );
+    let calf: JointId = "FL_calf".parse().unwrap();
+    let health = |p: &Playground| p.sim().health().joint(calf);
+    p.cycle_joint(calf);
+    assert_eq!(health(&p), JointHealth::Locked);
+    p.cycle_joint(calf);
+    assert_eq!(health(&p), JointHealth::PowerLoss);
+    p.cycle_joint(calf);
+    assert_eq!(health(&p), JointHealth::Healthy);
+    p.random_leg_fault();
+    assert!(JointId::all().any(|id| p.sim().health().joint(id) != JointHealth::Healthy));
+    p.clear_faults();
+    assert!(JointId::all().all(|id| p.sim().health().joint(id) == JointHealth::Healthy));
+    // Every joint unpowered at once: nothing breaks, the robot just lies down.
+    for id in JointId::all() {
+        p.set_joint_health(id, JointHealth::PowerLoss);
+    }
+    run_seconds(&mut p, 2.0);
+    assert!(p.sim().sensors().is_finite());
+}
+
+#[test]
+fn pause_time_scale_and_the_cpg_lab() {
+    let mut p = Playground::new(Models::none());
+    p.paused = true;
+    assert_eq!(p.advance(0.05), 0);
+    p.single_step();
+    assert_eq!(p.sim().steps(), 4);
+    p.paused = false;
+    p.time_scale = 0.25;
+    assert_eq!(p.advance(0.08), 4, "a quarter of 80 ms is four 5 ms steps");
+    assert_eq!(p.advance(f64::NAN), 0);
+    p.lab.set_gait(Gait::Pronk);
+    p.lab.frequency = 1.5;
+    p.apply_lab().unwrap();
+    let (params, _) = p.controller().cpg();
+    assert_eq!(params.gait, Gait::Pronk);
+    assert!(
+        p.set_controller(ControllerChoice::Healthy).is_err(),
+        "no model bundled in Models::none()"
+    );
+}

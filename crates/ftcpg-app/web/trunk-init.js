@@ -1,0 +1,12 @@
+// Trunk's initializer: after the module loads, start the playground and expose window.ftcpg.
+export default function initializer() {
+  return {
+    onSuccess: async (wasm) => {
+      const handle = await wasm.start("ftcpg");
+      window.ftcpg = {
+        state: () => JSON.parse(handle.state()),
+        setJointHealth: (joint, state) => handle.setJointHealth(joint, state),
+      };
+    },
+  };
+}

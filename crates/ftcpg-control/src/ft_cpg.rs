@@ -1,0 +1,221 @@
+//! The FT-CPG controller (Section III.C.2 and the deployment rule of Section III.C): π^h and
+//! π^f drive one CPG; a leg-state estimate ẑ masks π^f out whenever it says "healthy".
+
+use std::collections::VecDeque;
+
+use ftcpg_cpg::{CpgParams, Oscillators};
+use ftcpg_env::layout::{FAULT_ACTION_DIM, FAULT_OBS_DIM, HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM};
+use ftcpg_env::{CpgActuator, VelocityCommand};
+use ftcpg_nn::Network;
+use ftcpg_robot::{JointId, JointKind, Leg, LegState, NUM_JOINTS, RobotHealth, RobotSpec};
+use ftcpg_sim::Sensors;
+
+use crate::{ControlError, Controller, check_shape};
+
+/// Steps of s^h history the discriminator reads.
+pub const DISCRIMINATOR_HISTORY: usize = 10;
+
+/// Where ẑ comes from.
+#[derive(Clone, Debug)]
+pub enum LegStateSource {
+    /// The true leg state (diagnosis; the paper's discriminator-free upper bound).
+    Oracle,
+    /// A discriminator mapping the last 10 s^h (flattened, 730) to 9 logits (3 joints × 3).
+    Discriminator(Network),
+}
+
+/// The paper's ablations (Tables I and II) as switches.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FtCpgOptions {
+    /// Use π^f's residual joint positions Δq (off: "No-Residual joint position").
+    pub residual: bool,
+    /// Use π^f's CPG offsets (off: "No-Fault CPG input").
+    pub fault_cpg: bool,
+}
+
+impl Default for FtCpgOptions {
+    fn default() -> Self {
+        Self {
+            residual: true,
+            fault_cpg: true,
+        }
+    }
+}
+
+#[derive(Debug)]
+pub struct FtCpg {
+    healthy: Network,
+    fault: Network,
+    source: LegStateSource,
+    options: FtCpgOptions,
+    leg: Leg,
+    actuator: CpgActuator,
+    true_state: LegState,
+    estimate: LegState,
+    /// The discriminator's probabilities per joint (healthy, locked, power loss).
+    probabilities: [[f32; 3]; 3],
+    history: VecDeque<[f32; HEALTHY_OBS_DIM]>,
+}
+
+impl FtCpg {
+    pub fn new(
+        healthy: Network,
+        fault: Network,
+        source: LegStateSource,
+        leg: Leg,
+        options: FtCpgOptions,
+        params: CpgParams,
+        spec: &RobotSpec,
+    ) -> Result<Self, ControlError> {
+        check_shape(
+            &healthy,
+            "healthy policy",
+            HEALTHY_OBS_DIM,
+            HEALTHY_ACTION_DIM,
+        )?;
+        check_shape(&fault, "fault policy", FAULT_OBS_DIM, FAULT_ACTION_DIM)?;
+        if let LegStateSource::Discriminator(d) = &source {
+            check_shape(
+                d,
+                "discriminator",
+                DISCRIMINATOR_HISTORY * HEALTHY_OBS_DIM,
+                9,
+            )?;
+        }
+        params.validate()?;
+        Ok(Self {
+            healthy,
+            fault,
+            source,
+            options,
+            leg,
+            actuator: CpgActuator::new(params, spec),
+            true_state: LegState::HEALTHY,
+            estimate: LegState::HEALTHY,
+            probabilities: [[1.0, 0.0, 0.0]; 3],
+            history: VecDeque::with_capacity(DISCRIMINATOR_HISTORY),
+        })
+    }
+
+    /// The leg state the controller acts on (ẑ), and the discriminator's probabilities.
+    pub fn estimate(&self) -> (LegState, [[f32; 3]; 3]) {
+        (self.estimate, self.probabilities)
+    }
+
+    pub fn leg(&self) -> Leg {
+        self.leg
+    }
+
+    fn estimate_leg_state(&mut self) -> Result<LegState, ControlError> {
+        match &self.source {
+            LegStateSource::Oracle => {
+                self.probabilities = self.true_state.matrix();
+                Ok(self.true_state)
+            }
+            LegStateSource::Discriminator(net) => {
+                // Until 10 steps exist, the oldest one stands in for the missing ones.
+                let oldest = *self.history.front().expect("update pushed one");
+                let mut input = Vec::with_capacity(DISCRIMINATOR_HISTORY * HEALTHY_OBS_DIM);
+                for _ in self.history.len()..DISCRIMINATOR_HISTORY {
+                    input.extend_from_slice(&oldest);
+                }
+                for s in &self.history {
+                    input.extend_from_slice(s);
+                }
+                let logits = net.run(&input)?;
+                let mut state = LegState::HEALTHY;
+                for j in 0..3 {
+                    let l = &logits[3 * j..3 * j + 3];
+                    let max = l.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+                    let e: Vec<f32> = l.iter().map(|v| libm::expf(v - max)).collect();
+                    let sum: f32 = e.iter().sum();
+                    self.probabilities[j] = [e[0] / sum, e[1] / sum, e[2] / sum];
+                    let best = (0..3)
+                        .max_by(|&a, &b| {
+                            self.probabilities[j][a].total_cmp(&self.probabilities[j][b])
+                        })
+                        .unwrap_or(0);
+                    state.0[j] = ftcpg_robot::JointHealth::from_label(best)
+                        .unwrap_or(ftcpg_robot::JointHealth::Healthy);
+                }
+                Ok(state)
+            }
+        }
+    }
+}
+
+/// a^f ← (1 − mask) · a^f with mask = (ẑ == healthy), then the ablation switches.
+pub fn masked_fault_action(
+    action: &[f32; FAULT_ACTION_DIM],
+    estimate: LegState,
+    options: FtCpgOptions,
+) -> [f32; FAULT_ACTION_DIM] {
+    if estimate.is_healthy() {
+        return [0.0; FAULT_ACTION_DIM];
+    }
+    let mut a = *action;
+    if !options.fault_cpg {
+        a[..12].fill(0.0);
+    }
+    if !options.residual {
+        a[12..].fill(0.0);
+    }
+    a
+}
+
+impl Controller for FtCpg {
+    fn name(&self) -> &str {
+        match self.source {
+            LegStateSource::Oracle => "FT-CPG (oracle leg state)",
+            LegStateSource::Discriminator(_) => "FT-CPG",
+        }
+    }
+
+    fn reset(&mut self) {
+        self.actuator.reset();
+        self.history.clear();
+        self.estimate = LegState::HEALTHY;
+        self.probabilities = [[1.0, 0.0, 0.0]; 3];
+    }
+
+    fn observe_faults(&mut self, health: RobotHealth) {
+        self.true_state = LegState(JointKind::ALL.map(|k| health.joint(JointId::new(self.leg, k))));
+    }
+
+    fn update(&mut self, sensors: &Sensors, command: VelocityCommand) -> Result<(), ControlError> {
+        let s_h = self.actuator.healthy_observation(sensors, command);
+        if self.history.len() == DISCRIMINATOR_HISTORY {
+            self.history.pop_front();
+        }
+        self.history.push_back(s_h);
+        let healthy: [f32; HEALTHY_ACTION_DIM] =
+            to_array(self.healthy.run(&s_h)?, "healthy policy")?;
+        self.estimate = self.estimate_leg_state()?;
+        let s_f = self
+            .actuator
+            .fault_observation(sensors, command, self.estimate);
+        let fault: [f32; FAULT_ACTION_DIM] = to_array(self.fault.run(&s_f)?, "fault policy")?;
+        let fault = masked_fault_action(&fault, self.estimate, self.options);
+        self.actuator.set_actions(&healthy, Some(&fault));
+        Ok(())
+    }
+
+    fn joint_targets(&mut self, dt: f32) -> [f32; NUM_JOINTS] {
+        self.actuator.joint_targets(dt)
+    }
+
+    fn cpg(&self) -> (&CpgParams, &Oscillators) {
+        (self.actuator.params(), self.actuator.oscillators())
+    }
+}
+
+fn to_array<const N: usize>(v: Vec<f32>, role: &'static str) -> Result<[f32; N], ControlError> {
+    let got = v.len();
+    v.try_into().map_err(|_| ControlError::Shape {
+        role,
+        got_in: 0,
+        got_out: got,
+        want_in: 0,
+        want_out: N,
+    })
+}

@@ -1,0 +1,142 @@
+//! The FT-CPG controller: masking keeps π^f out of the healthy gait, the ablation switches,
+//! and a discriminator's logits become ẑ; models of the wrong shape are refused.
+
+use ftcpg_control::{
+    Controller, FtCpg, FtCpgOptions, HealthyCpg, LegStateSource, masked_fault_action,
+};
+use ftcpg_cpg::CpgParams;
+use ftcpg_env::VelocityCommand;
+use ftcpg_nn::{DenseLayer, MlpWeights, Network, write_nnef};
+use ftcpg_robot::{JointHealth, JointId, Leg, LegState, RobotSpec};
+use ftcpg_sim::{SimConfig, Simulation};
+
+/// A one-layer network with a small deterministic weight pattern and the given bias.
+fn net(inputs: usize, bias: Vec<f32>) -> Network {
+    let outputs = bias.len();
+    let w = MlpWeights {
+        input_mean: vec![0.0; inputs],
+        input_scale: vec![1.0; inputs],
+        input_clip: 5.0,
+        layers: vec![DenseLayer {
+            inputs,
+            outputs,
+            weight: (0..inputs * outputs)
+                .map(|i| 0.002 * ((i % 11) as f32 - 5.0))
+                .collect(),
+            bias,
+        }],
+    };
+    Network::from_nnef(&write_nnef(&w).unwrap()).unwrap()
+}
+
+fn ft_cpg(source: LegStateSource, fault_bias: f32) -> FtCpg {
+    FtCpg::new(
+        net(73, vec![0.1; 12]),
+        net(106, vec![fault_bias; 24]),
+        source,
+        Leg::FrontLeft,
+        FtCpgOptions::default(),
+        CpgParams::default(),
+        &RobotSpec::go1(),
+    )
+    .unwrap()
+}
+
+fn run(controller: &mut dyn Controller, sim: &mut Simulation, steps: usize) -> Vec<[f32; 12]> {
+    let mut out = Vec::new();
+    for _ in 0..steps {
+        controller.observe_faults(sim.health());
+        controller
+            .update(sim.sensors(), VelocityCommand::new(0.3, 0.0, 0.0))
+            .unwrap();
+        for _ in 0..4 {
+            let t = controller.joint_targets(0.005);
+            sim.step(&t);
+            out.push(t);
+        }
+    }
+    out
+}
+
+#[test]
+fn a_healthy_estimate_masks_the_fault_policy_out() {
+    let spec = RobotSpec::go1();
+    let mut a = Simulation::new(spec.clone(), SimConfig::default(), 3).unwrap();
+    let mut b = Simulation::new(spec.clone(), SimConfig::default(), 3).unwrap();
+    let mut healthy = HealthyCpg::new(net(73, vec![0.1; 12]), CpgParams::default(), &spec).unwrap();
+    // π^f's outputs are large: if the mask let them through, the targets would differ.
+    let mut ft = ft_cpg(LegStateSource::Oracle, 0.9);
+    assert_eq!(run(&mut healthy, &mut a, 40), run(&mut ft, &mut b, 40));
+
+    // With a fault, π^f acts and the gait changes.
+    let calf = JointId::new(Leg::FrontLeft, ftcpg_robot::JointKind::Calf);
+    let mut c = Simulation::new(spec.clone(), SimConfig::default(), 3).unwrap();
+    let mut d = Simulation::new(spec.clone(), SimConfig::default(), 3).unwrap();
+    c.set_joint_health(calf, JointHealth::Locked);
+    d.set_joint_health(calf, JointHealth::Locked);
+    let mut healthy = HealthyCpg::new(net(73, vec![0.1; 12]), CpgParams::default(), &spec).unwrap();
+    let mut ft = ft_cpg(LegStateSource::Oracle, 0.9);
+    assert_ne!(run(&mut healthy, &mut c, 10), run(&mut ft, &mut d, 10));
+    let (estimate, probabilities) = ft.estimate();
+    assert_eq!(estimate.to_string(), "(0, 0, 1)");
+    assert_eq!(probabilities[2], [0.0, 1.0, 0.0]);
+}
+
+#[test]
+fn ablations_zero_their_half_of_the_fault_action() {
+    let a = [0.7; 24];
+    let faulty = LegState([
+        JointHealth::Healthy,
+        JointHealth::PowerLoss,
+        JointHealth::Healthy,
+    ]);
+    assert_eq!(
+        masked_fault_action(&a, LegState::HEALTHY, FtCpgOptions::default()),
+        [0.0; 24]
+    );
+    assert_eq!(masked_fault_action(&a, faulty, FtCpgOptions::default()), a);
+    let no_residual = masked_fault_action(
+        &a,
+        faulty,
+        FtCpgOptions {
+            residual: false,
+            fault_cpg: true,
+        },
+    );
+    assert!(
+        no_residual[..12].iter().all(|v| *v == 0.7) && no_residual[12..].iter().all(|v| *v == 0.0)
+    );
+    let no_cpg = masked_fault_action(
+        &a,
+        faulty,
+        FtCpgOptions {
+            residual: true,
+            fault_cpg: false,
+        },
+    );
+    assert!(no_cpg[..12].iter().all(|v| *v == 0.0) && no_cpg[12..].iter().all(|v| *v == 0.7));
+}
+
+#[test]
+fn the_discriminator_picks_the_most_probable_state_per_joint() {
+    // Logits favour healthy hip, power-lost thigh, locked calf.
+    let logits = vec![5.0, 0.0, 0.0, 0.0, 0.0, 5.0, 0.0, 5.0, 0.0];
+    let mut ft = ft_cpg(LegStateSource::Discriminator(net(730, logits)), 0.0);
+    let mut sim = Simulation::new(RobotSpec::go1(), SimConfig::default(), 0).unwrap();
+    run(&mut ft, &mut sim, 3);
+    let (estimate, p) = ft.estimate();
+    assert_eq!(estimate.to_string(), "(0, 2, 1)");
+    assert!(p[1][2] > 0.9 && (p[0].iter().sum::<f32>() - 1.0).abs() < 1e-5);
+
+    let wrong = FtCpg::new(
+        net(73, vec![0.0; 12]),
+        net(106, vec![0.0; 24]),
+        LegStateSource::Discriminator(net(73, vec![0.0; 9])),
+        Leg::HindRight,
+        FtCpgOptions::default(),
+        CpgParams::default(),
+        &RobotSpec::go1(),
+    )
+    .unwrap_err();
+    assert!(wrong.to_string().contains("discriminator"), "{wrong}");
+}

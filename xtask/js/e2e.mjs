@@ -1,0 +1,94 @@
+// End-to-end test of the served playground in headless Chromium (Playwright):
+// first frame; hold W for 3 s and the robot moves forward; click the FL calf joint and it
+// locks; a screenshot that is not blank (kept as an artifact).
+//
+// usage: FTCPG_TOOLS=<dir with node_modules> node e2e.mjs <url> <screenshot.png>
+import { createRequire } from "node:module";
+import path from "node:path";
+
+// ES modules ignore NODE_PATH, so resolve playwright-core from the tools folder explicitly.
+const require = createRequire(path.join(process.env.FTCPG_TOOLS || ".", "package.json"));
+const { chromium } = require("playwright-core");
+
+const [url, screenshotPath] = process.argv.slice(2);
+const fail = (msg) => {
+  console.error(`e2e: FAIL: ${msg}`);
+  process.exitCode = 1;
+  throw new Error(msg);
+};
+
+const browser = await chromium.launch({
+  executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
+  headless: true,
+  args: [
+    "--no-sandbox", "--disable-quic", "--no-first-run", "--disable-background-networking",
+    "--disable-component-update", "--disable-sync", "--use-angle=swiftshader",
+    "--enable-unsafe-swiftshader", "--ignore-gpu-blocklist",
+  ],
+});
+try {
+  const page = await browser.newPage({ viewport: { width: 1400, height: 860 } });
+  page.on("console", (m) => console.log(`[page ${m.type()}] ${m.text()}`));
+  page.on("pageerror", (e) => console.log(`[page error] ${e}`));
+  await page.goto(url);
+  await page.waitForFunction(
+    () => window.ftcpg && (window.ftcpg.error || window.ftcpg.state().frames > 3),
+    null, { timeout: 180_000, polling: 250 });
+  const state = () => page.evaluate(() => window.ftcpg.state());
+  const error = await page.evaluate(() => window.ftcpg.error);
+  if (error) fail(`the page reported: ${error}`);
+  const first = await state();
+  console.log(`e2e: first frames drawn (${first.frames} frames, t = ${first.time.toFixed(2)} s, ${first.controller})`);
+
+  // Let the robot settle, then drive forward with W held for 3 s of wall clock.
+  await page.waitForFunction(() => window.ftcpg.state().time > 0.5, null, { timeout: 60_000 });
+  await page.mouse.click(700, 12); // focus the page on the top bar, away from any joint
+  const before = await state();
+  await page.keyboard.down("w");
+  await page.waitForTimeout(3000);
+  const during = await state();
+  await page.keyboard.up("w");
+  const dx = during.base_position[0] - before.base_position[0];
+  const dy = during.base_position[1] - before.base_position[1];
+  const forward = dx * Math.cos(before.yaw) + dy * Math.sin(before.yaw);
+  console.log(`e2e: W held 3 s: command vx ${during.command[0].toFixed(2)}, moved ${forward.toFixed(3)} m forward in ${(during.time - before.time).toFixed(2)} s simulated`);
+  if (!(during.command[0] > 0.2)) fail(`holding W did not command vx (command ${during.command})`);
+  if (!(forward > 0.1)) fail(`the robot did not move forward (${forward.toFixed(3)} m)`);
+
+  // Release, stop, and click the FL calf where the app says it is on screen.
+  await page.keyboard.press(" ");
+  await page.waitForTimeout(500);
+  let s = await state();
+  const calf = s.joints.find((j) => j.name === "FL_calf");
+  if (!calf || !calf.screen) fail("the FL calf has no screen position");
+  if (calf.health !== "healthy") fail(`FL calf starts ${calf.health}`);
+  await page.mouse.click(calf.screen[0], calf.screen[1]);
+  await page.waitForFunction(
+    () => window.ftcpg.state().joints.find((j) => j.name === "FL_calf").health === "locked",
+    null, { timeout: 20_000, polling: 100 });
+  console.log(`e2e: clicking (${calf.screen.map((v) => v.toFixed(0))}) locked the FL calf`);
+
+  await page.waitForTimeout(500);
+  const png = await page.screenshot({ path: screenshotPath });
+  // Not blank: the screenshot has many distinct colours (sky, ground, robot, panels).
+  const distinct = await page.evaluate(async (b64) => {
+    const img = new Image();
+    img.src = `data:image/png;base64,${b64}`;
+    await img.decode();
+    const c = document.createElement("canvas");
+    c.width = img.width; c.height = img.height;
+    const ctx = c.getContext("2d");
+    ctx.drawImage(img, 0, 0);
+    const d = ctx.getImageData(0, 0, c.width, c.height).data;
+    const seen = new Set();
+    for (let i = 0; i < d.length; i += 4 * 37) seen.add((d[i] << 16) | (d[i + 1] << 8) | d[i + 2]);
+    return seen.size;
+  }, png.toString("base64"));
+  console.log(`e2e: screenshot ${screenshotPath} has ${distinct} distinct colours in its samples`);
+  if (distinct < 50) fail("the screenshot looks blank");
+  const panic = await page.evaluate(() => window.ftcpg.panicMessage());
+  if (panic) fail(`the app panicked: ${panic}`);
+  console.log("e2e: ok");
+} finally {
+  await browser.close();
+}
