@@ -7,7 +7,7 @@ import { createRequire } from "node:module";
 import path from "node:path";
 
 // ES modules ignore NODE_PATH, so resolve playwright-core from the tools folder explicitly.
-const require = createRequire(path.join(process.env.FTCPG_TOOLS || ".", "package.json"));
+const require = createRequire(path.resolve(process.env.FTCPG_TOOLS || ".", "package.json"));
 const { chromium } = require("playwright-core");
 
 const [url, screenshotPath] = process.argv.slice(2);

@@ -112,6 +112,9 @@ pub fn browser_tests() -> Result<u64> {
             "ftcpg-app",
             "--target",
             "wasm32-unknown-unknown",
+            // The bundle's profile: its wasm32 dependencies are built once for both.
+            "--profile",
+            "web",
             "--test",
             "web",
         ],
@@ -122,7 +125,7 @@ pub fn browser_tests() -> Result<u64> {
         ],
     )?;
 
-    let dir = crate::web::build_web()?;
+    let dir = crate::web::build_web(false)?;
     let listener = std::net::TcpListener::bind("127.0.0.1:0").context("cannot open a port")?;
     let port = listener.local_addr()?.port();
     drop(listener);

@@ -24,7 +24,7 @@ fn main() -> ExitCode {
     let result = match args.first().map(String::as_str) {
         Some("test") => tasks::test(),
         Some("serve") => web::serve(&args[1..]),
-        Some("build-web") => web::build_web().map(|_| ()),
+        Some("build-web") => web::build_web(true).map(|_| ()),
         Some("bench-sim") => bench::bench_sim(&args[1..]),
         Some("wasm-check") => tasks::wasm_check(),
         Some("-h" | "--help" | "help") => {

@@ -9,7 +9,7 @@ use crate::tasks::{ensure_wasm_targets, root, run};
 
 /// Where the bundle is written.
 pub fn web_dir() -> PathBuf {
-    root().join("target/web")
+    root().join("target/playground")
 }
 
 fn wasm_opt() -> Option<PathBuf> {
@@ -17,8 +17,9 @@ fn wasm_opt() -> Option<PathBuf> {
     local.exists().then_some(local)
 }
 
-/// Builds the playground for the browser into `target/web` and returns that folder.
-pub fn build_web() -> Result<PathBuf> {
+/// Builds the playground for the browser into `target/playground` and returns that folder;
+/// `optimize` runs wasm-opt when it is installed (minutes on a 2-core machine, so tests skip it).
+pub fn build_web(optimize: bool) -> Result<PathBuf> {
     ensure_wasm_targets()?;
     run(
         "cargo",
@@ -45,7 +46,7 @@ pub fn build_web() -> Result<PathBuf> {
         .generate(&out)
         .context("wasm-bindgen failed")?;
     let bg = out.join("ftcpg_app_bg.wasm");
-    match wasm_opt() {
+    match wasm_opt().filter(|_| optimize) {
         Some(opt) => {
             let bg_s = bg.to_str().context("utf-8 path")?;
             run(
@@ -62,9 +63,10 @@ pub fn build_web() -> Result<PathBuf> {
                 ],
             )?;
         }
-        None => eprintln!(
+        None if optimize => eprintln!(
             "wasm-opt not found (optional: npm install --prefix target/tools binaryen); the bundle is unoptimised but works"
         ),
+        None => {}
     }
     let page = root().join("crates/ftcpg-app/web/index.html");
     std::fs::copy(&page, out.join("index.html"))
@@ -120,7 +122,7 @@ pub fn serve(args: &[String]) -> Result<()> {
             other => bail!("unknown option {other} (serve takes --port N and --no-build)"),
         }
     }
-    let dir = if build { build_web()? } else { web_dir() };
+    let dir = if build { build_web(true)? } else { web_dir() };
     if !dir.join("index.html").exists() {
         bail!("{} has no bundle; run without --no-build", dir.display());
     }

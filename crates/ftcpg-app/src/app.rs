@@ -220,6 +220,7 @@ impl PlaygroundApp {
             );
             return;
         }
+        sky(ui.painter(), rect);
         let aspect = rect.width() / rect.height().max(1.0);
         let shadow_plane = sim.terrain().height(trunk.x, trunk.y);
         let frame = SceneFrame {
@@ -246,6 +247,26 @@ impl PlaygroundApp {
     pub fn frames(&self) -> u64 {
         self.frames
     }
+}
+
+/// A vertical gradient behind the scene, ending in the fog colour at the horizon.
+fn sky(painter: &egui::Painter, rect: egui::Rect) {
+    let (top, horizon) = (
+        egui::Color32::from_rgb(150, 184, 226),
+        egui::Color32::from_rgb(238, 242, 246),
+    );
+    let mut mesh = egui::Mesh::default();
+    for (pos, color) in [
+        (rect.left_top(), top),
+        (rect.right_top(), top),
+        (rect.right_bottom(), horizon),
+        (rect.left_bottom(), horizon),
+    ] {
+        mesh.colored_vertex(pos, color);
+    }
+    mesh.add_triangle(0, 1, 2);
+    mesh.add_triangle(0, 2, 3);
+    painter.add(egui::Shape::mesh(mesh));
 }
 
 pub fn health_name(h: JointHealth) -> &'static str {

@@ -76,8 +76,10 @@ pub struct TestHook {
 impl TestHook {
     /// Parses "FL_calf" and "healthy" / "lock" / "power" into a request; errors name the bad part.
     pub fn request_health(&mut self, joint: &str, state: &str) -> Result<(), String> {
-        let id: JointId = joint.parse().map_err(|e| format!("{e}"))?;
-        let health: JointHealth = state.parse().map_err(|e| format!("{e}"))?;
+        let id: JointId = joint
+            .parse()
+            .map_err(|e: ftcpg_robot::ParseJointError| e.to_string())?;
+        let health: JointHealth = state.parse()?;
         self.requests.push(HookRequest::SetJointHealth(id, health));
         Ok(())
     }

@@ -47,7 +47,7 @@ pub fn lab_panel(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
     changed |= explained(
         ui,
         egui::Slider::new(&mut lab.frequency, 0.0..=4.5).text("g(ω), Hz"),
-        "eq. (3): θ̇ = 2π·g(ω) + coupling; steps per second",
+        "eq. (3): dθ/dt = 2 pi g(ω) + coupling; steps per second",
     );
     changed |= explained(
         ui,

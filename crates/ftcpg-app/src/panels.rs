@@ -172,9 +172,9 @@ pub fn left_panel(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
                 ui.separator();
                 ui.strong("Models");
                 match &p.models().healthy_summary {
-                    Some(s) => ui.label(format!("π^h: {s}")),
-                    None if p.models().healthy.is_some() => ui.label("π^h: bundled"),
-                    None => ui.label("π^h: none bundled"),
+                    Some(s) => ui.label(format!("healthy policy: {s}")),
+                    None if p.models().healthy.is_some() => ui.label("healthy policy: bundled"),
+                    None => ui.label("healthy policy: none bundled"),
                 };
                 for problem in &p.models().problems {
                     ui.colored_label(Color32::from_rgb(240, 160, 60), problem);
@@ -267,7 +267,7 @@ fn cpg_plots(app: &PlaygroundApp, ui: &mut egui::Ui) {
                 );
             }
         });
-    ui.label("phase θ per leg (eq. 3), wrapped to [0, 2π)");
+    ui.label("phase θ per leg (eq. 3), wrapped to [0, 2 pi)");
     Plot::new("phase")
         .height(140.0)
         .include_y(0.0)

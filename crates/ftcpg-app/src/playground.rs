@@ -15,7 +15,7 @@ use crate::models::Models;
 /// Physics steps per controller update (200 Hz / 50 Hz).
 pub const DECIMATION: u64 = 4;
 /// At most this much simulated time per frame, so a stalled tab does not freeze on catch-up.
-const MAX_FRAME_SECONDS: f64 = 0.1;
+const MAX_FRAME_SECONDS: f64 = 0.25;
 
 /// Which controller drives the robot.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -30,7 +30,7 @@ pub enum ControllerChoice {
 impl ControllerChoice {
     pub fn label(self) -> &'static str {
         match self {
-            ControllerChoice::Healthy => "healthy policy π^h",
+            ControllerChoice::Healthy => "healthy policy",
             ControllerChoice::OpenLoop => "open-loop CPG",
         }
     }

@@ -13,6 +13,12 @@ pub struct WebHandle {
     hook: Arc<Mutex<TestHook>>,
 }
 
+impl std::fmt::Debug for WebHandle {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("WebHandle").finish_non_exhaustive()
+    }
+}
+
 #[wasm_bindgen]
 impl WebHandle {
     /// The last frame as JSON: time, base pose, command, controller, joints with health and

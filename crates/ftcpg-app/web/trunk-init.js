@@ -2,7 +2,7 @@
 export default function initializer() {
   return {
     onSuccess: async (wasm) => {
-      const handle = await wasm.start("ftcpg");
+      const handle = await wasm.start("ftcpg-canvas");
       window.ftcpg = {
         state: () => JSON.parse(handle.state()),
         setJointHealth: (joint, state) => handle.setJointHealth(joint, state),
