@@ -53,7 +53,11 @@ fn card_summary(card: &str) -> Option<String> {
         training.get("samples")?.as_f64()? / 1e6,
         training.get("wall_seconds")?.as_f64()? / 60.0
     );
-    if let Some(total) = v.pointer("/evaluation/report/total") {
+    let first_evaluation = v
+        .get("evaluations")
+        .and_then(serde_json::Value::as_array)
+        .and_then(|list| list.first());
+    if let Some(total) = first_evaluation.and_then(|e| e.pointer("/report/total")) {
         let survival = total
             .get("survival_pct")
             .and_then(serde_json::Value::as_f64);
@@ -63,4 +67,15 @@ fn card_summary(card: &str) -> Option<String> {
         }
     }
     Some(text)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_bundled_card_summary_carries_the_eval_figures() {
+        let summary = card_summary(HEALTHY_CARD).expect("the shipped card has training figures");
+        assert!(summary.contains("eval: survival"), "{summary}");
+    }
 }

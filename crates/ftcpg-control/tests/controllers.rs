@@ -3,22 +3,12 @@
 use ftcpg_control::{Controller, HealthyCpg, OpenLoopCpg};
 use ftcpg_cpg::{CpgParams, Modulation};
 use ftcpg_env::VelocityCommand;
-use ftcpg_nn::{DenseLayer, MlpWeights, Network, write_nnef};
+use ftcpg_nn::{MlpWeights, Network, write_nnef};
 use ftcpg_robot::RobotSpec;
 use ftcpg_sim::{SimConfig, Simulation};
 
 fn zero_network(inputs: usize, outputs: usize) -> Network {
-    let weights = MlpWeights {
-        input_mean: vec![0.0; inputs],
-        input_scale: vec![1.0; inputs],
-        input_clip: 5.0,
-        layers: vec![DenseLayer {
-            inputs,
-            outputs,
-            weight: vec![0.0; inputs * outputs],
-            bias: vec![0.1; outputs],
-        }],
-    };
+    let weights = MlpWeights::single_layer(inputs, 0.0, vec![0.1; outputs]);
     Network::from_nnef(&write_nnef(&weights).unwrap()).unwrap()
 }
 

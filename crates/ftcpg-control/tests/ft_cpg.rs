@@ -6,26 +6,13 @@ use ftcpg_control::{
 };
 use ftcpg_cpg::CpgParams;
 use ftcpg_env::VelocityCommand;
-use ftcpg_nn::{DenseLayer, MlpWeights, Network, write_nnef};
+use ftcpg_nn::{MlpWeights, Network, write_nnef};
 use ftcpg_robot::{JointHealth, JointId, Leg, LegState, RobotSpec};
 use ftcpg_sim::{SimConfig, Simulation};
 
 /// A one-layer network with a small deterministic weight pattern and the given bias.
 fn net(inputs: usize, bias: Vec<f32>) -> Network {
-    let outputs = bias.len();
-    let w = MlpWeights {
-        input_mean: vec![0.0; inputs],
-        input_scale: vec![1.0; inputs],
-        input_clip: 5.0,
-        layers: vec![DenseLayer {
-            inputs,
-            outputs,
-            weight: (0..inputs * outputs)
-                .map(|i| 0.002 * ((i % 11) as f32 - 5.0))
-                .collect(),
-            bias,
-        }],
-    };
+    let w = MlpWeights::single_layer(inputs, 0.002, bias);
     Network::from_nnef(&write_nnef(&w).unwrap()).unwrap()
 }
 

@@ -5,7 +5,7 @@ use tract_nnef::prelude::Tensor;
 use crate::runtime::NnError;
 use crate::weights::MlpWeights;
 
-fn tensor_bytes(data: &[f32], shape: &[usize]) -> Result<Vec<u8>, NnError> {
+pub(crate) fn tensor_bytes(data: &[f32], shape: &[usize]) -> Result<Vec<u8>, NnError> {
     let tensor = Tensor::from_shape(shape, data).map_err(|e| NnError::Export(e.to_string()))?;
     let mut bytes = Vec::new();
     tract_nnef::tensors::write_tensor(&mut bytes, &tensor)
@@ -66,6 +66,11 @@ pub fn write_nnef(w: &MlpWeights) -> Result<Vec<u8>, NnError> {
         ));
         files.push((format!("b{i}.dat"), tensor_bytes(&l.bias, &[1, l.outputs])?));
     }
+    archive(files)
+}
+
+/// An uncompressed tar of `graph.nnef` and the tensor files, as tract reads it.
+pub(crate) fn archive(files: Vec<(String, Vec<u8>)>) -> Result<Vec<u8>, NnError> {
     let mut tar = tar::Builder::new(Vec::new());
     for (name, bytes) in files {
         let mut header = tar::Header::new_gnu();

@@ -10,7 +10,7 @@ use tract_onnx::pb::{
 use crate::runtime::NnError;
 use crate::weights::MlpWeights;
 
-fn initializer(name: &str, dims: &[usize], data: &[f32]) -> TensorProto {
+pub(crate) fn initializer(name: &str, dims: &[usize], data: &[f32]) -> TensorProto {
     TensorProto {
         name: name.into(),
         dims: dims.iter().map(|d| *d as i64).collect(),
@@ -20,7 +20,12 @@ fn initializer(name: &str, dims: &[usize], data: &[f32]) -> TensorProto {
     }
 }
 
-fn node(op: &str, inputs: &[&str], output: &str, attribute: Vec<AttributeProto>) -> NodeProto {
+pub(crate) fn node(
+    op: &str,
+    inputs: &[&str],
+    output: &str,
+    attribute: Vec<AttributeProto>,
+) -> NodeProto {
     NodeProto {
         op_type: op.into(),
         name: output.into(),
@@ -95,6 +100,16 @@ pub fn write_onnx(w: &MlpWeights) -> Result<Vec<u8>, NnError> {
             input = a;
         }
     }
+    Ok(model_bytes("policy", nodes, init, n, w.output_dim()))
+}
+
+pub(crate) fn model_bytes(
+    name: &str,
+    nodes: Vec<NodeProto>,
+    initializer: Vec<TensorProto>,
+    inputs: usize,
+    outputs: usize,
+) -> Vec<u8> {
     let model = ModelProto {
         ir_version: 8,
         producer_name: "ftcpg".into(),
@@ -104,14 +119,14 @@ pub fn write_onnx(w: &MlpWeights) -> Result<Vec<u8>, NnError> {
             version: 17,
         }],
         graph: Some(GraphProto {
-            name: "policy".into(),
+            name: name.into(),
             node: nodes,
-            initializer: init,
-            input: vec![batch_value("obs", n)],
-            output: vec![batch_value("output", w.output_dim())],
+            initializer,
+            input: vec![batch_value("obs", inputs)],
+            output: vec![batch_value("output", outputs)],
             ..Default::default()
         }),
         ..Default::default()
     };
-    Ok(model.encode_to_vec())
+    model.encode_to_vec()
 }

@@ -21,6 +21,25 @@ pub struct MlpWeights {
 }
 
 impl MlpWeights {
+    /// One linear layer with identity normalisation, weights `weight_scale · ((i mod 11) − 5)`
+    /// and the given bias: a small deterministic stand-in policy for tests and examples.
+    pub fn single_layer(inputs: usize, weight_scale: f32, bias: Vec<f32>) -> Self {
+        let outputs = bias.len();
+        Self {
+            input_mean: vec![0.0; inputs],
+            input_scale: vec![1.0; inputs],
+            input_clip: 5.0,
+            layers: vec![DenseLayer {
+                inputs,
+                outputs,
+                weight: (0..inputs * outputs)
+                    .map(|i| weight_scale * ((i % 11) as f32 - 5.0))
+                    .collect(),
+                bias,
+            }],
+        }
+    }
+
     pub fn input_dim(&self) -> usize {
         self.input_mean.len()
     }

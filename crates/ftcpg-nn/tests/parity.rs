@@ -1,19 +1,9 @@
 //! The exported NNEF graph computes what the weights say, and bad bytes are errors.
 
-use ftcpg_nn::{DenseLayer, MlpWeights, Network, write_nnef};
+mod common;
 
-/// A small deterministic generator so the test needs no dependencies.
-fn values(n: usize, seed: u32, scale: f32) -> Vec<f32> {
-    let mut s = seed.wrapping_mul(2_654_435_761).wrapping_add(1);
-    (0..n)
-        .map(|_| {
-            s ^= s << 13;
-            s ^= s >> 17;
-            s ^= s << 5;
-            scale * ((s as f32 / u32::MAX as f32) * 2.0 - 1.0)
-        })
-        .collect()
-}
+use common::values;
+use ftcpg_nn::{DenseLayer, MlpWeights, Network, write_nnef};
 
 pub fn random_weights(sizes: &[usize], seed: u32) -> MlpWeights {
     let layers = sizes
@@ -83,30 +73,10 @@ fn corrupt_or_mismatched_models_are_errors() {
 #[cfg(feature = "onnx")]
 #[test]
 fn onnx_export_runs_in_tract_onnx_like_the_reference() {
-    use tract_onnx::prelude::*;
     let weights = random_weights(&[73, 32, 12], 9);
     let bytes = ftcpg_nn::write_onnx(&weights).unwrap();
-    let model = onnx()
-        .model_for_read(&mut &bytes[..])
-        .unwrap()
-        .with_input_fact(0, f32::fact([3, 73]).into())
-        .unwrap()
-        .into_optimized()
-        .unwrap()
-        .into_runnable()
-        .unwrap();
     let x: Vec<f32> = (0..3).flat_map(|k| values(73, 50 + k, 8.0)).collect();
-    let out = model
-        .run(tvec!(
-            Tensor::from_shape(&[3, 73], &x).unwrap().into_tvalue()
-        ))
-        .unwrap();
-    let got: Vec<f32> = out[0]
-        .to_plain_array_view::<f32>()
-        .unwrap()
-        .iter()
-        .copied()
-        .collect();
+    let got = common::run_onnx(&bytes, 3, 73, &x);
     for k in 0..3 {
         let expected = weights.forward(&x[k * 73..(k + 1) * 73]);
         for (a, b) in expected.iter().zip(&got[k * 12..(k + 1) * 12]) {

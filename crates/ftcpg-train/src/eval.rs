@@ -100,11 +100,34 @@ struct RobotRun {
     recovery: Option<f32>,
 }
 
+/// One policy step of a traced robot: the command and the measured base velocity.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct TracePoint {
+    pub t: f32,
+    pub command: [f32; 3],
+    /// v_x, v_y (m/s) and ω_z (rad/s) in the base frame.
+    pub measured: [f32; 3],
+}
+
+/// One robot's run with every step recorded (as in the paper's Fig. 4); it stops where the
+/// robot falls.
+pub fn trace(
+    controller: &mut dyn Controller,
+    spec: &EvalSpec,
+    leg_state: LegState,
+    robot: usize,
+) -> Result<Vec<TracePoint>, ControlError> {
+    let mut points = Vec::new();
+    run_robot(controller, spec, leg_state, robot, Some(&mut points))?;
+    Ok(points)
+}
+
 fn run_robot(
     controller: &mut dyn Controller,
     spec: &EvalSpec,
     leg_state: LegState,
     robot: usize,
+    mut trace: Option<&mut Vec<TracePoint>>,
 ) -> Result<RobotRun, ControlError> {
     let config = SimConfig {
         terrain: spec.terrain,
@@ -159,6 +182,13 @@ fn run_robot(
             s.base_angular_velocity[2],
         ];
         let c = command.to_array();
+        if let Some(points) = trace.as_deref_mut() {
+            points.push(TracePoint {
+                t: t + POLICY_DT,
+                command: c,
+                measured,
+            });
+        }
         for (axis, (c, m)) in c.iter().zip(measured).enumerate() {
             run.sq[axis] += ((c - m) as f64).powi(2);
         }
@@ -224,7 +254,7 @@ pub fn evaluate(
     let results: Vec<(usize, RobotRun)> = jobs
         .par_iter()
         .map_init(make, |controller, &(s, r)| {
-            run_robot(controller.as_mut(), spec, spec.states[s], r).map(|run| (s, run))
+            run_robot(controller.as_mut(), spec, spec.states[s], r, None).map(|run| (s, run))
         })
         .collect::<Result<_, _>>()?;
     // (robots, survived, Σ sq, samples) per state.

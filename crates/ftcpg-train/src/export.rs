@@ -1,8 +1,9 @@
 //! From training state to deployable weights: the actor with its observation normaliser.
 
-use ftcpg_nn::{DenseLayer, MlpWeights};
+use ftcpg_nn::{DenseLayer, EncoderWeights, LayerNormWeights, MlpWeights};
 
-use crate::nn::{Mlp, Normalizer, normalizer};
+use crate::nn::encoder::Part;
+use crate::nn::{Encoder, Mlp, Normalizer, normalizer};
 use crate::ppo::Ppo;
 
 /// An MLP and the normaliser in front of it as plain weights.
@@ -30,6 +31,42 @@ pub fn mlp_weights(mlp: &Mlp, norm: &Normalizer) -> MlpWeights {
 /// The deterministic policy (the Gaussian's mean) of a PPO run.
 pub fn policy_weights(ppo: &Ppo) -> MlpWeights {
     mlp_weights(&ppo.model.actor, &ppo.normalizer)
+}
+
+/// The discriminator's encoder and the normaliser of its tokens as plain weights.
+pub fn encoder_weights(encoder: &Encoder, norm: &Normalizer) -> EncoderWeights {
+    let (input_mean, input_scale) = norm.affine();
+    let dense = |w: Part, b: Part| {
+        let bias = encoder.part(b).to_vec();
+        DenseLayer {
+            inputs: encoder.part(w).len() / bias.len(),
+            outputs: bias.len(),
+            weight: encoder.part(w).to_vec(),
+            bias,
+        }
+    };
+    let norm = |g: Part, b: Part| LayerNormWeights {
+        gain: encoder.part(g).to_vec(),
+        bias: encoder.part(b).to_vec(),
+    };
+    EncoderWeights {
+        steps: encoder.shape.steps,
+        heads: encoder.shape.heads,
+        input_mean,
+        input_scale,
+        input_clip: normalizer::CLIP,
+        embed: dense(Part::EmbedW, Part::EmbedB),
+        position: encoder.part(Part::Position).to_vec(),
+        query: dense(Part::QueryW, Part::QueryB),
+        key: dense(Part::KeyW, Part::KeyB),
+        value: dense(Part::ValueW, Part::ValueB),
+        attention_out: dense(Part::OutW, Part::OutB),
+        norm1: norm(Part::Norm1Gain, Part::Norm1Bias),
+        feed_forward1: dense(Part::FeedForward1W, Part::FeedForward1B),
+        feed_forward2: dense(Part::FeedForward2W, Part::FeedForward2B),
+        norm2: norm(Part::Norm2Gain, Part::Norm2Bias),
+        head: dense(Part::HeadW, Part::HeadB),
+    }
 }
 
 #[cfg(test)]
@@ -70,5 +107,49 @@ mod tests {
             }
         }
         assert!(worst < 1e-5, "trainer and tract differ by {worst}");
+    }
+
+    #[test]
+    fn tract_runs_the_exported_discriminator_like_the_trainer() {
+        use crate::nn::{Encoder, EncoderShape};
+        let shape = EncoderShape {
+            steps: 10,
+            features: 73,
+            width: 32,
+            heads: 4,
+            feed_forward: 48,
+            classes: 9,
+        };
+        let mut rng = SplitMix64::new(21);
+        let mut encoder = Encoder::new(shape, &mut rng);
+        encoder
+            .params
+            .iter_mut()
+            .for_each(|p| *p += rng.range(-0.2, 0.2));
+        let mut norm = Normalizer::new(73);
+        let rows: Vec<f32> = (0..73 * 300)
+            .map(|i| rng.range(-2.0, 2.0) * (1 + i % 5) as f32)
+            .collect();
+        norm.update(&rows);
+        let weights = encoder_weights(&encoder, &norm);
+        let bytes = ftcpg_nn::write_encoder_nnef(&weights).unwrap();
+        let net = ftcpg_nn::Network::from_nnef(&bytes).unwrap();
+        assert_eq!((net.input_dim(), net.output_dim()), (730, 9));
+        let mut worst: f32 = 0.0;
+        for _ in 0..20 {
+            let window: Vec<f32> = (0..730).map(|_| rng.range(-8.0, 8.0)).collect();
+            let tract = net.run(&window).unwrap();
+            let reference = weights.forward(&window);
+            let mut x = window.clone();
+            norm.apply(&mut x);
+            let trainer = encoder.forward(&x, 1, None);
+            for ((a, b), c) in trainer.iter().zip(&tract).zip(&reference) {
+                worst = worst.max((a - b).abs()).max((a - c).abs());
+            }
+        }
+        assert!(
+            worst < 1e-4,
+            "trainer, reference and tract differ by {worst}"
+        );
     }
 }

@@ -46,6 +46,8 @@ impl Phase {
 pub enum PhaseError {
     #[error("the healthy policy {path}: {reason}")]
     HealthyPolicy { path: String, reason: String },
+    #[error("the fault policy {path}: {reason}")]
+    FaultPolicy { path: String, reason: String },
 }
 
 /// Loads the frozen π^h and checks that it maps s^h (73) to a^h (12).

@@ -5,26 +5,13 @@
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
-use ftcpg_nn::{DenseLayer, MlpWeights, write_nnef};
+use ftcpg_nn::{MlpWeights, write_nnef};
 use ftcpg_train::config::TrainConfig;
 use ftcpg_train::phase::HEALTHY_POLICY_FILE;
 use ftcpg_train::runner::{CHECKPOINT_FILE, Run, StopReason};
 
 fn policy(inputs: usize, outputs: usize) -> Vec<u8> {
-    let w = MlpWeights {
-        input_mean: vec![0.0; inputs],
-        input_scale: vec![1.0; inputs],
-        input_clip: 5.0,
-        layers: vec![DenseLayer {
-            inputs,
-            outputs,
-            weight: (0..inputs * outputs)
-                .map(|i| 0.01 * ((i % 7) as f32 - 3.0))
-                .collect(),
-            bias: vec![0.1; outputs],
-        }],
-    };
-    write_nnef(&w).unwrap()
+    write_nnef(&MlpWeights::single_layer(inputs, 0.005, vec![0.1; outputs])).unwrap()
 }
 
 fn config(healthy_model: &Path) -> TrainConfig {

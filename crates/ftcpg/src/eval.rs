@@ -11,7 +11,7 @@ use ftcpg_nn::Network;
 use ftcpg_robot::{Leg, LegState, RobotSpec};
 use ftcpg_sim::TerrainKind;
 use ftcpg_train::checkpoint::write_atomic;
-use ftcpg_train::eval::{EvalSpec, evaluate};
+use ftcpg_train::eval::{EvalSpec, evaluate, trace};
 
 use crate::export::{CARD_FILE, NNEF_FILE};
 
@@ -70,9 +70,13 @@ pub struct EvalArgs {
     /// Print the report as JSON.
     #[arg(long)]
     pub json: bool,
-    /// Record the figures in the model folder's card.json.
+    /// Record the figures in the model folder's card.json (one entry per distinct command).
     #[arg(long)]
     pub update_card: bool,
+    /// Also write an SVG like the paper's Fig. 4: command and response of the first robot
+    /// (+ signs) in each evaluated state (at most 8 states).
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
 }
 
 fn parse_command(s: &str) -> Result<VelocityCommand, String> {
@@ -208,6 +212,9 @@ pub fn eval(args: &EvalArgs) -> Result<()> {
         fault_at: args.fault_at,
         command: args.command,
     };
+    if args.plot.is_some() && eval_spec.states.len() > 8 {
+        bail!("--plot draws at most 8 leg states; pick them with --states, e.g. 000,100,110,111");
+    }
     let clock = std::time::Instant::now();
     let report = evaluate(&name, make.as_ref(), &eval_spec)?;
     let seconds = clock.elapsed().as_secs_f64();
@@ -234,11 +241,34 @@ pub fn eval(args: &EvalArgs) -> Result<()> {
             .map(|(i, a)| if i == 0 { "ftcpg".to_owned() } else { a })
             .collect::<Vec<_>>()
             .join(" ");
-        card["evaluation"] =
-            serde_json::json!({ "command": command, "report": report, "seconds": seconds });
+        let entry = serde_json::json!({ "command": command, "report": report, "seconds": seconds });
+        let mut list: Vec<serde_json::Value> = card
+            .get("evaluations")
+            .and_then(|v| v.as_array().cloned())
+            .unwrap_or_default();
+        list.retain(|e| e["command"] != entry["command"]);
+        list.push(entry);
+        card["evaluations"] = serde_json::Value::Array(list);
         write_atomic(&path, serde_json::to_string_pretty(&card)?.as_bytes())
             .with_context(|| format!("cannot write {}", path.display()))?;
         eprintln!("recorded in {}", path.display());
+    }
+    if let Some(path) = &args.plot {
+        let mut traces = Vec::new();
+        for state in &eval_spec.states {
+            let mut controller = make();
+            traces.push((
+                state.to_string(),
+                trace(controller.as_mut(), &eval_spec, *state, 0)?,
+            ));
+        }
+        let title = format!("{name}: leg {}, robot 0", args.leg);
+        write_atomic(
+            path,
+            crate::plot::velocity_figure(&title, &traces, 15.0).as_bytes(),
+        )
+        .with_context(|| format!("cannot write {}", path.display()))?;
+        eprintln!("plotted {}", path.display());
     }
     Ok(())
 }

@@ -9,7 +9,10 @@ use ftcpg_env::FaultSampling;
 use ftcpg_robot::Leg;
 use ftcpg_train::checkpoint::{Checkpoint, write_atomic};
 use ftcpg_train::config::TrainConfig;
-use ftcpg_train::export::policy_weights;
+use ftcpg_train::discriminator::{
+    DISCRIMINATOR_CHECKPOINT_FILE, DiscriminatorConfig, DiscriminatorRun,
+};
+use ftcpg_train::export::{encoder_weights, policy_weights};
 use ftcpg_train::phase::Phase;
 use ftcpg_train::runner::{CHECKPOINT_FILE, COMMANDS_FILE};
 use serde::Serialize;
@@ -39,7 +42,7 @@ struct Training {
     machine: String,
 }
 
-/// The model card: what the model is and how it was made. `ftcpg eval --card` adds figures.
+/// The model card: what the model is and how it was made.
 #[derive(Serialize)]
 struct Card {
     name: String,
@@ -52,7 +55,8 @@ struct Card {
     git_revision: String,
     training: Training,
     config: toml::Value,
-    evaluation: Option<serde_json::Value>,
+    /// `ftcpg eval --update-card` adds one entry per distinct command.
+    evaluations: Vec<serde_json::Value>,
 }
 
 /// `git describe`-like revision of the working tree, with `-dirty` when it has changes.
@@ -88,7 +92,117 @@ pub fn machine() -> String {
     format!("{cores} cores, {cpu}")
 }
 
+fn run_commands(run: &Path) -> Result<Vec<String>> {
+    let path = run.join(COMMANDS_FILE);
+    Ok(std::fs::read_to_string(&path)
+        .with_context(|| format!("cannot read {}", path.display()))?
+        .lines()
+        .map(str::to_owned)
+        .collect())
+}
+
+fn model_name(out: &Path) -> String {
+    out.file_name()
+        .and_then(|n| n.to_str())
+        .unwrap_or("model")
+        .to_owned()
+}
+
+fn write_model(out: &Path, files: &[(&str, &[u8])]) -> Result<()> {
+    for (file, bytes) in files {
+        let path: PathBuf = out.join(file);
+        write_atomic(&path, bytes).with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    Ok(())
+}
+
+/// The discriminator's card: how it was made and its validation figures.
+#[derive(Serialize)]
+struct DiscriminatorCard<'a> {
+    name: String,
+    kind: &'static str,
+    leg: Option<Leg>,
+    input_dim: usize,
+    output_dim: usize,
+    /// Input: the last 10 s^h, oldest first; output: logits per joint (hip, thigh, calf) of
+    /// healthy / locked / power loss.
+    layout: &'static str,
+    files: [(&'static str, &'static str); 2],
+    git_revision: String,
+    training: DiscriminatorTraining,
+    config: toml::Value,
+    /// The figures on the validation recording after the last epoch.
+    validation: Option<&'a ftcpg_train::discriminator::DiscriminatorReport>,
+}
+
+#[derive(Serialize)]
+struct DiscriminatorTraining {
+    commands: Vec<String>,
+    seed: u64,
+    epochs: u32,
+    updates: u64,
+    train_steps: usize,
+    validation_steps: usize,
+    wall_seconds: f64,
+    machine: String,
+}
+
+fn export_discriminator(args: &ExportArgs) -> Result<()> {
+    let state = DiscriminatorRun::load_checkpoint(&args.run.join(DISCRIMINATOR_CHECKPOINT_FILE))?;
+    let config = DiscriminatorConfig::from_toml(&state.config_toml)?;
+    let weights = encoder_weights(&state.encoder, &state.normalizer);
+    let nnef = ftcpg_nn::write_encoder_nnef(&weights)?;
+    ftcpg_nn::Network::from_nnef(&nnef).context("the exported NNEF does not load back")?;
+    let onnx = ftcpg_nn::write_encoder_onnx(&weights)?;
+    let leg = match config.env.faults {
+        FaultSampling::Leg(leg) => Some(leg),
+        FaultSampling::None => None,
+    };
+    let card = DiscriminatorCard {
+        name: model_name(&args.out),
+        kind: "discriminator",
+        leg,
+        input_dim: weights.input_dim(),
+        output_dim: weights.output_dim(),
+        layout: "input [1, 730] = 10 × s^h (73), oldest first; output [1, 9] = hip, thigh, calf × (healthy, locked, power loss) logits",
+        files: [("nnef", NNEF_FILE), ("onnx", ONNX_FILE)],
+        git_revision: git_revision(),
+        training: DiscriminatorTraining {
+            commands: run_commands(&args.run)?,
+            seed: config.run.seed,
+            epochs: state.epoch,
+            updates: state.updates,
+            train_steps: config.discriminator.train_steps,
+            validation_steps: config.discriminator.validation_steps,
+            wall_seconds: state.wall_seconds,
+            machine: machine(),
+        },
+        config: toml::from_str(&state.config_toml)?,
+        validation: state.report.as_ref(),
+    };
+    let card_json = serde_json::to_string_pretty(&card)?;
+    write_model(
+        &args.out,
+        &[
+            (NNEF_FILE, &nnef),
+            (ONNX_FILE, &onnx),
+            (CARD_FILE, card_json.as_bytes()),
+        ],
+    )?;
+    eprintln!(
+        "wrote {} (discriminator {} → {}, epoch {})",
+        display(&args.out),
+        card.input_dim,
+        card.output_dim,
+        state.epoch
+    );
+    Ok(())
+}
+
 pub fn export(args: &ExportArgs) -> Result<()> {
+    if args.run.join(DISCRIMINATOR_CHECKPOINT_FILE).exists() {
+        return export_discriminator(args);
+    }
     let checkpoint = Checkpoint::load(&args.run.join(CHECKPOINT_FILE))?;
     let weights = policy_weights(&checkpoint.ppo);
     let nnef = ftcpg_nn::write_nnef(&weights)?;
@@ -102,18 +216,8 @@ pub fn export(args: &ExportArgs) -> Result<()> {
         FaultSampling::Leg(leg) => Some(leg),
         FaultSampling::None => None,
     };
-    let commands_path = args.run.join(COMMANDS_FILE);
-    let commands = std::fs::read_to_string(&commands_path)
-        .with_context(|| format!("cannot read {}", commands_path.display()))?
-        .lines()
-        .map(str::to_owned)
-        .collect();
-    let name = args
-        .out
-        .file_name()
-        .and_then(|n| n.to_str())
-        .unwrap_or("model")
-        .to_owned();
+    let commands = run_commands(&args.run)?;
+    let name = model_name(&args.out);
     let card = Card {
         name,
         kind: phase.kind(),
@@ -131,15 +235,17 @@ pub fn export(args: &ExportArgs) -> Result<()> {
             machine: machine(),
         },
         config,
-        evaluation: None,
+        evaluations: Vec::new(),
     };
-    let write = |file: &str, bytes: &[u8]| -> Result<()> {
-        let path: PathBuf = args.out.join(file);
-        write_atomic(&path, bytes).with_context(|| format!("cannot write {}", path.display()))
-    };
-    write(NNEF_FILE, &nnef)?;
-    write(ONNX_FILE, &onnx)?;
-    write(CARD_FILE, serde_json::to_string_pretty(&card)?.as_bytes())?;
+    let card_json = serde_json::to_string_pretty(&card)?;
+    write_model(
+        &args.out,
+        &[
+            (NNEF_FILE, &nnef),
+            (ONNX_FILE, &onnx),
+            (CARD_FILE, card_json.as_bytes()),
+        ],
+    )?;
     eprintln!(
         "wrote {} ({} → {}, iteration {})",
         display(&args.out),

@@ -4,5 +4,6 @@ pub mod bench;
 pub mod bench_train;
 pub mod eval;
 pub mod export;
+pub mod plot;
 pub mod train;
 pub mod walk;

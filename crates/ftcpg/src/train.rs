@@ -8,6 +8,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use ftcpg_train::config::TrainConfig;
+use ftcpg_train::discriminator::{
+    DISCRIMINATOR_CHECKPOINT_FILE, DiscriminatorConfig, DiscriminatorRun,
+};
 use ftcpg_train::ppo::IterationStats;
 use ftcpg_train::runner::{COMMANDS_FILE, Run, StopReason};
 
@@ -72,7 +75,88 @@ fn status_line(s: &IterationStats, total: u64, wall: f64, samples_per_iter: f64)
     )
 }
 
+fn stop_flag() -> Result<Arc<AtomicBool>> {
+    let stop = Arc::new(AtomicBool::new(false));
+    let flag = stop.clone();
+    // A second Ctrl-C while saving kills the process the usual way.
+    ctrlc::set_handler(move || {
+        if flag.swap(true, Ordering::SeqCst) {
+            std::process::exit(130);
+        }
+    })
+    .context("cannot install the Ctrl-C handler")?;
+    Ok(stop)
+}
+
+fn report_stop(reason: StopReason, what: &str, dir: &Path) {
+    let how = match reason {
+        StopReason::Finished => "finished",
+        StopReason::TimeLimit => "stopped at the time limit",
+        StopReason::Interrupted => "interrupted",
+    };
+    eprintln!("{how} at {what}; checkpoint saved in {}", dir.display());
+    if reason != StopReason::Finished {
+        eprintln!("continue with: ftcpg train --resume {}", dir.display());
+    }
+}
+
+/// `ftcpg train` for a discriminator config or run folder.
+fn train_discriminator(args: &TrainArgs) -> Result<()> {
+    let mut run = match (&args.resume, &args.config) {
+        (Some(dir), _) => DiscriminatorRun::resume(dir)
+            .with_context(|| format!("cannot resume {}", dir.display()))?,
+        (None, Some(path)) => {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("cannot read config {}", path.display()))?;
+            let config = DiscriminatorConfig::from_toml(&text)?;
+            let dir = args
+                .out
+                .clone()
+                .unwrap_or_else(|| PathBuf::from("runs").join(&config.run.name));
+            DiscriminatorRun::start(config, &dir)?
+        }
+        (None, None) => bail!("give --config FILE or --resume RUN_DIR"),
+    };
+    if let Some(n) = args.iterations {
+        run.config.discriminator.epochs =
+            u32::try_from(n).context("--iterations (epochs) is too large")?;
+    }
+    record_command(&run.dir)?;
+    let stop = stop_flag()?;
+    eprintln!(
+        "training the discriminator {} in {} from epoch {} to {}",
+        run.config.run.name,
+        run.dir.display(),
+        run.state.epoch,
+        run.config.discriminator.epochs
+    );
+    let reason = run.train(args.max_minutes.map(|m| m * 60.0), &stop, |line| {
+        eprintln!("{line}")
+    })?;
+    let what = format!("epoch {} ({} updates)", run.state.epoch, run.state.updates);
+    report_stop(reason, &what, &run.dir);
+    Ok(())
+}
+
+fn is_discriminator(args: &TrainArgs) -> bool {
+    match (&args.resume, &args.config) {
+        (Some(dir), _) => dir.join(DISCRIMINATOR_CHECKPOINT_FILE).exists(),
+        (None, Some(path)) => {
+            std::fs::read_to_string(path).is_ok_and(|t| DiscriminatorConfig::is_discriminator(&t))
+        }
+        _ => false,
+    }
+}
+
 pub fn train(args: &TrainArgs) -> Result<()> {
+    if let Some(m) = args.max_minutes
+        && !(m.is_finite() && m > 0.0)
+    {
+        bail!("--max-minutes {m} must be a positive number");
+    }
+    if is_discriminator(args) {
+        return train_discriminator(args);
+    }
     let mut run = match (&args.resume, &args.config) {
         (Some(dir), _) => {
             Run::resume(dir).with_context(|| format!("cannot resume {}", dir.display()))?
@@ -91,22 +175,7 @@ pub fn train(args: &TrainArgs) -> Result<()> {
         run.config.run.iterations = n;
     }
     record_command(&run.dir)?;
-    if let Some(m) = args.max_minutes
-        && !(m.is_finite() && m > 0.0)
-    {
-        bail!("--max-minutes {m} must be a positive number");
-    }
-    let stop = Arc::new(AtomicBool::new(false));
-    {
-        let stop = stop.clone();
-        // A second Ctrl-C while saving kills the process the usual way.
-        ctrlc::set_handler(move || {
-            if stop.swap(true, Ordering::SeqCst) {
-                std::process::exit(130);
-            }
-        })
-        .context("cannot install the Ctrl-C handler")?;
-    }
+    let stop = stop_flag()?;
     let total = run.config.run.iterations;
     let samples_per_iter = (run.config.run.num_envs * run.config.ppo.steps_per_env) as f64;
     let tty = std::io::stderr().is_terminal();
@@ -128,19 +197,10 @@ pub fn train(args: &TrainArgs) -> Result<()> {
     if tty {
         eprintln!();
     }
-    let what = match reason {
-        StopReason::Finished => "finished",
-        StopReason::TimeLimit => "stopped at the time limit",
-        StopReason::Interrupted => "interrupted",
-    };
-    eprintln!(
-        "{what} at iteration {} ({} samples); checkpoint saved in {}",
-        run.ppo.iteration,
-        run.ppo.samples,
-        run.dir.display()
+    let what = format!(
+        "iteration {} ({} samples)",
+        run.ppo.iteration, run.ppo.samples
     );
-    if reason != StopReason::Finished {
-        eprintln!("continue with: ftcpg train --resume {}", run.dir.display());
-    }
+    report_stop(reason, &what, &run.dir);
     Ok(())
 }

@@ -1,0 +1,211 @@
+//! The discriminator's TOML config: which policies make the data, how much, the encoder's size
+//! and the optimiser.
+
+use ftcpg_env::{EnvConfig, FaultSampling};
+use serde::{Deserialize, Serialize};
+
+use crate::config::ConfigError;
+
+/// Which run this is and which frozen policies walk the robot while data is recorded.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DiscriminatorRun {
+    pub name: String,
+    pub seed: u64,
+    /// π^h as NNEF (73 → 12).
+    pub healthy_model: String,
+    /// π^f of the same leg as NNEF (106 → 24); it sees the true Z while data is recorded, as
+    /// in phase 2.
+    pub fault_model: String,
+}
+
+impl Default for DiscriminatorRun {
+    fn default() -> Self {
+        Self {
+            name: "discriminator".into(),
+            seed: 1,
+            healthy_model: "models/healthy/policy.nnef.tar".into(),
+            fault_model: "models/fault_FL/policy.nnef.tar".into(),
+        }
+    }
+}
+
+/// Data, encoder and optimiser settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DiscriminatorSettings {
+    /// Environments recorded in parallel.
+    pub num_envs: usize,
+    /// Policy steps (50 Hz) recorded for training and for validation (other seeds).
+    pub train_steps: usize,
+    pub validation_steps: usize,
+    /// Share of episodes that start healthy and get their leg state at a random time, so the
+    /// windows also cover the moment a fault appears.
+    pub sudden_fraction: f32,
+    pub width: usize,
+    pub heads: usize,
+    pub feed_forward: usize,
+    pub epochs: u32,
+    pub batch_size: usize,
+    pub learning_rate: f32,
+    pub max_grad_norm: f32,
+}
+
+impl Default for DiscriminatorSettings {
+    fn default() -> Self {
+        Self {
+            num_envs: 64,
+            train_steps: 400_000,
+            validation_steps: 60_000,
+            sudden_fraction: 0.5,
+            width: 64,
+            heads: 4,
+            feed_forward: 128,
+            epochs: 8,
+            batch_size: 256,
+            learning_rate: 1e-3,
+            max_grad_norm: 1.0,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DiscriminatorConfig {
+    pub run: DiscriminatorRun,
+    pub discriminator: DiscriminatorSettings,
+    pub env: EnvConfig,
+}
+
+fn bad(name: &'static str, value: &str, reason: &'static str) -> ConfigError {
+    ConfigError::Run {
+        name,
+        value: value.to_owned(),
+        reason,
+    }
+}
+
+impl DiscriminatorConfig {
+    /// Whether TOML text is a discriminator config (it has a `[discriminator]` table).
+    pub fn is_discriminator(text: &str) -> bool {
+        toml::from_str::<toml::Table>(text).is_ok_and(|t| t.contains_key("discriminator"))
+    }
+
+    pub fn from_toml(text: &str) -> Result<Self, ConfigError> {
+        let config: Self = toml::from_str(text)
+            .map_err(|e| ConfigError::Toml(e.message().trim().replace('\n', " ")))?;
+        config.validate()?;
+        Ok(config)
+    }
+
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).expect("configs always serialise")
+    }
+
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        self.env.validate()?;
+        if self.env.faults == FaultSampling::None {
+            return Err(bad(
+                "env.faults",
+                "none",
+                "the discriminator learns one leg's states: set env.faults = { leg = \"FL\" }",
+            ));
+        }
+        let d = &self.discriminator;
+        let checks = [
+            (
+                "discriminator.num_envs",
+                d.num_envs.to_string(),
+                (1..=4096).contains(&d.num_envs),
+                "must be within 1–4096",
+            ),
+            (
+                "discriminator.train_steps",
+                d.train_steps.to_string(),
+                d.train_steps >= d.num_envs && d.train_steps <= 20_000_000,
+                "must be at least num_envs and at most 20 000 000",
+            ),
+            (
+                "discriminator.validation_steps",
+                d.validation_steps.to_string(),
+                d.validation_steps >= d.num_envs && d.validation_steps <= 5_000_000,
+                "must be at least num_envs and at most 5 000 000",
+            ),
+            (
+                "discriminator.sudden_fraction",
+                d.sudden_fraction.to_string(),
+                (0.0..=1.0).contains(&d.sudden_fraction),
+                "must be within 0–1",
+            ),
+            (
+                "discriminator.heads",
+                d.heads.to_string(),
+                d.heads > 0 && d.width > 0 && d.width.is_multiple_of(d.heads) && d.width <= 1024,
+                "the width (≤ 1024) must divide into the heads",
+            ),
+            (
+                "discriminator.feed_forward",
+                d.feed_forward.to_string(),
+                (1..=4096).contains(&d.feed_forward),
+                "must be within 1–4096",
+            ),
+            (
+                "discriminator.epochs",
+                d.epochs.to_string(),
+                d.epochs > 0,
+                "must be at least 1",
+            ),
+            (
+                "discriminator.batch_size",
+                d.batch_size.to_string(),
+                (1..=65_536).contains(&d.batch_size),
+                "must be within 1–65536",
+            ),
+            (
+                "discriminator.learning_rate",
+                d.learning_rate.to_string(),
+                d.learning_rate.is_finite() && d.learning_rate > 0.0 && d.learning_rate < 1.0,
+                "must be in (0, 1)",
+            ),
+            (
+                "discriminator.max_grad_norm",
+                d.max_grad_norm.to_string(),
+                d.max_grad_norm.is_finite() && d.max_grad_norm > 0.0,
+                "must be positive",
+            ),
+        ];
+        if let Some((name, value, _, reason)) = checks.into_iter().find(|c| !c.2) {
+            return Err(bad(name, &value, reason));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bad_discriminator_configs_name_the_key() {
+        let base = "[discriminator]\n[env]\nfaults = { leg = \"FL\" }\n";
+        assert!(DiscriminatorConfig::is_discriminator(base));
+        assert!(DiscriminatorConfig::from_toml(base).is_ok());
+        let err = DiscriminatorConfig::from_toml("[discriminator]\n")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("env.faults"), "{err}");
+        let text = base.replace("[discriminator]", "[discriminator]\nheads = 5");
+        let err = DiscriminatorConfig::from_toml(&text)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("heads"), "{err}");
+        let text = base.replace("[discriminator]", "[discriminator]\nepoch = 3");
+        let err = DiscriminatorConfig::from_toml(&text)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("epoch"), "{err}");
+        assert!(!DiscriminatorConfig::is_discriminator(
+            "[run]\nname = \"x\"\n"
+        ));
+    }
+}

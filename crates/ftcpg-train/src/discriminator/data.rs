@@ -1,0 +1,179 @@
+//! Recording the discriminator's data: the phase-2 setting (π^h and π^f with the true Z) walking
+//! with random commands, each step's s^h and the leg's true state.
+
+use ftcpg_control::{DISCRIMINATOR_HISTORY, FtCpgOptions, masked_fault_action};
+use ftcpg_env::layout::{FAULT_ACTION_DIM, HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM};
+use ftcpg_env::{EnvConfig, EnvConfigError, FaultSampling, LocomotionEnv};
+use ftcpg_nn::Network;
+use ftcpg_robot::{Leg, LegState};
+use ftcpg_sim::SplitMix64;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// Steps into an episode at which a sudden fault may appear.
+const SUDDEN_AFTER_STEPS: std::ops::Range<u64> = 25..600;
+
+/// Recorded steps, in episodes laid end to end.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct LegStateData {
+    /// s^h per step [steps × 73].
+    pub observations: Vec<f32>,
+    /// The leg's true state per step, as [`LegState::index`].
+    pub states: Vec<u8>,
+    /// Index of the first step of each step's episode.
+    pub episode_start: Vec<u32>,
+    /// Steps the current state has lasted when the step was recorded (0: it just changed).
+    pub since_change: Vec<u32>,
+    /// Whether the state at this step arrived in the middle of the episode.
+    pub sudden: Vec<bool>,
+}
+
+impl LegStateData {
+    pub fn len(&self) -> usize {
+        self.states.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.states.is_empty()
+    }
+
+    pub fn state(&self, i: usize) -> LegState {
+        LegState::from_index(self.states[i] as usize).expect("recorded from a LegState")
+    }
+
+    /// The window ending at step `i` (oldest first), padded at an episode start with the
+    /// episode's first step, as the controller pads its history.
+    pub fn window(&self, i: usize, out: &mut [f32]) {
+        let start = self.episode_start[i] as usize;
+        for (k, chunk) in out.chunks_exact_mut(HEALTHY_OBS_DIM).enumerate() {
+            let j = (i + k + 1).saturating_sub(DISCRIMINATOR_HISTORY).max(start);
+            chunk.copy_from_slice(
+                &self.observations[j * HEALTHY_OBS_DIM..(j + 1) * HEALTHY_OBS_DIM],
+            );
+        }
+    }
+
+    fn append(&mut self, mut other: LegStateData) {
+        let offset = self.len() as u32;
+        other.episode_start.iter_mut().for_each(|s| *s += offset);
+        self.observations.append(&mut other.observations);
+        self.states.append(&mut other.states);
+        self.episode_start.append(&mut other.episode_start);
+        self.since_change.append(&mut other.since_change);
+        self.sudden.append(&mut other.sudden);
+    }
+}
+
+/// The policies that walk the robot while it is recorded.
+#[derive(Clone, Debug)]
+pub struct Walkers {
+    pub healthy: Network,
+    pub fault: Network,
+}
+
+/// One environment's plan for its episode: the state it will switch to, and when.
+struct Episode {
+    start: u32,
+    switch: Option<(u32, LegState)>,
+}
+
+fn begin_episode(
+    env: &mut LocomotionEnv,
+    leg: Leg,
+    rng: &mut SplitMix64,
+    sudden: f32,
+    start: u32,
+) -> Episode {
+    let drawn = env.leg_state();
+    let switch = if rng.range(0.0, 1.0) < sudden {
+        env.set_leg_state(leg, LegState::HEALTHY);
+        let at =
+            SUDDEN_AFTER_STEPS.start + rng.below(SUDDEN_AFTER_STEPS.end - SUDDEN_AFTER_STEPS.start);
+        Some((at as u32, drawn))
+    } else {
+        None
+    };
+    Episode { start, switch }
+}
+
+fn record_env(
+    config: EnvConfig,
+    leg: Leg,
+    walkers: &Walkers,
+    steps: usize,
+    seed: u64,
+    sudden: f32,
+) -> Result<LegStateData, EnvConfigError> {
+    let mut env = LocomotionEnv::new(config, seed)?;
+    let mut rng = SplitMix64::new(seed ^ 0x5DEE_CE66_D1CE_4E5B);
+    let mut data = LegStateData::default();
+    let mut episode = begin_episode(&mut env, leg, &mut rng, sudden, 0);
+    let (mut in_episode, mut since, mut is_sudden) = (0u32, 0u32, false);
+    let options = FtCpgOptions::default();
+    for i in 0..steps {
+        if let Some((at, state)) = episode.switch
+            && at == in_episode
+        {
+            env.set_leg_state(leg, state);
+            (since, is_sudden) = (0, true);
+        }
+        let s_h = env.healthy_observation();
+        let state = env.leg_state();
+        data.observations.extend_from_slice(&s_h);
+        data.states.push(state.index() as u8);
+        data.episode_start.push(episode.start);
+        data.since_change.push(since);
+        data.sudden.push(is_sudden);
+        let run =
+            |net: &Network, x: &[f32]| net.run(x).expect("the walkers were checked when loaded");
+        let healthy: [f32; HEALTHY_ACTION_DIM] = run(&walkers.healthy, &s_h)
+            .try_into()
+            .expect("π^h gives 12");
+        let fault: [f32; FAULT_ACTION_DIM] = run(&walkers.fault, &env.fault_observation())
+            .try_into()
+            .expect("π^f gives 24");
+        let fault = masked_fault_action(&fault, state, options);
+        let outcome = env.step(&healthy, Some(&fault));
+        in_episode += 1;
+        since += 1;
+        if outcome.terminated || outcome.truncated {
+            env.reset();
+            episode = begin_episode(&mut env, leg, &mut rng, sudden, i as u32 + 1);
+            (in_episode, since, is_sudden) = (0, 0, false);
+        }
+    }
+    Ok(data)
+}
+
+/// Records `steps` policy steps over `num_envs` environments in parallel (deterministic for a
+/// seed, whatever the number of threads).
+pub fn record(
+    config: EnvConfig,
+    walkers: &Walkers,
+    num_envs: usize,
+    steps: usize,
+    sudden: f32,
+    seed: u64,
+) -> Result<LegStateData, EnvConfigError> {
+    let FaultSampling::Leg(leg) = config.faults else {
+        return Err(EnvConfigError::Range {
+            name: "faults",
+            value: "none".into(),
+            reason: "recording leg states needs env.faults = { leg = ... }",
+        });
+    };
+    let per_env = steps.div_ceil(num_envs);
+    let parts: Vec<Result<LegStateData, EnvConfigError>> = (0..num_envs)
+        .into_par_iter()
+        .map(|e| {
+            let seed =
+                SplitMix64::new(seed ^ (e as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)).next_u64();
+            record_env(config, leg, walkers, per_env, seed, sudden)
+        })
+        .collect();
+    let mut data = LegStateData::default();
+    for part in parts {
+        data.append(part?);
+    }
+    Ok(data)
+}

@@ -1,0 +1,356 @@
+//! A discriminator run: record the data once, then train the encoder epoch by epoch with
+//! checkpoints that resume mid-epoch exactly.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+use ftcpg_control::DISCRIMINATOR_HISTORY;
+use ftcpg_env::layout::{FAULT_ACTION_DIM, FAULT_OBS_DIM, HEALTHY_OBS_DIM};
+use ftcpg_nn::Network;
+use ftcpg_robot::LegState;
+use ftcpg_sim::SplitMix64;
+use serde::{Deserialize, Serialize};
+
+use super::config::DiscriminatorConfig;
+use super::data::{LegStateData, Walkers, record};
+use super::report::{CLASSES, DiscriminatorReport, JOINTS, cross_entropy};
+use crate::checkpoint::write_atomic;
+use crate::nn::{Adam, Encoder, EncoderCache, EncoderShape, Normalizer, clip_grad_norm};
+use crate::phase::{PhaseError, load_healthy_policy};
+use crate::runner::{CONFIG_FILE, METRICS_FILE, StopReason, TrainError};
+
+pub const DISCRIMINATOR_CHECKPOINT_FILE: &str = "discriminator.bin";
+pub const TRAIN_DATA_FILE: &str = "train_data.bin";
+pub const VALIDATION_DATA_FILE: &str = "validation_data.bin";
+const FORMAT_VERSION: u32 = 1;
+
+/// Everything needed to continue: the encoder, its optimiser, and where in which epoch.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct DiscriminatorCheckpoint {
+    pub format_version: u32,
+    pub config_toml: String,
+    pub encoder: Encoder,
+    pub adam: Adam,
+    pub normalizer: Normalizer,
+    pub epoch: u32,
+    /// Minibatches of `epoch` already done.
+    pub batch: usize,
+    pub updates: u64,
+    pub wall_seconds: f64,
+    /// The validation report after the last finished epoch.
+    pub report: Option<DiscriminatorReport>,
+}
+
+/// One metrics line per finished epoch.
+#[derive(Serialize)]
+struct EpochLine<'a> {
+    epoch: u32,
+    train_loss: f32,
+    wall_seconds: f64,
+    validation: &'a DiscriminatorReport,
+}
+
+fn io_error(path: &Path) -> impl Fn(std::io::Error) -> TrainError + '_ {
+    move |source| TrainError::Io {
+        path: path.display().to_string(),
+        source,
+    }
+}
+
+fn load_walkers(config: &DiscriminatorConfig) -> Result<Walkers, TrainError> {
+    let read = |path: &str| std::fs::read(path).map_err(io_error(Path::new(path)));
+    let healthy =
+        load_healthy_policy(&read(&config.run.healthy_model)?, &config.run.healthy_model)?;
+    let path = &config.run.fault_model;
+    let fault = Network::from_nnef(&read(path)?).map_err(|e| PhaseError::FaultPolicy {
+        path: path.clone(),
+        reason: e.to_string(),
+    })?;
+    if (fault.input_dim(), fault.output_dim()) != (FAULT_OBS_DIM, FAULT_ACTION_DIM) {
+        return Err(PhaseError::FaultPolicy {
+            path: path.clone(),
+            reason: format!(
+                "maps {} → {}, but π^f maps {FAULT_OBS_DIM} → {FAULT_ACTION_DIM}",
+                fault.input_dim(),
+                fault.output_dim()
+            ),
+        }
+        .into());
+    }
+    Ok(Walkers { healthy, fault })
+}
+
+/// The recorded data of a run folder, recording it (deterministically) if it is missing.
+fn data(
+    config: &DiscriminatorConfig,
+    dir: &Path,
+    file: &str,
+    steps: usize,
+    seed: u64,
+) -> Result<LegStateData, TrainError> {
+    let path = dir.join(file);
+    if let Ok(bytes) = std::fs::read(&path)
+        && let Ok(data) = bincode::deserialize::<LegStateData>(&bytes)
+        && data.len() >= steps
+    {
+        return Ok(data);
+    }
+    let walkers = load_walkers(config)?;
+    let d = &config.discriminator;
+    let data = record(
+        config.env,
+        &walkers,
+        d.num_envs,
+        steps,
+        d.sudden_fraction,
+        seed,
+    )?;
+    let bytes = bincode::serialize(&data).expect("data serialises");
+    write_atomic(&path, &bytes).map_err(io_error(&path))?;
+    Ok(data)
+}
+
+#[derive(Debug)]
+pub struct DiscriminatorRun {
+    pub config: DiscriminatorConfig,
+    pub dir: PathBuf,
+    pub state: DiscriminatorCheckpoint,
+}
+
+impl DiscriminatorRun {
+    /// A fresh run in `dir` (refuses one that holds a checkpoint); checks both policies load.
+    pub fn start(config: DiscriminatorConfig, dir: &Path) -> Result<Self, TrainError> {
+        config.validate()?;
+        let checkpoint = dir.join(DISCRIMINATOR_CHECKPOINT_FILE);
+        if checkpoint.exists() {
+            return Err(TrainError::Io {
+                path: dir.display().to_string(),
+                source: std::io::Error::new(
+                    std::io::ErrorKind::AlreadyExists,
+                    "holds a run already; use --resume or another --out",
+                ),
+            });
+        }
+        load_walkers(&config)?;
+        std::fs::create_dir_all(dir).map_err(io_error(dir))?;
+        write_atomic(&dir.join(CONFIG_FILE), config.to_toml().as_bytes()).map_err(io_error(dir))?;
+        let d = &config.discriminator;
+        let shape = EncoderShape {
+            steps: DISCRIMINATOR_HISTORY,
+            features: HEALTHY_OBS_DIM,
+            width: d.width,
+            heads: d.heads,
+            feed_forward: d.feed_forward,
+            classes: JOINTS * CLASSES,
+        };
+        let encoder = Encoder::new(shape, &mut SplitMix64::new(config.run.seed));
+        let state = DiscriminatorCheckpoint {
+            format_version: FORMAT_VERSION,
+            config_toml: config.to_toml(),
+            adam: Adam::new(encoder.params.len()),
+            encoder,
+            normalizer: Normalizer::new(HEALTHY_OBS_DIM),
+            epoch: 0,
+            batch: 0,
+            updates: 0,
+            wall_seconds: 0.0,
+            report: None,
+        };
+        Ok(Self {
+            config,
+            dir: dir.to_path_buf(),
+            state,
+        })
+    }
+
+    pub fn load_checkpoint(path: &Path) -> Result<DiscriminatorCheckpoint, TrainError> {
+        let bytes = std::fs::read(path).map_err(io_error(path))?;
+        let corrupt = |reason: String| {
+            TrainError::Checkpoint(crate::checkpoint::CheckpointError::Corrupt {
+                path: path.display().to_string(),
+                reason,
+            })
+        };
+        let c: DiscriminatorCheckpoint =
+            bincode::deserialize(&bytes).map_err(|e| corrupt(e.to_string()))?;
+        if c.format_version != FORMAT_VERSION {
+            return Err(corrupt(format!(
+                "format version {} (this build reads {FORMAT_VERSION})",
+                c.format_version
+            )));
+        }
+        let expected: usize = c.encoder.shape.part_sizes().iter().sum();
+        if c.encoder.params.len() != expected
+            || c.adam.m.len() != expected
+            || c.normalizer.dim() != c.encoder.shape.features
+        {
+            return Err(corrupt(
+                "its encoder's shape does not match its parameters".into(),
+            ));
+        }
+        Ok(c)
+    }
+
+    pub fn resume(dir: &Path) -> Result<Self, TrainError> {
+        let state = Self::load_checkpoint(&dir.join(DISCRIMINATOR_CHECKPOINT_FILE))?;
+        let config = DiscriminatorConfig::from_toml(&state.config_toml)?;
+        Ok(Self {
+            config,
+            dir: dir.to_path_buf(),
+            state,
+        })
+    }
+
+    fn save(&self) -> Result<(), TrainError> {
+        let path = self.dir.join(DISCRIMINATOR_CHECKPOINT_FILE);
+        write_atomic(
+            &path,
+            &bincode::serialize(&self.state).expect("checkpoints serialise"),
+        )
+        .map_err(io_error(&path))
+    }
+
+    /// Normalised windows of the given steps, [n × 10 × 73].
+    fn windows(&self, data: &LegStateData, steps: &[usize]) -> Vec<f32> {
+        let w = DISCRIMINATOR_HISTORY * HEALTHY_OBS_DIM;
+        let mut x = vec![0.0; steps.len() * w];
+        for (out, &i) in x.chunks_exact_mut(w).zip(steps) {
+            data.window(i, out);
+        }
+        self.state.normalizer.apply(&mut x);
+        x
+    }
+
+    /// The encoder's report on `data`.
+    pub fn evaluate(&self, data: &LegStateData) -> DiscriminatorReport {
+        let (mut predictions, mut loss) = (Vec::with_capacity(data.len()), 0.0);
+        let all: Vec<usize> = (0..data.len()).collect();
+        for chunk in all.chunks(1024) {
+            let x = self.windows(data, chunk);
+            let logits = self.state.encoder.forward(&x, chunk.len(), None);
+            let states: Vec<LegState> = chunk.iter().map(|&i| data.state(i)).collect();
+            let (l, _, p) = cross_entropy(&logits, &states);
+            loss += l * chunk.len() as f32 / data.len() as f32;
+            predictions.extend(p);
+        }
+        DiscriminatorReport::new(data, &predictions, loss)
+    }
+
+    /// Records the data if needed, then trains until the configured epochs, `max_seconds` of
+    /// this chunk, or `stop`; checkpoints after every epoch and when it stops.
+    pub fn train(
+        &mut self,
+        max_seconds: Option<f64>,
+        stop: &AtomicBool,
+        mut progress: impl FnMut(&str),
+    ) -> Result<StopReason, TrainError> {
+        let clock = Instant::now();
+        let prior = self.state.wall_seconds;
+        let d = self.config.discriminator.clone();
+        progress(&format!(
+            "recording {} training and {} validation steps",
+            d.train_steps, d.validation_steps
+        ));
+        let train = data(
+            &self.config,
+            &self.dir,
+            TRAIN_DATA_FILE,
+            d.train_steps,
+            self.config.run.seed,
+        )?;
+        let validation = data(
+            &self.config,
+            &self.dir,
+            VALIDATION_DATA_FILE,
+            d.validation_steps,
+            !self.config.run.seed,
+        )?;
+        if self.state.updates == 0 {
+            self.state.normalizer.update(&train.observations);
+        }
+        let metrics_path = self.dir.join(METRICS_FILE);
+        let mut metrics = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(&metrics_path)
+            .map_err(io_error(&metrics_path))?;
+        let batches = train.len().div_ceil(d.batch_size);
+        let mut cache = EncoderCache::default();
+        let mut grad = vec![0.0; self.state.encoder.params.len()];
+        let (mut loss_sum, mut loss_count) = (0.0, 0usize);
+        let reason = 'epochs: loop {
+            if self.state.epoch >= d.epochs {
+                break StopReason::Finished;
+            }
+            // The epoch's order depends only on the seed and the epoch, so a resumed run
+            // continues with the very minibatches it would have seen.
+            let mut rng = SplitMix64::new(
+                self.config.run.seed
+                    ^ (u64::from(self.state.epoch) + 1).wrapping_mul(0xD1B5_4A32_D192_ED03),
+            );
+            let mut order: Vec<usize> = (0..train.len()).collect();
+            for i in (1..order.len()).rev() {
+                order.swap(i, rng.below(i as u64 + 1) as usize);
+            }
+            while self.state.batch < batches {
+                if stop.load(Ordering::SeqCst) {
+                    break 'epochs StopReason::Interrupted;
+                }
+                if max_seconds.is_some_and(|m| clock.elapsed().as_secs_f64() >= m) {
+                    break 'epochs StopReason::TimeLimit;
+                }
+                let first = self.state.batch * d.batch_size;
+                let batch = &order[first..(first + d.batch_size).min(order.len())];
+                let x = self.windows(&train, batch);
+                let states: Vec<LegState> = batch.iter().map(|&i| train.state(i)).collect();
+                let logits = self
+                    .state
+                    .encoder
+                    .forward(&x, batch.len(), Some(&mut cache));
+                let (loss, d_logits, _) = cross_entropy(&logits, &states);
+                grad.fill(0.0);
+                self.state.encoder.backward(&cache, &d_logits, &mut grad);
+                clip_grad_norm(&mut [&mut grad], d.max_grad_norm);
+                self.state
+                    .adam
+                    .step(&mut self.state.encoder.params, &grad, d.learning_rate);
+                (loss_sum, loss_count) = (loss_sum + loss, loss_count + 1);
+                self.state.updates += 1;
+                self.state.batch += 1;
+            }
+            let report = self.evaluate(&validation);
+            self.state.wall_seconds = prior + clock.elapsed().as_secs_f64();
+            let line = EpochLine {
+                epoch: self.state.epoch + 1,
+                train_loss: loss_sum / loss_count.max(1) as f32,
+                wall_seconds: self.state.wall_seconds,
+                validation: &report,
+            };
+            let text = serde_json::to_string(&line).expect("metrics serialise");
+            writeln!(metrics, "{text}").map_err(io_error(&metrics_path))?;
+            let a = report.settled_joint_accuracy;
+            progress(&format!(
+                "epoch {}/{}: train loss {:.4}, validation loss {:.4}, settled accuracy hip {:.3} thigh {:.3} calf {:.3} leg {:.3}, detection median {:?} steps",
+                line.epoch,
+                d.epochs,
+                line.train_loss,
+                report.loss,
+                a[0],
+                a[1],
+                a[2],
+                report.settled_leg_accuracy,
+                report.detection_steps_median
+            ));
+            (loss_sum, loss_count) = (0.0, 0);
+            self.state.report = Some(report);
+            self.state.epoch += 1;
+            self.state.batch = 0;
+            self.save()?;
+        };
+        self.state.wall_seconds = prior + clock.elapsed().as_secs_f64();
+        self.save()?;
+        Ok(reason)
+    }
+}

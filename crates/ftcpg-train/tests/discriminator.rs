@@ -1,0 +1,146 @@
+//! The discriminator end to end in seconds: data recorded with stand-in policies, windows that
+//! pad at episode starts like the controller, an encoder that learns a separable task, runs that
+//! resume from their checkpoint, and bad policies refused before anything is written.
+
+use std::path::Path;
+use std::sync::atomic::AtomicBool;
+
+use ftcpg_env::layout::HEALTHY_OBS_DIM;
+use ftcpg_nn::{MlpWeights, write_nnef};
+use ftcpg_robot::LegState;
+use ftcpg_sim::SplitMix64;
+use ftcpg_train::discriminator::data::{Walkers, record};
+use ftcpg_train::discriminator::report::cross_entropy;
+use ftcpg_train::discriminator::{
+    DISCRIMINATOR_CHECKPOINT_FILE, DiscriminatorConfig, DiscriminatorRun,
+};
+use ftcpg_train::nn::{Adam, Encoder, EncoderCache, EncoderShape};
+use ftcpg_train::runner::StopReason;
+
+fn policy(inputs: usize, outputs: usize) -> Vec<u8> {
+    write_nnef(&MlpWeights::single_layer(inputs, 0.005, vec![0.1; outputs])).unwrap()
+}
+
+fn config(healthy: &Path, fault: &Path) -> DiscriminatorConfig {
+    let mut c = DiscriminatorConfig::from_toml(&format!(
+        "[run]\nhealthy_model = \"{}\"\nfault_model = \"{}\"\n[discriminator]\nnum_envs = 3\ntrain_steps = 90\nvalidation_steps = 30\nwidth = 8\nheads = 2\nfeed_forward = 8\nepochs = 2\nbatch_size = 16\n[env]\nfaults = {{ leg = \"HR\" }}\n",
+        healthy.display(),
+        fault.display()
+    ))
+    .unwrap();
+    c.env.episode_seconds = 0.4;
+    c
+}
+
+#[test]
+fn recorded_windows_pad_at_episode_starts_and_labels_follow_the_leg() {
+    let walkers = Walkers {
+        healthy: ftcpg_nn::Network::from_nnef(&policy(73, 12)).unwrap(),
+        fault: ftcpg_nn::Network::from_nnef(&policy(106, 24)).unwrap(),
+    };
+    let mut env = DiscriminatorConfig::default().env;
+    env.faults = ftcpg_env::FaultSampling::Leg(ftcpg_robot::Leg::HindRight);
+    env.episode_seconds = 0.3;
+    let data = record(env, &walkers, 2, 60, 1.0, 7).unwrap();
+    assert_eq!(data.len(), 60);
+    // Every episode starts healthy (sudden_fraction 1) and 15-step episodes end before a fault.
+    assert!((0..data.len()).all(|i| data.state(i) == LegState::HEALTHY));
+    let start = data.episode_start[20] as usize;
+    let mut window = vec![0.0; 10 * HEALTHY_OBS_DIM];
+    data.window(start + 2, &mut window);
+    let row = |i: usize| &data.observations[i * HEALTHY_OBS_DIM..(i + 1) * HEALTHY_OBS_DIM];
+    assert_eq!(
+        &window[..HEALTHY_OBS_DIM],
+        row(start),
+        "padding repeats the first step"
+    );
+    assert_eq!(
+        &window[9 * HEALTHY_OBS_DIM..],
+        row(start + 2),
+        "the window ends at its step"
+    );
+    let again = record(env, &walkers, 2, 60, 1.0, 7).unwrap();
+    assert_eq!(again, data, "recording is deterministic");
+}
+
+#[test]
+fn the_encoder_learns_which_joint_state_a_feature_encodes() {
+    let shape = EncoderShape {
+        steps: 4,
+        features: 6,
+        width: 16,
+        heads: 2,
+        feed_forward: 16,
+        classes: 9,
+    };
+    let mut rng = SplitMix64::new(3);
+    let mut encoder = Encoder::new(shape, &mut rng);
+    let mut adam = Adam::new(encoder.params.len());
+    // Feature j of the last token carries joint j's label; the rest is noise.
+    let sample = |rng: &mut SplitMix64| {
+        let state = LegState::from_index(rng.below(27) as usize).unwrap();
+        let mut x: Vec<f32> = (0..24).map(|_| rng.normal()).collect();
+        for (j, l) in state.labels().into_iter().enumerate() {
+            x[18 + j] = l as f32 * 2.0 - 2.0 + 0.3 * rng.normal();
+        }
+        (x, state)
+    };
+    let mut cache = EncoderCache::default();
+    let mut grad = vec![0.0; encoder.params.len()];
+    for _ in 0..400 {
+        let (xs, states): (Vec<Vec<f32>>, Vec<LegState>) =
+            (0..32).map(|_| sample(&mut rng)).unzip();
+        let logits = encoder.forward(&xs.concat(), 32, Some(&mut cache));
+        let (_, d_logits, _) = cross_entropy(&logits, &states);
+        grad.fill(0.0);
+        encoder.backward(&cache, &d_logits, &mut grad);
+        adam.step(&mut encoder.params, &grad, 3e-3);
+    }
+    let (xs, states): (Vec<Vec<f32>>, Vec<LegState>) = (0..500).map(|_| sample(&mut rng)).unzip();
+    let (_, _, predicted) = cross_entropy(&encoder.forward(&xs.concat(), 500, None), &states);
+    let right = predicted
+        .iter()
+        .zip(&states)
+        .filter(|(p, s)| p == s)
+        .count();
+    assert!(right > 450, "only {right} of 500 leg states right");
+}
+
+#[test]
+fn a_discriminator_run_trains_resumes_and_refuses_bad_policies() {
+    let root = std::env::temp_dir().join(format!("ftcpg-discriminator-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    std::fs::create_dir_all(&root).unwrap();
+    let (healthy, fault) = (root.join("healthy.nnef.tar"), root.join("fault.nnef.tar"));
+    std::fs::write(&healthy, policy(73, 12)).unwrap();
+    std::fs::write(&fault, policy(73, 12)).unwrap();
+    let refused =
+        DiscriminatorRun::start(config(&healthy, &fault), &root.join("refused")).unwrap_err();
+    assert!(refused.to_string().contains("106"), "{refused}");
+    assert!(
+        !root.join("refused").exists(),
+        "a refused run writes nothing"
+    );
+
+    std::fs::write(&fault, policy(106, 24)).unwrap();
+    let dir = root.join("run");
+    let mut run = DiscriminatorRun::start(config(&healthy, &fault), &dir).unwrap();
+    let stop = AtomicBool::new(false);
+    assert_eq!(
+        run.train(None, &stop, |_| {}).unwrap(),
+        StopReason::Finished
+    );
+    assert!(dir.join(DISCRIMINATOR_CHECKPOINT_FILE).exists());
+    let report = run.state.report.clone().unwrap();
+    assert_eq!(report.windows, 30);
+    assert_eq!(report.confusion.len(), 27);
+    let mut resumed = DiscriminatorRun::resume(&dir).unwrap();
+    assert_eq!(resumed.state.epoch, 2);
+    resumed.config.discriminator.epochs = 3;
+    resumed.train(None, &stop, |_| {}).unwrap();
+    assert_eq!(resumed.state.epoch, 3);
+    std::fs::write(dir.join(DISCRIMINATOR_CHECKPOINT_FILE), b"not a checkpoint").unwrap();
+    let corrupt = DiscriminatorRun::resume(&dir).unwrap_err();
+    assert!(corrupt.to_string().contains("corrupt"), "{corrupt}");
+    std::fs::remove_dir_all(&root).unwrap();
+}
