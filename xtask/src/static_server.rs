@@ -80,7 +80,14 @@ mod tests {
             resolve(dir, "/ftcpg_app.js?v=1"),
             Some(dir.join("ftcpg_app.js"))
         );
-        for bad in ["/../etc/passwd", "/a/../../b", "//etc", "/a\\..\\b", "/./x"] {
+        for bad in [
+            "/../etc/passwd",
+            "/a/../../b",
+            "//etc",
+            "/a\\..\\b",
+            "/./x",
+            "etc/passwd",
+        ] {
             assert_eq!(resolve(dir, bad), None, "{bad}");
         }
         assert_eq!(mime_type(Path::new("x.wasm")), "application/wasm");

@@ -97,7 +97,8 @@ pub fn mime_type(path: &Path) -> &'static str {
 /// Maps a request path onto a file inside `dir`, refusing anything that could leave it.
 pub fn resolve(dir: &Path, request_path: &str) -> Option<PathBuf> {
     let path = request_path.split(['?', '#']).next().unwrap_or("/");
-    let rel = path.trim_start_matches('/');
+    // Exactly one leading slash: `//etc` is not a path inside the bundle.
+    let rel = path.strip_prefix('/')?;
     let rel = if rel.is_empty() { "index.html" } else { rel };
     let ok = rel
         .split('/')

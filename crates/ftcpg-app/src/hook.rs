@@ -20,6 +20,8 @@ pub struct Snapshot {
     pub fallen: bool,
     /// The command the controller gets (v_x, v_y, ω_z).
     pub command: [f32; 3],
+    /// FT-CPG's ẑ for the FL leg (e.g. "(0, 2, 0)"), `null` under other controllers.
+    pub leg_estimate: Option<String>,
     pub joints: Vec<JointSnapshot>,
 }
 
@@ -47,6 +49,7 @@ impl Snapshot {
             yaw: s.yaw(),
             fallen: s.fallen(),
             command: p.command().to_array(),
+            leg_estimate: p.leg_estimate().map(|(z, _)| z.to_string()),
             joints: JointId::all()
                 .zip(screen)
                 .map(|(id, screen)| JointSnapshot {

@@ -5,6 +5,7 @@
 
 pub mod app;
 pub mod camera;
+pub mod estimate_panel;
 pub mod history;
 pub mod hook;
 pub mod lab;

@@ -40,17 +40,20 @@ pub fn top_bar(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
             egui::ComboBox::from_label("controller")
                 .selected_text(choice.label())
                 .show_ui(ui, |ui| {
-                    for c in [ControllerChoice::Healthy, ControllerChoice::OpenLoop] {
-                        let enabled =
-                            c != ControllerChoice::Healthy || p.models().healthy.is_some();
+                    for c in [
+                        ControllerChoice::FtCpg,
+                        ControllerChoice::Healthy,
+                        ControllerChoice::OpenLoop,
+                    ] {
+                        let enabled = match c {
+                            ControllerChoice::FtCpg => p.models().has_ft_cpg(),
+                            ControllerChoice::Healthy => p.models().healthy.is_some(),
+                            ControllerChoice::OpenLoop => true,
+                        };
                         ui.add_enabled_ui(enabled, |ui| {
                             ui.selectable_value(&mut choice, c, c.label())
                         });
                     }
-                    ui.add_enabled(
-                        false,
-                        egui::Button::new("FT-CPG (fault policy + discriminator: not trained yet)"),
-                    );
                 });
             if choice != p.choice()
                 && let Err(e) = p.set_controller(choice)
@@ -169,6 +172,11 @@ pub fn left_panel(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
                         ui.label(health_name(h));
                     }
                 });
+                if let Some((estimate, probabilities)) = p.leg_estimate() {
+                    ui.separator();
+                    let truth = p.sim().health().leg(Leg::FrontLeft);
+                    crate::estimate_panel::estimate_section(ui, estimate, probabilities, truth);
+                }
                 ui.separator();
                 ui.strong("Models");
                 match &p.models().healthy_summary {

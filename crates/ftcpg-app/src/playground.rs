@@ -3,10 +3,10 @@
 //! Physics runs at the simulation's fixed step (5 ms) and the controller at every 4th step
 //! (50 Hz), exactly as in training; an accumulator converts wall-clock frames into whole steps.
 
-use ftcpg_control::{Controller, HealthyCpg, OpenLoopCpg};
+use ftcpg_control::{Controller, FtCpg, FtCpgOptions, HealthyCpg, LegStateSource, OpenLoopCpg};
 use ftcpg_cpg::{CpgParams, Gait, Modulation};
 use ftcpg_env::VelocityCommand;
-use ftcpg_robot::{JointHealth, JointId, JointKind, Leg, RobotSpec};
+use ftcpg_robot::{JointHealth, JointId, JointKind, Leg, LegState, RobotSpec};
 use ftcpg_sim::{SimConfig, Simulation, SplitMix64, TerrainKind};
 
 use crate::history::History;
@@ -21,6 +21,8 @@ const MAX_FRAME_SECONDS: f64 = 0.25;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ControllerChoice {
+    /// FT-CPG for faults of the FL leg: π^h + π^f masked by the discriminator's ẑ.
+    FtCpg,
     /// π^h driving the CPG (needs the bundled healthy model).
     Healthy,
     /// The CPG with the CPG lab's settings; ignores the command.
@@ -30,6 +32,7 @@ pub enum ControllerChoice {
 impl ControllerChoice {
     pub fn label(self) -> &'static str {
         match self {
+            ControllerChoice::FtCpg => "FT-CPG (FL faults)",
             ControllerChoice::Healthy => "healthy policy",
             ControllerChoice::OpenLoop => "open-loop CPG",
         }
@@ -79,6 +82,7 @@ impl LabSettings {
 
 /// The running controller; an enum so the CPG lab can retune the open-loop CPG in place.
 enum Active {
+    FtCpg(Box<FtCpg>),
     Healthy(Box<HealthyCpg>),
     OpenLoop(Box<OpenLoopCpg>),
 }
@@ -86,6 +90,7 @@ enum Active {
 impl Active {
     fn get(&self) -> &dyn Controller {
         match self {
+            Active::FtCpg(c) => c.as_ref(),
             Active::Healthy(c) => c.as_ref(),
             Active::OpenLoop(c) => c.as_ref(),
         }
@@ -93,6 +98,7 @@ impl Active {
 
     fn get_mut(&mut self) -> &mut dyn Controller {
         match self {
+            Active::FtCpg(c) => c.as_mut(),
             Active::Healthy(c) => c.as_mut(),
             Active::OpenLoop(c) => c.as_mut(),
         }
@@ -138,7 +144,8 @@ fn sim_config(terrain: TerrainKind) -> SimConfig {
 }
 
 impl Playground {
-    /// Starts with the healthy policy when its model is bundled, else the open-loop CPG.
+    /// Starts with FT-CPG when its models are bundled, else the healthy policy, else the
+    /// open-loop CPG.
     pub fn new(models: Models) -> Self {
         let spec = RobotSpec::go1();
         let terrain = TerrainKind::Flat;
@@ -164,8 +171,10 @@ impl Playground {
             history: History::default(),
             message: None,
         };
-        if playground.models.healthy.is_some() {
-            // The bundled model was checked when it was loaded.
+        // The bundled models were checked when they were loaded.
+        if playground.models.has_ft_cpg() {
+            let _ = playground.set_controller(ControllerChoice::FtCpg);
+        } else if playground.models.healthy.is_some() {
             let _ = playground.set_controller(ControllerChoice::Healthy);
         }
         playground
@@ -187,6 +196,15 @@ impl Playground {
         self.choice
     }
 
+    /// FT-CPG's ẑ and the discriminator's probabilities per joint (hip, thigh, calf ×
+    /// healthy / locked / power loss), when FT-CPG drives.
+    pub fn leg_estimate(&self) -> Option<(LegState, [[f32; 3]; 3])> {
+        match &self.controller {
+            Active::FtCpg(c) => Some(c.estimate()),
+            _ => None,
+        }
+    }
+
     pub fn models(&self) -> &Models {
         &self.models
     }
@@ -202,6 +220,27 @@ impl Playground {
     /// Switches controller; the robot keeps its state, the new controller starts its CPG.
     pub fn set_controller(&mut self, choice: ControllerChoice) -> Result<(), String> {
         let controller = match choice {
+            ControllerChoice::FtCpg => {
+                let missing =
+                    "FT-CPG needs the bundled π^h, FL π^f and FL discriminator (see the README)";
+                let m = &self.models;
+                let (healthy, fault, discriminator) =
+                    match (&m.healthy, &m.fault_fl, &m.discriminator_fl) {
+                        (Some(h), Some(f), Some(d)) => (h.clone(), f.clone(), d.clone()),
+                        _ => return Err(missing.into()),
+                    };
+                let controller = FtCpg::new(
+                    healthy,
+                    fault,
+                    LegStateSource::Discriminator(discriminator),
+                    Leg::FrontLeft,
+                    FtCpgOptions::default(),
+                    CpgParams::default(),
+                    &self.spec,
+                )
+                .map_err(|e| e.to_string())?;
+                Active::FtCpg(Box::new(controller))
+            }
             ControllerChoice::Healthy => {
                 let net = self
                     .models
@@ -270,7 +309,7 @@ impl Playground {
         let leg = Leg::ALL[self.rng.below(4) as usize];
         // Leg states 1..27 are the 26 with at least one fault.
         let index = 1 + self.rng.below(26) as usize;
-        let state = ftcpg_robot::LegState::from_index(index).expect("index below 27");
+        let state = LegState::from_index(index).expect("index below 27");
         for (kind, health) in JointKind::ALL.into_iter().zip(state.0) {
             self.sim.set_joint_health(JointId::new(leg, kind), health);
         }
@@ -310,11 +349,9 @@ impl Playground {
         if self.sim.steps().is_multiple_of(DECIMATION) {
             self.follow_target_command();
             let command = self.command;
-            if let Err(e) = self
-                .controller
-                .get_mut()
-                .update(self.sim.sensors(), command)
-            {
+            let controller = self.controller.get_mut();
+            controller.observe_faults(self.sim.health());
+            if let Err(e) = controller.update(self.sim.sensors(), command) {
                 self.message = Some(format!(
                     "{}: {e}; switched to the open-loop CPG",
                     self.controller.get().name()

@@ -1,4 +1,5 @@
 //! The playground's logic without a window: the bundled π^h walks where the keyboard says,
+//! FT-CPG names a faulty FL leg and walks on,
 //! faults take effect at once, the accumulator keeps physics on its fixed step, and the CPG
 //! lab retunes the open-loop gait.
 #![cfg(not(target_arch = "wasm32"))]
@@ -20,7 +21,12 @@ fn the_bundled_policy_walks_where_the_command_says() {
     let models = Models::bundled();
     assert!(models.problems.is_empty(), "{:?}", models.problems);
     let mut p = Playground::new(models);
-    assert_eq!(p.choice(), ControllerChoice::Healthy);
+    assert_eq!(
+        p.choice(),
+        ControllerChoice::FtCpg,
+        "FT-CPG drives when its models are bundled"
+    );
+    p.set_controller(ControllerChoice::Healthy).unwrap();
     run_seconds(&mut p, 1.0);
     let start = p.sim().sensors().base_position;
     p.target_command = VelocityCommand::new(0.5, 0.0, 0.0);
@@ -36,6 +42,36 @@ fn the_bundled_policy_walks_where_the_command_says() {
     assert!(
         (p.command().vx - 0.5).abs() < 1e-6,
         "the command ramps to the keyboard's"
+    );
+}
+
+#[test]
+fn ft_cpg_names_a_locked_fl_leg_and_keeps_walking() {
+    let mut p = Playground::new(Models::bundled());
+    run_seconds(&mut p, 1.0);
+    let (estimate, _) = p.leg_estimate().expect("FT-CPG reports its estimate");
+    assert!(
+        estimate.is_healthy(),
+        "a healthy leg reads healthy, got {estimate}"
+    );
+    for joint in ["FL_hip", "FL_thigh", "FL_calf"] {
+        p.set_joint_health(joint.parse().unwrap(), JointHealth::Locked);
+    }
+    p.target_command = VelocityCommand::new(0.4, 0.0, 0.0);
+    let start = p.sim().sensors().base_position;
+    run_seconds(&mut p, 4.0);
+    let (estimate, probabilities) = p.leg_estimate().unwrap();
+    assert_eq!(
+        estimate.to_string(),
+        "(1, 1, 1)",
+        "probabilities {probabilities:?}"
+    );
+    assert!(!p.sim().sensors().fallen());
+    let end = p.sim().sensors().base_position;
+    assert!(
+        end[0] - start[0] > 0.5,
+        "walked {:.2} m on three legs",
+        end[0] - start[0]
     );
 }
 
