@@ -11,6 +11,7 @@ use ftcpg_robot::LegState;
 use ftcpg_sim::SplitMix64;
 use ftcpg_train::discriminator::data::{Walkers, record};
 use ftcpg_train::discriminator::report::cross_entropy;
+use ftcpg_train::discriminator::run::ON_POLICY_TRAIN_FILE;
 use ftcpg_train::discriminator::{
     DISCRIMINATOR_CHECKPOINT_FILE, DiscriminatorConfig, DiscriminatorRun,
 };
@@ -23,7 +24,7 @@ fn policy(inputs: usize, outputs: usize) -> Vec<u8> {
 
 fn config(healthy: &Path, fault: &Path) -> DiscriminatorConfig {
     let mut c = DiscriminatorConfig::from_toml(&format!(
-        "[run]\nhealthy_model = \"{}\"\nfault_model = \"{}\"\n[discriminator]\nnum_envs = 3\ntrain_steps = 90\nvalidation_steps = 30\nwidth = 8\nheads = 2\nfeed_forward = 8\nepochs = 2\nbatch_size = 16\n[env]\nfaults = {{ leg = \"HR\" }}\n",
+        "[run]\nhealthy_model = \"{}\"\nfault_model = \"{}\"\n[discriminator]\nnum_envs = 3\ntrain_steps = 90\nvalidation_steps = 30\nwidth = 8\nheads = 2\nfeed_forward = 8\nepochs = 2\nbatch_size = 16\non_policy_after_epochs = 1\non_policy_train_steps = 30\non_policy_validation_steps = 30\n[env]\nfaults = {{ leg = \"HR\" }}\n",
         healthy.display(),
         fault.display()
     ))
@@ -41,7 +42,7 @@ fn recorded_windows_pad_at_episode_starts_and_labels_follow_the_leg() {
     let mut env = DiscriminatorConfig::default().env;
     env.faults = ftcpg_env::FaultSampling::Leg(ftcpg_robot::Leg::HindRight);
     env.episode_seconds = 0.3;
-    let data = record(env, &walkers, 2, 60, 1.0, 7).unwrap();
+    let data = record(env, &walkers, 2, 60, 1.0, 7, None).unwrap();
     assert_eq!(data.len(), 60);
     // Every episode starts healthy (sudden_fraction 1) and 15-step episodes end before a fault.
     assert!((0..data.len()).all(|i| data.state(i) == LegState::HEALTHY));
@@ -59,7 +60,7 @@ fn recorded_windows_pad_at_episode_starts_and_labels_follow_the_leg() {
         row(start + 2),
         "the window ends at its step"
     );
-    let again = record(env, &walkers, 2, 60, 1.0, 7).unwrap();
+    let again = record(env, &walkers, 2, 60, 1.0, 7, None).unwrap();
     assert_eq!(again, data, "recording is deterministic");
 }
 
@@ -131,8 +132,12 @@ fn a_discriminator_run_trains_resumes_and_refuses_bad_policies() {
         StopReason::Finished
     );
     assert!(dir.join(DISCRIMINATOR_CHECKPOINT_FILE).exists());
+    assert!(
+        dir.join(ON_POLICY_TRAIN_FILE).exists(),
+        "the second epoch recorded with the encoder in the loop"
+    );
     let report = run.state.report.clone().unwrap();
-    assert_eq!(report.windows, 30);
+    assert_eq!(report.windows, 30 + 30, "validation covers both recordings");
     assert_eq!(report.confusion.len(), 27);
     let mut resumed = DiscriminatorRun::resume(&dir).unwrap();
     assert_eq!(resumed.state.epoch, 2);

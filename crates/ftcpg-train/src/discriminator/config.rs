@@ -42,6 +42,12 @@ pub struct DiscriminatorSettings {
     /// Share of episodes that start healthy and get their leg state at a random time, so the
     /// windows also cover the moment a fault appears.
     pub sudden_fraction: f32,
+    /// After this many epochs, record more data with the encoder itself in the loop (π^f sees
+    /// its ẑ and the mask follows it, as in FT-CPG) and train on both from then on; 0: never.
+    /// Oracle-masked data alone never shows the states a wrong ẑ leads to.
+    pub on_policy_after_epochs: u32,
+    pub on_policy_train_steps: usize,
+    pub on_policy_validation_steps: usize,
     pub width: usize,
     pub heads: usize,
     pub feed_forward: usize,
@@ -58,6 +64,9 @@ impl Default for DiscriminatorSettings {
             train_steps: 400_000,
             validation_steps: 60_000,
             sudden_fraction: 0.5,
+            on_policy_after_epochs: 0,
+            on_policy_train_steps: 0,
+            on_policy_validation_steps: 0,
             width: 64,
             heads: 4,
             feed_forward: 128,
@@ -136,6 +145,17 @@ impl DiscriminatorConfig {
                 d.sudden_fraction.to_string(),
                 (0.0..=1.0).contains(&d.sudden_fraction),
                 "must be within 0–1",
+            ),
+            (
+                "discriminator.on_policy_after_epochs",
+                d.on_policy_after_epochs.to_string(),
+                d.on_policy_after_epochs < d.epochs
+                    && (d.on_policy_after_epochs == 0
+                        || (d.on_policy_train_steps >= d.num_envs
+                            && d.on_policy_validation_steps >= d.num_envs))
+                    && d.on_policy_train_steps <= 20_000_000
+                    && d.on_policy_validation_steps <= 5_000_000,
+                "must be below epochs; with it, on_policy_train_steps and on_policy_validation_steps need at least num_envs each",
             ),
             (
                 "discriminator.heads",

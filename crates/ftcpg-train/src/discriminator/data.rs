@@ -53,7 +53,8 @@ impl LegStateData {
         }
     }
 
-    fn append(&mut self, mut other: LegStateData) {
+    /// Appends `other`'s episodes after these.
+    pub fn append(&mut self, mut other: LegStateData) {
         let offset = self.len() as u32;
         other.episode_start.iter_mut().for_each(|s| *s += offset);
         self.observations.append(&mut other.observations);
@@ -70,6 +71,11 @@ pub struct Walkers {
     pub healthy: Network,
     pub fault: Network,
 }
+
+/// A discriminator in the loop: maps the last 10 s^h (730 values, oldest first) to ẑ. With
+/// one, π^f sees ẑ and the mask follows ẑ, exactly as FT-CPG runs, while the labels stay the
+/// true state (DAgger-style data on the states the discriminator itself leads to).
+pub type Estimator<'a> = &'a (dyn Fn(&[f32]) -> LegState + Sync);
 
 /// One environment's plan for its episode: the state it will switch to, and when.
 struct Episode {
@@ -103,8 +109,10 @@ fn record_env(
     steps: usize,
     seed: u64,
     sudden: f32,
+    estimator: Option<Estimator>,
 ) -> Result<LegStateData, EnvConfigError> {
     let mut env = LocomotionEnv::new(config, seed)?;
+    let mut window = vec![0.0; DISCRIMINATOR_HISTORY * HEALTHY_OBS_DIM];
     let mut rng = SplitMix64::new(seed ^ 0x5DEE_CE66_D1CE_4E5B);
     let mut data = LegStateData::default();
     let mut episode = begin_episode(&mut env, leg, &mut rng, sudden, 0);
@@ -129,10 +137,19 @@ fn record_env(
         let healthy: [f32; HEALTHY_ACTION_DIM] = run(&walkers.healthy, &s_h)
             .try_into()
             .expect("π^h gives 12");
-        let fault: [f32; FAULT_ACTION_DIM] = run(&walkers.fault, &env.fault_observation())
-            .try_into()
-            .expect("π^f gives 24");
-        let fault = masked_fault_action(&fault, state, options);
+        let acted_on = match estimator {
+            Some(estimate) => {
+                data.window(i, &mut window);
+                estimate(&window)
+            }
+            None => state,
+        };
+        let s_f = env
+            .actuator()
+            .fault_observation(env.sim().sensors(), env.command(), acted_on);
+        let fault: [f32; FAULT_ACTION_DIM] =
+            run(&walkers.fault, &s_f).try_into().expect("π^f gives 24");
+        let fault = masked_fault_action(&fault, acted_on, options);
         let outcome = env.step(&healthy, Some(&fault));
         in_episode += 1;
         since += 1;
@@ -154,6 +171,7 @@ pub fn record(
     steps: usize,
     sudden: f32,
     seed: u64,
+    estimator: Option<Estimator>,
 ) -> Result<LegStateData, EnvConfigError> {
     let FaultSampling::Leg(leg) = config.faults else {
         return Err(EnvConfigError::Range {
@@ -168,7 +186,7 @@ pub fn record(
         .map(|e| {
             let seed =
                 SplitMix64::new(seed ^ (e as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)).next_u64();
-            record_env(config, leg, walkers, per_env, seed, sudden)
+            record_env(config, leg, walkers, per_env, seed, sudden, estimator)
         })
         .collect();
     let mut data = LegStateData::default();

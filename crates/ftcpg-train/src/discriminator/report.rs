@@ -16,6 +16,18 @@ pub const SETTLED_STEPS: u32 = 10;
 /// How far after a sudden fault a detection is looked for.
 pub const DETECTION_HORIZON: u32 = 100;
 
+/// The most probable state of each joint, from one window's 9 logits.
+pub fn predicted_state(logits: &[f32]) -> LegState {
+    let mut state = LegState::HEALTHY;
+    for (j, l) in logits.chunks_exact(CLASSES).take(JOINTS).enumerate() {
+        let best = (0..CLASSES)
+            .max_by(|&a, &b| l[a].total_cmp(&l[b]))
+            .unwrap_or(0);
+        state.0[j] = ftcpg_robot::JointHealth::from_label(best).unwrap_or_default();
+    }
+    state
+}
+
 /// Mean cross-entropy over samples and joints, its gradient with respect to the logits, and
 /// the per-joint predictions.
 pub fn cross_entropy(logits: &[f32], states: &[LegState]) -> (f32, Vec<f32>, Vec<LegState>) {
@@ -26,7 +38,6 @@ pub fn cross_entropy(logits: &[f32], states: &[LegState]) -> (f32, Vec<f32>, Vec
     let mut predictions = Vec::with_capacity(n);
     for (s, state) in states.iter().enumerate() {
         let labels = state.labels();
-        let mut predicted = LegState::HEALTHY;
         for j in 0..JOINTS {
             let at = (s * JOINTS + j) * CLASSES;
             let l = &logits[at..at + CLASSES];
@@ -38,12 +49,9 @@ pub fn cross_entropy(logits: &[f32], states: &[LegState]) -> (f32, Vec<f32>, Vec
                 let target = if c == labels[j] { 1.0 } else { 0.0 };
                 grad[at + c] = (e[c] / sum - target) * scale;
             }
-            let best = (0..CLASSES)
-                .max_by(|&a, &b| l[a].total_cmp(&l[b]))
-                .unwrap_or(0);
-            predicted.0[j] = ftcpg_robot::JointHealth::from_label(best).unwrap_or_default();
         }
-        predictions.push(predicted);
+        let row = s * JOINTS * CLASSES;
+        predictions.push(predicted_state(&logits[row..row + JOINTS * CLASSES]));
     }
     (loss, grad, predictions)
 }

@@ -14,8 +14,8 @@ use ftcpg_sim::SplitMix64;
 use serde::{Deserialize, Serialize};
 
 use super::config::DiscriminatorConfig;
-use super::data::{LegStateData, Walkers, record};
-use super::report::{CLASSES, DiscriminatorReport, JOINTS, cross_entropy};
+use super::data::{Estimator, LegStateData, Walkers, record};
+use super::report::{CLASSES, DiscriminatorReport, JOINTS, cross_entropy, predicted_state};
 use crate::checkpoint::write_atomic;
 use crate::nn::{Adam, Encoder, EncoderCache, EncoderShape, Normalizer, clip_grad_norm};
 use crate::phase::{PhaseError, load_healthy_policy};
@@ -24,6 +24,8 @@ use crate::runner::{CONFIG_FILE, METRICS_FILE, StopReason, TrainError};
 pub const DISCRIMINATOR_CHECKPOINT_FILE: &str = "discriminator.bin";
 pub const TRAIN_DATA_FILE: &str = "train_data.bin";
 pub const VALIDATION_DATA_FILE: &str = "validation_data.bin";
+pub const ON_POLICY_TRAIN_FILE: &str = "on_policy_train_data.bin";
+pub const ON_POLICY_VALIDATION_FILE: &str = "on_policy_validation_data.bin";
 const FORMAT_VERSION: u32 = 1;
 
 /// Everything needed to continue: the encoder, its optimiser, and where in which epoch.
@@ -89,6 +91,7 @@ fn data(
     file: &str,
     steps: usize,
     seed: u64,
+    estimator: Option<Estimator>,
 ) -> Result<LegStateData, TrainError> {
     let path = dir.join(file);
     if let Ok(bytes) = std::fs::read(&path)
@@ -106,6 +109,7 @@ fn data(
         steps,
         d.sudden_fraction,
         seed,
+        estimator,
     )?;
     let bytes = bincode::serialize(&data).expect("data serialises");
     write_atomic(&path, &bytes).map_err(io_error(&path))?;
@@ -253,19 +257,21 @@ impl DiscriminatorRun {
             "recording {} training and {} validation steps",
             d.train_steps, d.validation_steps
         ));
-        let train = data(
+        let mut train = data(
             &self.config,
             &self.dir,
             TRAIN_DATA_FILE,
             d.train_steps,
             self.config.run.seed,
+            None,
         )?;
-        let validation = data(
+        let mut validation = data(
             &self.config,
             &self.dir,
             VALIDATION_DATA_FILE,
             d.validation_steps,
             !self.config.run.seed,
+            None,
         )?;
         if self.state.updates == 0 {
             self.state.normalizer.update(&train.observations);
@@ -276,13 +282,51 @@ impl DiscriminatorRun {
             .append(true)
             .open(&metrics_path)
             .map_err(io_error(&metrics_path))?;
-        let batches = train.len().div_ceil(d.batch_size);
+        let mut batches = train.len().div_ceil(d.batch_size);
+        let mut on_policy = false;
         let mut cache = EncoderCache::default();
         let mut grad = vec![0.0; self.state.encoder.params.len()];
         let (mut loss_sum, mut loss_count) = (0.0, 0usize);
         let reason = 'epochs: loop {
             if self.state.epoch >= d.epochs {
                 break StopReason::Finished;
+            }
+            if d.on_policy_after_epochs > 0
+                && self.state.epoch >= d.on_policy_after_epochs
+                && !on_policy
+            {
+                progress(&format!(
+                    "recording {} training and {} validation steps with the encoder in the loop",
+                    d.on_policy_train_steps, d.on_policy_validation_steps
+                ));
+                let (encoder, normalizer) =
+                    (self.state.encoder.clone(), self.state.normalizer.clone());
+                let estimator = move |window: &[f32]| {
+                    let mut x = window.to_vec();
+                    normalizer.apply(&mut x);
+                    predicted_state(&encoder.forward(&x, 1, None))
+                };
+                let seed = self.config.run.seed.wrapping_add(0x0F0F_0F0F);
+                let extra = data(
+                    &self.config,
+                    &self.dir,
+                    ON_POLICY_TRAIN_FILE,
+                    d.on_policy_train_steps,
+                    seed,
+                    Some(&estimator),
+                )?;
+                train.append(extra);
+                let extra = data(
+                    &self.config,
+                    &self.dir,
+                    ON_POLICY_VALIDATION_FILE,
+                    d.on_policy_validation_steps,
+                    !seed,
+                    Some(&estimator),
+                )?;
+                validation.append(extra);
+                batches = train.len().div_ceil(d.batch_size);
+                on_policy = true;
             }
             // The epoch's order depends only on the seed and the epoch, so a resumed run
             // continues with the very minibatches it would have seen.
