@@ -176,7 +176,7 @@ impl EncoderWeights {
                     })
                     .collect();
                 let max = scores.iter().copied().fold(f32::NEG_INFINITY, f32::max);
-                let e: Vec<f32> = scores.iter().map(|s| (s - max).exp()).collect();
+                let e: Vec<f32> = scores.iter().map(|s| libm::expf(s - max)).collect();
                 let sum: f32 = e.iter().sum();
                 for (j, ej) in e.iter().enumerate() {
                     for c in cols.clone() {

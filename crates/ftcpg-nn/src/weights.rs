@@ -95,7 +95,7 @@ impl MlpWeights {
             }
             if i + 1 < self.layers.len() {
                 y.iter_mut()
-                    .for_each(|v| *v = if *v > 0.0 { *v } else { v.exp_m1() });
+                    .for_each(|v| *v = if *v > 0.0 { *v } else { libm::expm1f(*v) });
             }
             h = y;
         }
