@@ -55,12 +55,12 @@ pub fn estimate_section(
         });
     let (mask, tone) = if estimate.is_healthy() {
         (
-            "ẑ healthy: π^f masked out, π^h walks alone",
+            "ẑ healthy: the fault policy is masked out, the healthy policy walks alone",
             Color32::LIGHT_GREEN,
         )
     } else {
         (
-            "ẑ faulty: π^f adds CPG offsets and residual Δq",
+            "ẑ faulty: the fault policy adds CPG offsets and residual joint angles",
             Color32::from_rgb(240, 160, 60),
         )
     };

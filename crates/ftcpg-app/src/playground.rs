@@ -221,8 +221,7 @@ impl Playground {
     pub fn set_controller(&mut self, choice: ControllerChoice) -> Result<(), String> {
         let controller = match choice {
             ControllerChoice::FtCpg => {
-                let missing =
-                    "FT-CPG needs the bundled π^h, FL π^f and FL discriminator (see the README)";
+                let missing = "FT-CPG needs the bundled healthy policy, FL fault policy and FL discriminator (see the README)";
                 let m = &self.models;
                 let (healthy, fault, discriminator) =
                     match (&m.healthy, &m.fault_fl, &m.discriminator_fl) {
