@@ -68,6 +68,16 @@ try {
     null, { timeout: 20_000, polling: 100 });
   console.log(`e2e: clicking (${calf.screen.map((v) => v.toFixed(0))}) locked the FL calf`);
 
+  // The page is a client of the server that serves it: it lists the registered models and
+  // loads one into the simulation.
+  await page.waitForFunction(() => window.ftcpg.state().server_models >= 3, null, { timeout: 30_000 });
+  console.log(`e2e: the playground lists ${(await state()).server_models} models of its server`);
+  await page.evaluate(() => window.ftcpg.loadServerModel("healthy"));
+  await page.waitForFunction(() => window.ftcpg.state().model_names[0] === "healthy", null, { timeout: 30_000 });
+  s = await state();
+  if (s.controller !== "healthy policy") fail(`loading the server's healthy model drives ${s.controller}`);
+  console.log(`e2e: loaded the server's "healthy" model: ${s.server_message}`);
+
   await page.waitForTimeout(500);
   const png = await page.screenshot({ path: screenshotPath });
   // Not blank: the screenshot has many distinct colours (sky, ground, robot, panels).

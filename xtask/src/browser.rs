@@ -126,17 +126,12 @@ pub fn browser_tests() -> Result<u64> {
     )?;
 
     let dir = crate::web::build_web(false)?;
-    let listener = std::net::TcpListener::bind("127.0.0.1:0").context("cannot open a port")?;
-    let port = listener.local_addr()?.port();
-    drop(listener);
-    let serve_dir = dir.clone();
-    std::thread::spawn(move || crate::static_server::run(&serve_dir, port));
-    std::thread::sleep(std::time::Duration::from_millis(300));
+    let server = E2eServer::start(&dir)?;
     let artifacts = root().join("target/artifacts");
     std::fs::create_dir_all(&artifacts)?;
     let shot = artifacts.join("playground.png");
     let script = root().join("xtask/js/e2e.mjs");
-    let url = format!("http://127.0.0.1:{port}/");
+    let url = format!("{}/", server.url);
     let status = Command::new("node")
         .arg(&script)
         .arg(&url)
@@ -145,9 +140,59 @@ pub fn browser_tests() -> Result<u64> {
         .current_dir(root())
         .status()
         .context("cannot start node")?;
+    drop(server);
     if !status.success() {
         bail!("the end-to-end browser test failed ({status})");
     }
     eprintln!("screenshot kept in {}", shot.display());
     Ok(2)
+}
+
+/// `ftcpg serve` (the debug build `cargo test --workspace` made) on a free port with a fresh
+/// data folder, as `cargo xtask serve` runs it; killed when dropped.
+struct E2eServer {
+    child: std::process::Child,
+    url: String,
+}
+
+impl E2eServer {
+    fn start(web: &std::path::Path) -> Result<Self> {
+        use std::io::{BufRead, BufReader};
+        // A no-op after the workspace tests; it builds `target/debug/ftcpg` with their features.
+        run("cargo", &["test", "--workspace", "--no-run"])?;
+        let data = root().join("target/e2e-data");
+        let _ = std::fs::remove_dir_all(&data);
+        let mut child = Command::new(root().join("target/debug/ftcpg"))
+            .args(["serve", "--port", "0", "--token", "e2e-token"])
+            .arg("--web-dir")
+            .arg(web)
+            .arg("--data-dir")
+            .arg(&data)
+            .arg("--models-dir")
+            .arg(root().join("models"))
+            .arg("--configs-dir")
+            .arg(root().join("configs"))
+            .stdout(std::process::Stdio::piped())
+            .spawn()
+            .context("cannot start ftcpg serve")?;
+        let mut lines = BufReader::new(child.stdout.take().context("piped stdout")?).lines();
+        let url = loop {
+            let Some(line) = lines.next() else {
+                let _ = child.kill();
+                bail!("ftcpg serve exited before printing its URL");
+            };
+            if let Some(url) = line?.strip_prefix("ftcpg serve: listening on ") {
+                break url.trim_end_matches('/').to_owned();
+            }
+        };
+        std::thread::spawn(move || for _ in lines {});
+        Ok(Self { child, url })
+    }
+}
+
+impl Drop for E2eServer {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
 }

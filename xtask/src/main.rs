@@ -2,21 +2,25 @@
 //! simulation benchmarks natively, in wasm under Node, and beside MuJoCo when it is installed.
 
 mod bench;
+mod bench_server;
 mod browser;
-mod static_server;
 mod tasks;
 mod web;
 
 use std::process::ExitCode;
 
-const USAGE: &str = "usage: cargo xtask <serve | test | build-web | bench-sim | wasm-check>
-  serve       builds the playground for the browser and serves it on http://127.0.0.1:8080/
-              (--port N, --no-build)
+const USAGE: &str =
+    "usage: cargo xtask <serve | test | build-web | bench-sim | bench-server | wasm-check>
+  serve       builds the playground for the browser and a release ftcpg, then runs
+              `ftcpg serve` (playground, model registry, training jobs) on
+              http://127.0.0.1:8080/ (--no-build; other options go to ftcpg serve,
+              e.g. --port N, --data-dir DIR)
   build-web   only the browser bundle, into target/web
   test        formatting, clippy (native and wasm rules), all tests, the wasm32 builds, the
               native/wasm determinism check and the browser tests (headless Chromium); installs
               the wasm targets, chromium, npm tools and the wasm-bindgen test runner if missing
   bench-sim   physics speed: rapier settings, parallel scaling, wasm/native, MuJoCo ratio
+  bench-server  server load on loopback with a job running (wrk, 50 SSE subscribers)
   wasm-check  only the wasm32 builds and the determinism digest under Node";
 
 fn main() -> ExitCode {
@@ -26,6 +30,7 @@ fn main() -> ExitCode {
         Some("serve") => web::serve(&args[1..]),
         Some("build-web") => web::build_web(true).map(|_| ()),
         Some("bench-sim") => bench::bench_sim(&args[1..]),
+        Some("bench-server") => bench_server::bench_server(),
         Some("wasm-check") => tasks::wasm_check(),
         Some("-h" | "--help" | "help") => {
             println!("{USAGE}");

@@ -1,7 +1,7 @@
 //! `cargo xtask build-web` and `cargo xtask serve`: the playground's wasm bundle, built with
-//! nothing installed by hand (wasm-bindgen runs as a library), and a static server for it.
+//! nothing installed by hand (wasm-bindgen runs as a library), served by `ftcpg serve`.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
 
@@ -80,52 +80,33 @@ pub fn build_web(optimize: bool) -> Result<PathBuf> {
     Ok(out)
 }
 
-/// The MIME type browsers need for each file the bundle holds.
-pub fn mime_type(path: &Path) -> &'static str {
-    match path.extension().and_then(|e| e.to_str()) {
-        Some("html") => "text/html; charset=utf-8",
-        Some("js" | "mjs") => "text/javascript; charset=utf-8",
-        Some("wasm") => "application/wasm",
-        Some("css") => "text/css; charset=utf-8",
-        Some("json") => "application/json",
-        Some("png") => "image/png",
-        Some("svg") => "image/svg+xml",
-        _ => "application/octet-stream",
-    }
-}
-
-/// Maps a request path onto a file inside `dir`, refusing anything that could leave it.
-pub fn resolve(dir: &Path, request_path: &str) -> Option<PathBuf> {
-    let path = request_path.split(['?', '#']).next().unwrap_or("/");
-    // Exactly one leading slash: `//etc` is not a path inside the bundle.
-    let rel = path.strip_prefix('/')?;
-    let rel = if rel.is_empty() { "index.html" } else { rel };
-    let ok = rel
-        .split('/')
-        .all(|part| !part.is_empty() && part != "." && part != ".." && !part.contains('\\'));
-    ok.then(|| dir.join(rel))
-}
-
-/// Serves `dir` on 127.0.0.1:`port` until killed.
+/// Builds the bundle and a release `ftcpg`, then runs `ftcpg serve` with them from the
+/// workspace root (shipped models and config presets); other options go to `ftcpg serve`.
 pub fn serve(args: &[String]) -> Result<()> {
-    let mut port: u16 = 8080;
-    let mut build = true;
-    let mut it = args.iter();
-    while let Some(a) = it.next() {
-        match a.as_str() {
-            "--port" => {
-                port = it
-                    .next()
-                    .and_then(|p| p.parse().ok())
-                    .context("--port needs a number")?
-            }
-            "--no-build" => build = false,
-            other => bail!("unknown option {other} (serve takes --port N and --no-build)"),
-        }
-    }
+    let build = !args.iter().any(|a| a == "--no-build");
+    let pass: Vec<&String> = args.iter().filter(|a| *a != "--no-build").collect();
     let dir = if build { build_web(true)? } else { web_dir() };
     if !dir.join("index.html").exists() {
         bail!("{} has no bundle; run without --no-build", dir.display());
     }
-    crate::static_server::run(&dir, port)
+    if build {
+        run("cargo", &["build", "--release", "-p", "ftcpg"])?;
+    }
+    let exe = root().join("target/release/ftcpg");
+    let status = std::process::Command::new(&exe)
+        .arg("serve")
+        .arg("--web-dir")
+        .arg(&dir)
+        .arg("--models-dir")
+        .arg(root().join("models"))
+        .arg("--configs-dir")
+        .arg(root().join("configs"))
+        .args(pass)
+        .current_dir(root())
+        .status()
+        .with_context(|| format!("cannot start {}", exe.display()))?;
+    if !status.success() {
+        bail!("ftcpg serve stopped ({status})");
+    }
+    Ok(())
 }

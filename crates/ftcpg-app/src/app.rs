@@ -31,6 +31,8 @@ pub struct PlaygroundApp {
     frames: u64,
     hook: Arc<Mutex<TestHook>>,
     pub(crate) panels: crate::panels::PanelState,
+    /// The `ftcpg serve` behind the page, if any.
+    pub server: crate::server_client::ServerClient,
 }
 
 impl std::fmt::Debug for PlaygroundApp {
@@ -82,6 +84,7 @@ impl PlaygroundApp {
             frames: 0,
             hook,
             panels: Default::default(),
+            server: Default::default(),
         }
     }
 
@@ -143,6 +146,20 @@ impl PlaygroundApp {
                 HookRequest::Reset => {
                     self.playground.reset();
                     self.terrain_changed();
+                }
+                HookRequest::LoadServerModel(name) => {
+                    let model = crate::server_client::lock(&self.server.shared)
+                        .models
+                        .iter()
+                        .find(|m| m.name == name)
+                        .cloned();
+                    match model {
+                        Some(m) => self.server.load(&m, || {}),
+                        None => {
+                            crate::server_client::lock(&self.server.shared).message =
+                                Some(format!("the server lists no model named {name}"));
+                        }
+                    }
                 }
             }
         }
@@ -281,6 +298,7 @@ impl eframe::App for PlaygroundApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
         self.apply_hook_requests();
+        crate::server_panel::install_downloads(self);
         self.keyboard(&ctx);
         let dt = ctx.input(|i| i.unstable_dt) as f64;
         self.playground.advance(dt);

@@ -22,6 +22,13 @@ pub struct Snapshot {
     pub command: [f32; 3],
     /// FT-CPG's ẑ for the FL leg (e.g. "(0, 2, 0)"), `null` under other controllers.
     pub leg_estimate: Option<String>,
+    /// Models the page's server lists; `null` without a server (or before it answered).
+    pub server_models: Option<usize>,
+    /// Where the healthy policy, fault policy and discriminator in use came from: "bundled" or
+    /// a server model's name.
+    pub model_names: [String; 3],
+    /// The server panel's last message (a model loaded, a refused job).
+    pub server_message: Option<String>,
     pub joints: Vec<JointSnapshot>,
 }
 
@@ -50,6 +57,17 @@ impl Snapshot {
             fallen: s.fallen(),
             command: p.command().to_array(),
             leg_estimate: p.leg_estimate().map(|(z, _)| z.to_string()),
+            model_names: {
+                let n = &p.models().names;
+                [n.healthy.clone(), n.fault.clone(), n.discriminator.clone()]
+            },
+            server_message: crate::server_client::lock(&app.server.shared)
+                .message
+                .clone(),
+            server_models: {
+                let s = crate::server_client::lock(&app.server.shared);
+                (s.connection == crate::server_client::Connection::Online).then_some(s.models.len())
+            },
             joints: JointId::all()
                 .zip(screen)
                 .map(|(id, screen)| JointSnapshot {
@@ -63,11 +81,13 @@ impl Snapshot {
 }
 
 /// Something asked of the app from outside, applied at the start of the next frame.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum HookRequest {
     SetJointHealth(JointId, JointHealth),
     CycleJoint(JointId),
     Reset,
+    /// Download the server's model of this name and drive with it.
+    LoadServerModel(String),
 }
 
 #[derive(Clone, Debug, Default)]

@@ -8,6 +8,7 @@ pub mod camera;
 pub mod estimate_panel;
 pub mod history;
 pub mod hook;
+mod http;
 pub mod lab;
 pub mod meshes;
 pub mod models;
@@ -15,6 +16,8 @@ pub mod panels;
 pub mod playground;
 pub mod render;
 pub mod scene;
+pub mod server_client;
+pub mod server_panel;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 

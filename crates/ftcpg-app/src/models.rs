@@ -3,6 +3,7 @@
 use ftcpg_control::{DISCRIMINATOR_HISTORY, check_shape};
 use ftcpg_env::layout::{FAULT_ACTION_DIM, FAULT_OBS_DIM, HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM};
 use ftcpg_nn::Network;
+use ftcpg_robot::Leg;
 
 /// `models/healthy/`, the shipped π^h.
 const HEALTHY_NNEF: &[u8] = include_bytes!("../../../models/healthy/policy.nnef.tar");
@@ -16,14 +17,31 @@ const DISCRIMINATOR_FL_NNEF: &[u8] =
 #[derive(Clone, Debug, Default)]
 pub struct Models {
     pub healthy: Option<Network>,
-    /// π^f for faults of the front-left leg.
-    pub fault_fl: Option<Network>,
-    /// The FL leg-state discriminator (10 × s^h → 3 × 3 logits).
-    pub discriminator_fl: Option<Network>,
+    /// π^f and the leg it was trained for.
+    pub fault: Option<(Leg, Network)>,
+    /// The leg-state discriminator (10 × s^h → 3 × 3 logits) and its leg.
+    pub discriminator: Option<(Leg, Network)>,
+    /// Where each came from: "bundled" or the server's model name.
+    pub names: ModelNames,
     /// One line per model that could not be loaded.
     pub problems: Vec<String>,
     /// The healthy model's card figures, for the UI.
     pub healthy_summary: Option<String>,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct ModelNames {
+    pub healthy: String,
+    pub fault: String,
+    pub discriminator: String,
+}
+
+/// Which network a model replaces.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ModelRole {
+    Healthy,
+    Fault(Leg),
+    Discriminator(Leg),
 }
 
 fn load(
@@ -33,16 +51,25 @@ fn load(
     outputs: usize,
     problems: &mut Vec<String>,
 ) -> Option<Network> {
-    let loaded = Network::from_nnef(bytes)
+    checked(bytes, role, inputs, outputs)
+        .map_err(|e| problems.push(e))
+        .ok()
+}
+
+fn checked(
+    bytes: &[u8],
+    role: &'static str,
+    inputs: usize,
+    outputs: usize,
+) -> Result<Network, String> {
+    Network::from_nnef(bytes)
         .map_err(|e| e.to_string())
         .and_then(|n| {
             check_shape(&n, role, inputs, outputs)
                 .map(|()| n)
                 .map_err(|e| e.to_string())
-        });
-    loaded
-        .map_err(|e| problems.push(format!("{role}: {e}")))
-        .ok()
+        })
+        .map_err(|e| format!("{role}: {e}"))
 }
 
 impl Models {
@@ -55,26 +82,69 @@ impl Models {
             HEALTHY_ACTION_DIM,
             &mut problems,
         );
-        let fault_fl = load(
+        let fault = load(
             FAULT_FL_NNEF,
             "FL fault policy",
             FAULT_OBS_DIM,
             FAULT_ACTION_DIM,
             &mut problems,
         );
-        let discriminator_fl = load(
+        let discriminator = load(
             DISCRIMINATOR_FL_NNEF,
             "FL discriminator",
             DISCRIMINATOR_HISTORY * HEALTHY_OBS_DIM,
             9,
             &mut problems,
         );
+        let bundled = || "bundled".to_owned();
         Models {
             healthy_summary: healthy.as_ref().and_then(|_| card_summary(HEALTHY_CARD)),
             healthy,
-            fault_fl,
-            discriminator_fl,
+            fault: fault.map(|n| (Leg::FrontLeft, n)),
+            discriminator: discriminator.map(|n| (Leg::FrontLeft, n)),
+            names: ModelNames {
+                healthy: bundled(),
+                fault: bundled(),
+                discriminator: bundled(),
+            },
             problems,
+        }
+    }
+
+    /// Replaces one network with an NNEF archive (from the server), checked for its role's
+    /// sizes; on error nothing changes.
+    pub fn install(&mut self, role: ModelRole, bytes: &[u8], name: &str) -> Result<(), String> {
+        match role {
+            ModelRole::Healthy => {
+                let n = checked(bytes, "healthy policy", HEALTHY_OBS_DIM, HEALTHY_ACTION_DIM)?;
+                self.healthy = Some(n);
+                self.healthy_summary = None;
+                self.names.healthy = name.to_owned();
+            }
+            ModelRole::Fault(leg) => {
+                let n = checked(bytes, "fault policy", FAULT_OBS_DIM, FAULT_ACTION_DIM)?;
+                self.fault = Some((leg, n));
+                self.names.fault = name.to_owned();
+            }
+            ModelRole::Discriminator(leg) => {
+                let n = checked(
+                    bytes,
+                    "discriminator",
+                    DISCRIMINATOR_HISTORY * HEALTHY_OBS_DIM,
+                    9,
+                )?;
+                self.discriminator = Some((leg, n));
+                self.names.discriminator = name.to_owned();
+            }
+        }
+        Ok(())
+    }
+
+    /// The leg FT-CPG protects: the fault policy's, when the discriminator is of that leg too.
+    pub fn ft_cpg_leg(&self) -> Option<Leg> {
+        match (&self.healthy, &self.fault, &self.discriminator) {
+            (Some(_), Some((a, _)), Some((b, _))) if a == b => Some(*a),
+            _ => None,
         }
     }
 
@@ -83,9 +153,9 @@ impl Models {
         Models::default()
     }
 
-    /// Whether FT-CPG for the FL leg can run (π^h, π^f and the discriminator are all here).
+    /// Whether FT-CPG can run: π^h, and π^f and a discriminator of the same leg.
     pub fn has_ft_cpg(&self) -> bool {
-        self.healthy.is_some() && self.fault_fl.is_some() && self.discriminator_fl.is_some()
+        self.ft_cpg_leg().is_some()
     }
 }
 
@@ -124,6 +194,34 @@ mod tests {
         let models = Models::bundled();
         assert!(models.problems.is_empty(), "{:?}", models.problems);
         assert!(models.has_ft_cpg());
+    }
+
+    #[test]
+    fn installing_checks_sizes_and_legs() {
+        let mut models = Models::bundled();
+        let e = models
+            .install(ModelRole::Fault(Leg::HindRight), HEALTHY_NNEF, "x")
+            .unwrap_err();
+        assert!(e.contains("fault policy"), "{e}");
+        assert_eq!(models.ft_cpg_leg(), Some(Leg::FrontLeft));
+        models
+            .install(ModelRole::Fault(Leg::HindRight), FAULT_FL_NNEF, "hr")
+            .unwrap();
+        assert_eq!(
+            models.ft_cpg_leg(),
+            None,
+            "a HR policy with the FL discriminator"
+        );
+        models
+            .install(
+                ModelRole::Discriminator(Leg::HindRight),
+                DISCRIMINATOR_FL_NNEF,
+                "hr-d",
+            )
+            .unwrap();
+        assert_eq!(models.ft_cpg_leg(), Some(Leg::HindRight));
+        assert!(models.install(ModelRole::Healthy, b"junk", "junk").is_err());
+        assert_eq!(models.names.healthy, "bundled");
     }
 
     #[test]

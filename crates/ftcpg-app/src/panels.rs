@@ -174,7 +174,8 @@ pub fn left_panel(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
                 });
                 if let Some((estimate, probabilities)) = p.leg_estimate() {
                     ui.separator();
-                    let truth = p.sim().health().leg(Leg::FrontLeft);
+                    let leg = p.models().ft_cpg_leg().unwrap_or(Leg::FrontLeft);
+                    let truth = p.sim().health().leg(leg);
                     crate::estimate_panel::estimate_section(ui, estimate, probabilities, truth);
                 }
                 ui.separator();
@@ -190,6 +191,8 @@ pub fn left_panel(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
                 if let Some(m) = &p.message {
                     ui.colored_label(Color32::from_rgb(240, 160, 60), m);
                 }
+                ui.separator();
+                crate::server_panel::server_section(app, ui);
                 ui.separator();
                 ui.checkbox(&mut app.panels.show_lab, "CPG lab (open-loop gaits)");
                 if app.panels.show_lab {

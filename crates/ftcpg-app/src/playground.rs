@@ -10,7 +10,7 @@ use ftcpg_robot::{JointHealth, JointId, JointKind, Leg, LegState, RobotSpec};
 use ftcpg_sim::{SimConfig, Simulation, SplitMix64, TerrainKind};
 
 use crate::history::History;
-use crate::models::Models;
+use crate::models::{ModelRole, Models};
 
 /// Physics steps per controller update (200 Hz / 50 Hz).
 pub const DECIMATION: u64 = 4;
@@ -32,7 +32,7 @@ pub enum ControllerChoice {
 impl ControllerChoice {
     pub fn label(self) -> &'static str {
         match self {
-            ControllerChoice::FtCpg => "FT-CPG (FL faults)",
+            ControllerChoice::FtCpg => "FT-CPG",
             ControllerChoice::Healthy => "healthy policy",
             ControllerChoice::OpenLoop => "open-loop CPG",
         }
@@ -221,18 +221,19 @@ impl Playground {
     pub fn set_controller(&mut self, choice: ControllerChoice) -> Result<(), String> {
         let controller = match choice {
             ControllerChoice::FtCpg => {
-                let missing = "FT-CPG needs the bundled healthy policy, FL fault policy and FL discriminator (see the README)";
+                let missing = "FT-CPG needs a healthy policy, and a fault policy and a discriminator of the same leg (see the README)";
                 let m = &self.models;
-                let (healthy, fault, discriminator) =
-                    match (&m.healthy, &m.fault_fl, &m.discriminator_fl) {
-                        (Some(h), Some(f), Some(d)) => (h.clone(), f.clone(), d.clone()),
-                        _ => return Err(missing.into()),
-                    };
+                let leg = m.ft_cpg_leg().ok_or(missing)?;
+                let (healthy, fault, discriminator) = match (&m.healthy, &m.fault, &m.discriminator)
+                {
+                    (Some(h), Some((_, f)), Some((_, d))) => (h.clone(), f.clone(), d.clone()),
+                    _ => return Err(missing.into()),
+                };
                 let controller = FtCpg::new(
                     healthy,
                     fault,
                     LegStateSource::Discriminator(discriminator),
-                    Leg::FrontLeft,
+                    leg,
                     FtCpgOptions::default(),
                     CpgParams::default(),
                     &self.spec,
@@ -272,6 +273,33 @@ impl Playground {
     }
 
     /// A new episode on the current terrain: robot standing, healthy, command zero.
+    /// Puts a model (NNEF bytes from the server) in place and drives with it: a healthy policy
+    /// under the healthy controller (or FT-CPG when that runs), a fault policy or discriminator
+    /// under FT-CPG once both are of one leg. The robot keeps its state.
+    pub fn install_model(
+        &mut self,
+        role: ModelRole,
+        bytes: &[u8],
+        name: &str,
+    ) -> Result<String, String> {
+        self.models.install(role, bytes, name)?;
+        let ft_cpg = self.models.has_ft_cpg();
+        let choice = match role {
+            ModelRole::Healthy if self.choice == ControllerChoice::FtCpg && ft_cpg => {
+                ControllerChoice::FtCpg
+            }
+            ModelRole::Healthy => ControllerChoice::Healthy,
+            ModelRole::Fault(_) | ModelRole::Discriminator(_) if ft_cpg => ControllerChoice::FtCpg,
+            ModelRole::Fault(leg) | ModelRole::Discriminator(leg) => {
+                return Ok(format!(
+                    "{name} loaded; FT-CPG waits for the other {leg:?} model (fault policy and discriminator must be of one leg)"
+                ));
+            }
+        };
+        self.set_controller(choice)?;
+        Ok(format!("{name} loaded; driving with {}", choice.label()))
+    }
+
     pub fn reset(&mut self) {
         self.seed = self.seed.wrapping_add(1);
         self.sim = Simulation::new(self.spec.clone(), sim_config(self.terrain), self.seed)

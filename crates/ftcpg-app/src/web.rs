@@ -41,6 +41,18 @@ impl WebHandle {
             .map_err(|e| JsValue::from_str(&e))
     }
 
+    /// Downloads the server's model `name` and drives with it (see `state().model_names`).
+    #[wasm_bindgen(js_name = loadServerModel)]
+    pub fn load_server_model(&self, name: &str) -> Result<(), JsValue> {
+        let mut hook = self
+            .hook
+            .lock()
+            .map_err(|_| JsValue::from_str("the app stopped"))?;
+        hook.requests
+            .push(crate::hook::HookRequest::LoadServerModel(name.to_owned()));
+        Ok(())
+    }
+
     /// A message if the app panicked (it then stops drawing).
     #[wasm_bindgen(js_name = panicMessage)]
     pub fn panic_message(&self) -> Option<String> {

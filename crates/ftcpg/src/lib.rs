@@ -5,5 +5,6 @@ pub mod bench_train;
 pub mod eval;
 pub mod export;
 pub mod plot;
+pub mod serve;
 pub mod train;
 pub mod walk;

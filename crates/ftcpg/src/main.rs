@@ -11,6 +11,7 @@ use ftcpg::bench::{SimBenchOptions, run_sim_bench};
 use ftcpg::bench_train::{TrainBenchOptions, run_train_bench};
 use ftcpg::eval::{EvalArgs, eval};
 use ftcpg::export::{ExportArgs, export};
+use ftcpg::serve::{ServeArgs, serve};
 use ftcpg::train::{TrainArgs, train};
 use ftcpg::walk::{WalkSpec, run_walk};
 use ftcpg_cpg::{CpgParams, Gait, Modulation};
@@ -37,6 +38,8 @@ enum Command {
     Export(ExportArgs),
     /// Evaluate a controller with the paper's protocol (Tables I and II).
     Eval(EvalArgs),
+    /// Serve the playground, the model registry and training jobs over HTTP.
+    Serve(ServeArgs),
     /// Benchmarks.
     Bench {
         #[command(subcommand)]
@@ -227,6 +230,7 @@ fn main() -> ExitCode {
         Command::Train(args) => train(args),
         Command::Export(args) => export(args),
         Command::Eval(args) => eval(args),
+        Command::Serve(args) => serve(args),
         Command::Bench {
             what: BenchWhat::Sim(opts),
         } => run_sim_bench(opts),

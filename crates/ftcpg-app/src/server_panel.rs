@@ -1,0 +1,195 @@
+//! The Server section: the server's models with their figures (load one into the simulation),
+//! and the Train panel (token, preset, start) with the job's live curve.
+
+use eframe::egui::{self, Color32, RichText};
+use egui_plot::{Line, Plot, PlotPoints};
+use ftcpg_robot::Leg;
+
+use crate::app::PlaygroundApp;
+use crate::models::ModelRole;
+use crate::server_client::{Connection, RemoteModel, lock};
+
+fn leg_of(name: Option<&str>) -> Option<Leg> {
+    match name? {
+        "FL" => Some(Leg::FrontLeft),
+        "FR" => Some(Leg::FrontRight),
+        "HL" => Some(Leg::HindLeft),
+        "HR" => Some(Leg::HindRight),
+        _ => None,
+    }
+}
+
+/// The network a server model replaces in the playground.
+pub fn role_of(model: &RemoteModel) -> Option<ModelRole> {
+    match model.kind.as_str() {
+        "healthy" | "baseline" => Some(ModelRole::Healthy),
+        "fault" => leg_of(model.leg.as_deref()).map(ModelRole::Fault),
+        "discriminator" => leg_of(model.leg.as_deref()).map(ModelRole::Discriminator),
+        _ => None,
+    }
+}
+
+/// Installs models whose download finished since the last frame.
+pub fn install_downloads(app: &mut PlaygroundApp) {
+    let downloads = std::mem::take(&mut lock(&app.server.shared).downloads);
+    for (model, bytes) in downloads {
+        let result = match role_of(&model) {
+            Some(role) => app.playground.install_model(role, &bytes, &model.name),
+            None => Err(format!(
+                "{} is a {} model without a leg the playground knows",
+                model.name, model.kind
+            )),
+        };
+        lock(&app.server.shared).message = Some(result.unwrap_or_else(|e| e));
+    }
+}
+
+fn repaint(ctx: &egui::Context) -> impl Fn() + Send + Sync + 'static {
+    let ctx = ctx.clone();
+    move || ctx.request_repaint()
+}
+
+pub fn server_section(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
+    let ctx = ui.ctx().clone();
+    app.server.connect(repaint(&ctx));
+    let connection = lock(&app.server.shared).connection.clone();
+    egui::CollapsingHeader::new(RichText::new("Server: models and training").strong())
+        .default_open(false)
+        .show(ui, |ui| match connection {
+            Connection::Online => online(app, ui, &ctx),
+            Connection::Offline(why) => {
+                ui.label("No server behind this page: the bundled models are what there is.");
+                ui.label(RichText::new(why).small().weak());
+            }
+            Connection::Unknown | Connection::Checking => {
+                ui.label("looking for the server…");
+            }
+        });
+}
+
+fn online(app: &mut PlaygroundApp, ui: &mut egui::Ui, ctx: &egui::Context) {
+    let (models, presets, job, message) = {
+        let s = lock(&app.server.shared);
+        (
+            s.models.clone(),
+            s.presets.clone(),
+            s.job.clone(),
+            s.message.clone(),
+        )
+    };
+    ui.horizontal(|ui| {
+        ui.label(format!("{} models on the server", models.len()));
+        if ui.small_button("refresh").clicked() {
+            app.server.refresh(repaint(ctx));
+        }
+    });
+    egui::Grid::new("server-models")
+        .striped(true)
+        .show(ui, |ui| {
+            for m in &models {
+                ui.label(&m.name);
+                ui.label(match &m.leg {
+                    Some(leg) => format!("{} {leg}", m.kind),
+                    None => m.kind.clone(),
+                });
+                ui.label(RichText::new(m.figures_text()).small());
+                let usable = role_of(m).is_some();
+                if ui.add_enabled(usable, egui::Button::new("load")).clicked() {
+                    app.server.load(m, repaint(ctx));
+                }
+                ui.end_row();
+            }
+        });
+    if let Some(m) = message {
+        ui.colored_label(Color32::from_rgb(240, 200, 90), m);
+    }
+    ui.separator();
+    ui.strong("Train");
+    ui.horizontal(|ui| {
+        ui.label("token");
+        ui.add(
+            egui::TextEdit::singleline(&mut app.server.token)
+                .password(true)
+                .desired_width(160.0),
+        )
+        .on_hover_text(
+            "printed by `ftcpg serve` at its first start; kept in its data folder as `token`",
+        );
+    });
+    let selected = presets
+        .get(app.server.preset)
+        .map_or("none", |p| p.name.as_str());
+    egui::ComboBox::from_label("preset")
+        .selected_text(selected)
+        .show_ui(ui, |ui| {
+            for (i, p) in presets.iter().enumerate() {
+                let label = format!("{} ({})", p.name, p.kind.as_deref().unwrap_or("?"));
+                ui.selectable_value(&mut app.server.preset, i, label);
+            }
+        });
+    ui.horizontal(|ui| {
+        ui.add(
+            egui::DragValue::new(&mut app.server.iterations)
+                .range(0..=100_000)
+                .prefix("iterations "),
+        )
+        .on_hover_text("0 keeps the preset's run.iterations (epochs for a discriminator)");
+        ui.add(
+            egui::DragValue::new(&mut app.server.max_minutes)
+                .range(0.0..=600.0)
+                .prefix("max min "),
+        )
+        .on_hover_text(
+            "0: no time limit; a job that hits it stops with a checkpoint and can resume",
+        );
+    });
+    let busy = job
+        .as_ref()
+        .is_some_and(|j| matches!(j.status.as_str(), "queued" | "running" | "evaluating"));
+    if ui
+        .add_enabled(
+            !busy && !presets.is_empty(),
+            egui::Button::new("start training"),
+        )
+        .clicked()
+    {
+        app.server.start_job(repaint(ctx));
+    }
+    if let Some(job) = job {
+        let eta = job
+            .eta_seconds
+            .map_or(String::new(), |s| format!(", ETA {:.0} s", s));
+        ui.label(format!(
+            "job {}: {} — step {:.0}/{}{eta}",
+            job.id,
+            job.status,
+            job.step(),
+            job.total_steps
+        ));
+        if let Some(e) = &job.error {
+            ui.colored_label(Color32::from_rgb(240, 160, 60), e);
+        }
+        Plot::new("job-curve")
+            .height(110.0)
+            .legend(egui_plot::Legend::default())
+            .show(ui, |plot| {
+                plot.line(Line::new(
+                    "episode reward",
+                    PlotPoints::from(job.reward.clone()),
+                ));
+                plot.line(Line::new(
+                    "tracking RMSE",
+                    PlotPoints::from(job.rmse.clone()),
+                ));
+            });
+        if let Some(id) = &job.model_id {
+            let model = models.iter().find(|m| &m.id == id).cloned();
+            let clicked = ui
+                .add_enabled(model.is_some(), egui::Button::new("load into playground"))
+                .clicked();
+            if let (true, Some(m)) = (clicked, model) {
+                app.server.load(&m, repaint(ctx));
+            }
+        }
+    }
+}

@@ -1,0 +1,293 @@
+//! `/api/jobs`: training jobs from a TOML config, their logs and a live metrics stream; and
+//! `/api/presets`, the configs a user can start from.
+
+use std::convert::Infallible;
+use std::sync::Arc;
+use std::time::Duration;
+
+use axum::Json;
+use axum::extract::rejection::JsonRejection;
+use axum::extract::{Path, State};
+use axum::http::{HeaderMap, StatusCode, header};
+use axum::response::IntoResponse;
+use axum::response::sse::{Event, KeepAlive, Sse};
+use futures_util::Stream;
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+use super::{AppState, Authorized, LAST_EVENT_ID, checked_id, json_error};
+use crate::data_dir::{IdKind, new_id, write_atomic};
+use crate::error::{ApiError, ErrorBody};
+use crate::job_spec;
+use crate::models::NNEF_FILE;
+use crate::progress::{EventLog, StatusChange};
+use crate::records::{JobRecord, JobStatus, now};
+use crate::supervisor::{JOB_CONFIG_FILE, JOB_LOG_FILE, cancel_running, run_dir};
+
+/// The last part of a log that `GET /logs` returns, bytes.
+const LOG_TAIL_BYTES: usize = 1024 * 1024;
+
+#[derive(Debug, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct NewJob {
+    /// The TOML config, as for `ftcpg train --config` (see GET /api/presets). Model references
+    /// such as `run.healthy_model` name registry models: `models/<name>/policy.nnef.tar`,
+    /// a name, or an id.
+    pub config: String,
+    /// Stop each chunk after this many minutes (resumable).
+    pub max_minutes: Option<f64>,
+    /// Replaces the config's `run.iterations` (`discriminator.epochs` for a discriminator).
+    pub iterations: Option<u64>,
+}
+
+#[derive(Serialize, ToSchema)]
+pub struct Preset {
+    /// The file name without `.toml`.
+    pub name: String,
+    /// What it trains, when the server can tell: healthy, fault or discriminator.
+    pub kind: Option<String>,
+    pub config: String,
+}
+
+/// The config presets this server offers (the repository's `configs/`).
+#[utoipa::path(get, path = "/api/presets", responses((status = 200, body = Vec<Preset>)))]
+pub async fn presets(State(state): State<AppState>) -> Json<Vec<Preset>> {
+    let Some(dir) = &state.options.configs_dir else {
+        return Json(Vec::new());
+    };
+    let mut files: Vec<_> = std::fs::read_dir(dir)
+        .map(|entries| entries.filter_map(|e| e.ok().map(|e| e.path())).collect())
+        .unwrap_or_default();
+    files.sort();
+    let lookup = lookup(&state);
+    Json(
+        files
+            .into_iter()
+            .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+            .filter_map(|p| {
+                let config = std::fs::read_to_string(&p).ok()?;
+                let name = p.file_stem()?.to_str()?.to_owned();
+                let kind = job_spec::parse(&config, &lookup)
+                    .ok()
+                    .map(|s| s.kind.as_str().to_owned());
+                Some(Preset { name, kind, config })
+            })
+            .collect(),
+    )
+}
+
+type Lookup = Box<dyn Fn(&str) -> Option<(crate::records::ModelRecord, std::path::PathBuf)> + Send>;
+
+fn lookup(state: &AppState) -> Lookup {
+    let state = state.clone();
+    Box::new(move |name: &str| {
+        let model = state
+            .store
+            .model_by_name(name)
+            .or_else(|| state.store.model(name))?;
+        let path = state.store.model_file(&model.id, NNEF_FILE);
+        Some((model, path))
+    })
+}
+
+/// Every job, oldest first.
+#[utoipa::path(get, path = "/api/jobs", responses((status = 200, body = Vec<JobRecord>)))]
+pub async fn list(State(state): State<AppState>) -> Json<Vec<JobRecord>> {
+    Json(state.store.jobs())
+}
+
+fn find(state: &AppState, id: &str) -> Result<JobRecord, ApiError> {
+    checked_id(IdKind::Job, id)?;
+    state
+        .store
+        .job(id)
+        .ok_or_else(|| ApiError::not_found(format!("no job {id}")))
+}
+
+#[utoipa::path(get, path = "/api/jobs/{id}", params(("id" = String, Path)),
+    responses((status = 200, body = JobRecord), (status = 400, body = ErrorBody), (status = 404, body = ErrorBody)))]
+pub async fn get(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<Json<JobRecord>, ApiError> {
+    find(&state, &id).map(Json)
+}
+
+/// Queues a training job. The config is checked as `ftcpg train` would check it, and its
+/// model references resolved, before anything is written.
+#[utoipa::path(post, path = "/api/jobs", request_body = NewJob, security(("token" = [])),
+    responses((status = 201, body = JobRecord), (status = 400, body = ErrorBody), (status = 401, body = ErrorBody),
+        (status = 413, body = ErrorBody), (status = 415, body = ErrorBody), (status = 422, body = ErrorBody)))]
+pub async fn create(
+    _auth: Authorized,
+    State(state): State<AppState>,
+    body: Result<Json<NewJob>, JsonRejection>,
+) -> Result<(StatusCode, Json<JobRecord>), ApiError> {
+    let Json(new) = body.map_err(|r| json_error(&r))?;
+    if let Some(m) = new.max_minutes
+        && !(m > 0.0 && m <= 100_000.0)
+    {
+        return Err(ApiError::unprocessable(format!(
+            "max_minutes = {m}: must be within (0, 100000]"
+        )));
+    }
+    let config = match new.iterations {
+        Some(n) => job_spec::with_iterations(&new.config, n).map_err(ApiError::unprocessable)?,
+        None => new.config,
+    };
+    let spec = job_spec::parse(&config, &lookup(&state)).map_err(ApiError::unprocessable)?;
+    let id = new_id(IdKind::Job);
+    let dir = state.store.dir.job(&id);
+    std::fs::create_dir_all(&dir).map_err(crate::error::StoreError::io(&dir))?;
+    write_atomic(&dir.join(JOB_CONFIG_FILE), spec.resolved_toml.as_bytes())?;
+    let job = JobRecord {
+        id,
+        name: spec.name,
+        kind: spec.kind,
+        leg: spec.leg,
+        status: JobStatus::Queued,
+        config,
+        max_minutes: new.max_minutes,
+        created_at: now(),
+        started_at: None,
+        finished_at: None,
+        step: 0,
+        total_steps: spec.total_steps,
+        model_id: None,
+        error: None,
+        attempts: 0,
+        pid: None,
+    };
+    state.store.save_job(&job)?;
+    state.wake.notify_one();
+    Ok((StatusCode::CREATED, Json(job)))
+}
+
+/// Stops a job: a queued one at once, a running one with SIGINT to its process group (the
+/// trainer saves a checkpoint), killed if it has not stopped after a grace period.
+#[utoipa::path(post, path = "/api/jobs/{id}/cancel", params(("id" = String, Path)), security(("token" = [])),
+    responses((status = 202, body = JobRecord), (status = 401, body = ErrorBody), (status = 404, body = ErrorBody), (status = 409, body = ErrorBody)))]
+pub async fn cancel(
+    _auth: Authorized,
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<(StatusCode, Json<JobRecord>), ApiError> {
+    let job = find(&state, &id)?;
+    match job.status {
+        JobStatus::Queued if !state.running().contains_key(&id) => {
+            let job = state.store.update_job(&id, |j| {
+                j.status = JobStatus::Cancelled;
+                j.finished_at = Some(now());
+                j.error = Some("cancelled before it started".into());
+            })?;
+            let job = job.ok_or_else(|| ApiError::not_found(format!("no job {id}")))?;
+            let change = StatusChange {
+                status: job.status,
+                model_id: None,
+                error: job.error.clone(),
+            };
+            state.progress.record_status(&id, &change);
+            Ok((StatusCode::ACCEPTED, Json(job)))
+        }
+        JobStatus::Queued | JobStatus::Running | JobStatus::Evaluating => {
+            cancel_running(&state, &id);
+            Ok((StatusCode::ACCEPTED, Json(find(&state, &id)?)))
+        }
+        done => Err(ApiError::conflict(format!(
+            "job {id} is already {}",
+            done.as_str()
+        ))),
+    }
+}
+
+/// Queues an interrupted, cancelled or failed job again; it continues from its last checkpoint.
+#[utoipa::path(post, path = "/api/jobs/{id}/resume", params(("id" = String, Path)), security(("token" = [])),
+    responses((status = 202, body = JobRecord), (status = 401, body = ErrorBody), (status = 404, body = ErrorBody), (status = 409, body = ErrorBody)))]
+pub async fn resume(
+    _auth: Authorized,
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<(StatusCode, Json<JobRecord>), ApiError> {
+    let job = find(&state, &id)?;
+    if !matches!(
+        job.status,
+        JobStatus::Interrupted | JobStatus::Cancelled | JobStatus::Failed
+    ) {
+        return Err(ApiError::conflict(format!(
+            "job {id} is {}; only interrupted, cancelled or failed jobs resume",
+            job.status.as_str()
+        )));
+    }
+    state.store.update_job(&id, |j| {
+        j.status = JobStatus::Queued;
+        j.error = None;
+        j.finished_at = None;
+    })?;
+    state.wake.notify_one();
+    Ok((StatusCode::ACCEPTED, Json(find(&state, &id)?)))
+}
+
+/// The trainer's output (the last megabyte).
+#[utoipa::path(get, path = "/api/jobs/{id}/logs", params(("id" = String, Path)),
+    responses((status = 200, content_type = "text/plain", body = String), (status = 404, body = ErrorBody)))]
+pub async fn logs(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<impl IntoResponse, ApiError> {
+    find(&state, &id)?;
+    let bytes = tokio::fs::read(state.store.dir.job(&id).join(JOB_LOG_FILE))
+        .await
+        .unwrap_or_default();
+    let tail = &bytes[bytes.len().saturating_sub(LOG_TAIL_BYTES)..];
+    Ok((
+        [(header::CONTENT_TYPE, "text/plain; charset=utf-8")],
+        String::from_utf8_lossy(tail).into_owned(),
+    ))
+}
+
+/// Server-Sent Events: every metrics line (`event: metrics`) and status change
+/// (`event: status`) from the job's start, then live ones; ends when the job finishes. Event
+/// ids count from 0; `Last-Event-ID` continues after one.
+#[utoipa::path(get, path = "/api/jobs/{id}/events", params(("id" = String, Path)),
+    responses((status = 200, content_type = "text/event-stream", body = String), (status = 404, body = ErrorBody)))]
+pub async fn events(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+    headers: HeaderMap,
+) -> Result<Sse<impl Stream<Item = Result<Event, Infallible>>>, ApiError> {
+    let job = find(&state, &id)?;
+    let start = headers
+        .get(LAST_EVENT_ID)
+        .and_then(|v| v.to_str().ok())
+        .and_then(|v| v.parse::<usize>().ok())
+        .map_or(0, |last| last + 1);
+    let metrics = run_dir(&state, &id).join(ftcpg_train::runner::METRICS_FILE);
+    let current = StatusChange {
+        status: job.status,
+        model_id: job.model_id.clone(),
+        error: job.error.clone(),
+    };
+    let log = state
+        .progress
+        .get_or_load(&id, &metrics, job.total_steps, &current);
+    Ok(Sse::new(event_stream(log, start))
+        .keep_alive(KeepAlive::new().interval(Duration::from_secs(10))))
+}
+
+fn event_stream(log: Arc<EventLog>, start: usize) -> impl Stream<Item = Result<Event, Infallible>> {
+    futures_util::stream::unfold((log, start), |(log, next)| async move {
+        loop {
+            if let Some(event) = log.get(next) {
+                let sse = Event::default()
+                    .event(event.name)
+                    .id(next.to_string())
+                    .data(event.data);
+                return Some((Ok(sse), (log, next + 1)));
+            }
+            if log.is_closed() {
+                return None;
+            }
+            log.wait_beyond(next).await;
+        }
+    })
+}

@@ -1,0 +1,255 @@
+//! A submitted training config, checked before it is queued: its kind, its leg, its length,
+//! and its model references resolved to registry files.
+
+use std::path::PathBuf;
+
+use ftcpg_env::FaultSampling;
+use ftcpg_train::config::TrainConfig;
+use ftcpg_train::discriminator::DiscriminatorConfig;
+
+use crate::models::NNEF_FILE;
+use crate::records::{ModelKind, ModelRecord};
+
+/// What the queue needs to run a config.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JobSpec {
+    pub name: String,
+    pub kind: ModelKind,
+    pub leg: Option<String>,
+    /// PPO iterations or discriminator epochs.
+    pub total_steps: u64,
+    /// The config the trainer gets: the submitted one with model references replaced by the
+    /// registry's files.
+    pub resolved_toml: String,
+}
+
+/// The longest config accepted, bytes.
+pub const MAX_CONFIG_BYTES: usize = 64 * 1024;
+
+/// A model reference in a config: `models/<name>/policy.nnef.tar` (as in `configs/`),
+/// `models/<name>`, a registry name or a model id — never a path of the server's disk.
+fn model_name(reference: &str) -> &str {
+    let r = reference.strip_prefix("models/").unwrap_or(reference);
+    let r = r.strip_suffix(NNEF_FILE).unwrap_or(r);
+    r.trim_end_matches('/')
+}
+
+fn resolve(
+    key: &str,
+    reference: &str,
+    want: ModelKind,
+    lookup: &dyn Fn(&str) -> Option<(ModelRecord, PathBuf)>,
+) -> Result<String, String> {
+    let name = model_name(reference);
+    let Some((model, path)) = lookup(name) else {
+        return Err(format!(
+            "{key} = {reference:?}: the server has no model named {name:?} (GET /api/models lists them)"
+        ));
+    };
+    if model.kind != want {
+        return Err(format!(
+            "{key} = {reference:?}: that model is a {} model, not a {} one",
+            model.kind.as_str(),
+            want.as_str()
+        ));
+    }
+    Ok(path.to_string_lossy().into_owned())
+}
+
+fn leg_name(faults: FaultSampling) -> Option<String> {
+    match faults {
+        FaultSampling::None => None,
+        FaultSampling::Leg(leg) => serde_json::to_value(leg)
+            .ok()
+            .and_then(|v| v.as_str().map(str::to_owned)),
+    }
+}
+
+/// `text` with its length replaced: `run.iterations` (PPO) or `discriminator.epochs`.
+pub fn with_iterations(text: &str, iterations: u64) -> Result<String, String> {
+    if iterations == 0 {
+        return Err("iterations = 0: must be at least 1".into());
+    }
+    let mut table: toml::Table = text
+        .parse()
+        .map_err(|e: toml::de::Error| format!("bad config: {}", e.message().trim()))?;
+    let (section, key) = if DiscriminatorConfig::is_discriminator(text) {
+        ("discriminator", "epochs")
+    } else {
+        ("run", "iterations")
+    };
+    let value = i64::try_from(iterations).map_err(|_| "iterations is too large".to_owned())?;
+    match table
+        .entry(section)
+        .or_insert_with(|| toml::Value::Table(toml::Table::new()))
+    {
+        toml::Value::Table(t) => {
+            t.insert(key.to_owned(), toml::Value::Integer(value));
+        }
+        _ => return Err(format!("bad config: `{section}` must be a table")),
+    }
+    Ok(toml::to_string(&table).expect("tables serialise"))
+}
+
+/// Parses and validates `text` as `ftcpg train` would, and resolves its model references
+/// with `lookup` (name or id → record and NNEF path). Errors name the key.
+pub fn parse(
+    text: &str,
+    lookup: &dyn Fn(&str) -> Option<(ModelRecord, PathBuf)>,
+) -> Result<JobSpec, String> {
+    if text.len() > MAX_CONFIG_BYTES {
+        return Err(format!(
+            "the config is longer than {MAX_CONFIG_BYTES} bytes"
+        ));
+    }
+    let mut table: toml::Table = text
+        .parse()
+        .map_err(|e: toml::de::Error| format!("bad config: {}", e.message().trim()))?;
+    let mut set = |key: &str, value: String| {
+        if let Some(toml::Value::Table(run)) = table.get_mut("run") {
+            run.insert(key.to_owned(), toml::Value::String(value));
+        }
+    };
+    if DiscriminatorConfig::is_discriminator(text) {
+        let config = DiscriminatorConfig::from_toml(text).map_err(|e| e.to_string())?;
+        let healthy = resolve(
+            "run.healthy_model",
+            &config.run.healthy_model,
+            ModelKind::Healthy,
+            lookup,
+        )?;
+        let fault = resolve(
+            "run.fault_model",
+            &config.run.fault_model,
+            ModelKind::Fault,
+            lookup,
+        )?;
+        set("healthy_model", healthy);
+        set("fault_model", fault);
+        return Ok(JobSpec {
+            name: config.run.name,
+            kind: ModelKind::Discriminator,
+            leg: leg_name(config.env.faults),
+            total_steps: config.discriminator.epochs as u64,
+            resolved_toml: toml::to_string(&table).expect("tables serialise"),
+        });
+    }
+    let config = TrainConfig::from_toml(text).map_err(|e| e.to_string())?;
+    let kind = match config.env.faults {
+        FaultSampling::None => ModelKind::Healthy,
+        FaultSampling::Leg(_) => ModelKind::Fault,
+    };
+    match (&config.run.healthy_model, kind) {
+        (Some(reference), ModelKind::Fault) => {
+            let path = resolve("run.healthy_model", reference, ModelKind::Healthy, lookup)?;
+            set("healthy_model", path);
+        }
+        (None, ModelKind::Fault) => {
+            return Err("run.healthy_model: a fault policy trains on a frozen healthy policy; name one (e.g. \"models/healthy/policy.nnef.tar\")".into());
+        }
+        (Some(_), _) => {
+            return Err("run.healthy_model: only phase 2 (env.faults = { leg = ... }) uses a healthy policy".into());
+        }
+        (None, _) => {}
+    }
+    Ok(JobSpec {
+        name: config.run.name,
+        kind,
+        leg: leg_name(config.env.faults),
+        total_steps: config.run.iterations,
+        resolved_toml: toml::to_string(&table).expect("tables serialise"),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::records::{ModelFigures, ModelSource};
+
+    fn lookup(name: &str) -> Option<(ModelRecord, PathBuf)> {
+        let kind = match name {
+            "healthy" => ModelKind::Healthy,
+            "fault_FL" => ModelKind::Fault,
+            _ => return None,
+        };
+        let (input_dim, output_dim) = kind.dims();
+        let record = ModelRecord {
+            id: "m_0123456789abcdef".into(),
+            name: name.into(),
+            kind,
+            leg: None,
+            input_dim,
+            output_dim,
+            source: ModelSource::Shipped,
+            job_id: None,
+            has_onnx: false,
+            figures: ModelFigures::default(),
+            created_at: 0,
+        };
+        Some((
+            record,
+            PathBuf::from(format!("/data/models/{name}/policy.nnef.tar")),
+        ))
+    }
+
+    fn shipped(file: &str) -> String {
+        std::fs::read_to_string(format!(
+            "{}/../../configs/{file}",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap()
+    }
+
+    #[test]
+    fn shipped_configs_parse_with_their_references_resolved() {
+        let healthy = parse(&shipped("healthy.toml"), &lookup).unwrap();
+        assert_eq!(
+            (healthy.kind, healthy.leg.as_deref()),
+            (ModelKind::Healthy, None)
+        );
+        let fault = parse(&shipped("fault_FL.toml"), &lookup).unwrap();
+        assert_eq!(
+            (fault.kind, fault.leg.as_deref()),
+            (ModelKind::Fault, Some("FL"))
+        );
+        assert!(
+            fault
+                .resolved_toml
+                .contains("/data/models/healthy/policy.nnef.tar")
+        );
+        let disc = parse(&shipped("discriminator_FL.toml"), &lookup).unwrap();
+        assert_eq!(disc.kind, ModelKind::Discriminator);
+        assert!(
+            disc.resolved_toml
+                .contains("/data/models/fault_FL/policy.nnef.tar")
+        );
+    }
+
+    #[test]
+    fn the_length_can_be_overridden() {
+        let text = with_iterations(&shipped("healthy.toml"), 7).unwrap();
+        assert_eq!(parse(&text, &lookup).unwrap().total_steps, 7);
+        let text = with_iterations(&shipped("discriminator_FL.toml"), 5).unwrap();
+        assert_eq!(parse(&text, &lookup).unwrap().total_steps, 5);
+        assert!(with_iterations("", 0).is_err());
+    }
+
+    #[test]
+    fn errors_name_the_key() {
+        let e = parse("[run]\nnum_envz = 3\n", &lookup).unwrap_err();
+        assert!(e.contains("num_envz"), "{e}");
+        let e = parse("[run]\nnum_envs = 0\n", &lookup).unwrap_err();
+        assert!(e.contains("num_envs"), "{e}");
+        let e = parse("[run\n", &lookup).unwrap_err();
+        assert!(e.starts_with("bad config"), "{e}");
+        let text = shipped("fault_FL.toml").replace("models/healthy/", "/etc/passwd/");
+        let e = parse(&text, &lookup).unwrap_err();
+        assert!(
+            e.contains("run.healthy_model") && e.contains("no model named"),
+            "{e}"
+        );
+        let text = shipped("fault_FL.toml").replace("models/healthy/", "models/fault_FL/");
+        let e = parse(&text, &lookup).unwrap_err();
+        assert!(e.contains("not a healthy one"), "{e}");
+    }
+}

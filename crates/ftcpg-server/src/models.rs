@@ -1,0 +1,162 @@
+//! Model files: validating an upload against its kind, ONNX → NNEF with tract, and the
+//! headline figures of a card.
+
+use serde_json::Value;
+use tract_onnx::prelude::*;
+
+use crate::records::{ModelFigures, ModelKind};
+
+/// File names inside a model folder, the same as `ftcpg export` writes.
+pub const NNEF_FILE: &str = "policy.nnef.tar";
+pub const ONNX_FILE: &str = "policy.onnx";
+pub const CARD_FILE: &str = "card.json";
+
+/// Checks that tract loads `nnef` and that it maps [1, n] → [1, m] with the kind's sizes.
+pub fn validate_nnef(nnef: &[u8], kind: ModelKind) -> Result<(), String> {
+    let network =
+        ftcpg_nn::Network::from_nnef(nnef).map_err(|e| format!("not a usable NNEF model: {e}"))?;
+    let (n, m) = kind.dims();
+    let got = (network.input_dim(), network.output_dim());
+    if got != (n, m) {
+        return Err(format!(
+            "a {} model maps {n} inputs to {m} outputs; this one maps {} to {}",
+            kind.as_str(),
+            got.0,
+            got.1
+        ));
+    }
+    // One forward pass: a graph can load and still fail to run.
+    network
+        .run(&vec![0.0; n])
+        .map_err(|e| format!("the model does not run: {e}"))?;
+    Ok(())
+}
+
+/// Converts an ONNX model to an NNEF archive the browser's runtime loads, fixing its input to
+/// [1, n] of the kind.
+pub fn onnx_to_nnef(onnx: &[u8], kind: ModelKind) -> Result<Vec<u8>, String> {
+    let fail = |e: TractError| format!("not a usable ONNX model: {e:#}");
+    let (n, _) = kind.dims();
+    let model = tract_onnx::onnx()
+        .model_for_read(&mut &onnx[..])
+        .map_err(fail)?;
+    if model.inputs.len() != 1 || model.outputs.len() != 1 {
+        return Err(format!(
+            "not a usable ONNX model: expected one input and one output, found {} and {}",
+            model.inputs.len(),
+            model.outputs.len()
+        ));
+    }
+    let typed = model
+        .with_input_fact(0, f32::fact([1, n]).into())
+        .and_then(|m| m.into_typed())
+        .and_then(|m| m.into_decluttered())
+        .map_err(fail)?;
+    let mut nnef = Vec::new();
+    tract_nnef::nnef()
+        .write_to_tar(&typed, &mut nnef)
+        .map_err(|e| format!("cannot write the model as NNEF: {e:#}"))?;
+    Ok(nnef)
+}
+
+fn mean(values: impl Iterator<Item = f64>) -> Option<f64> {
+    let (sum, count) = values.fold((0.0, 0usize), |(s, c), v| (s + v, c + 1));
+    (count > 0).then(|| sum / count as f64)
+}
+
+/// Survival and RMSE from the card's widest evaluation (most leg states; the latest of equals),
+/// accuracy from a discriminator's validation; absent figures stay `None`.
+pub fn figures_of(card: &Value) -> ModelFigures {
+    let mut figures = ModelFigures::default();
+    let widest = card["evaluations"].as_array().and_then(|all| {
+        all.iter()
+            .enumerate()
+            .max_by_key(|(i, e)| (e["report"]["states"].as_array().map_or(0, Vec::len), *i))
+            .map(|(_, e)| e)
+    });
+    if let Some(last) = widest {
+        let states = last["report"]["states"].as_array();
+        let over =
+            |key: &str| states.and_then(|s| mean(s.iter().filter_map(|state| state[key].as_f64())));
+        figures.survival_pct = over("survival_pct");
+        figures.rmse_avg = over("rmse_avg");
+        figures.command = last["command"].as_str().map(str::to_owned);
+    }
+    if let Some(accuracy) = card["validation"]["settled_joint_accuracy"].as_array() {
+        figures.joint_accuracy = mean(accuracy.iter().filter_map(Value::as_f64));
+        figures.command = card["training"]["commands"][0].as_str().map(str::to_owned);
+    }
+    figures
+}
+
+/// The kind a card names (`ftcpg export` writes `healthy`, `fault` or `discriminator`).
+pub fn kind_of(card: &Value) -> Option<ModelKind> {
+    card["kind"].as_str().and_then(ModelKind::parse)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn shipped(name: &str, file: &str) -> Vec<u8> {
+        let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/");
+        std::fs::read(format!("{root}{name}/{file}")).unwrap()
+    }
+
+    #[test]
+    fn shipped_models_validate_and_wrong_kinds_are_named() {
+        validate_nnef(&shipped("healthy", NNEF_FILE), ModelKind::Healthy).unwrap();
+        validate_nnef(
+            &shipped("discriminator_FL", NNEF_FILE),
+            ModelKind::Discriminator,
+        )
+        .unwrap();
+        let e = validate_nnef(&shipped("healthy", NNEF_FILE), ModelKind::Fault).unwrap_err();
+        assert!(
+            e.contains("106 inputs to 24") && e.contains("73 to 12"),
+            "{e}"
+        );
+        let nnef = shipped("healthy", NNEF_FILE);
+        let e = validate_nnef(&nnef[..nnef.len() / 2], ModelKind::Healthy).unwrap_err();
+        assert!(e.starts_with("not a usable NNEF model"), "{e}");
+    }
+
+    #[test]
+    fn onnx_converts_to_an_nnef_that_computes_the_same() {
+        for (name, kind) in [
+            ("healthy", ModelKind::Healthy),
+            ("fault_FL", ModelKind::Fault),
+            ("discriminator_FL", ModelKind::Discriminator),
+        ] {
+            let converted = onnx_to_nnef(&shipped(name, ONNX_FILE), kind).unwrap();
+            validate_nnef(&converted, kind).unwrap();
+            let ours = ftcpg_nn::Network::from_nnef(&converted).unwrap();
+            let theirs = ftcpg_nn::Network::from_nnef(&shipped(name, NNEF_FILE)).unwrap();
+            let input: Vec<f32> = (0..kind.dims().0)
+                .map(|i| (i as f32 * 0.37).sin())
+                .collect();
+            let (a, b) = (ours.run(&input).unwrap(), theirs.run(&input).unwrap());
+            let diff = a
+                .iter()
+                .zip(&b)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f32::max);
+            assert!(diff < 1e-4, "{name}: {diff}");
+        }
+        assert!(onnx_to_nnef(b"not onnx", ModelKind::Healthy).is_err());
+    }
+
+    #[test]
+    fn figures_come_from_the_last_evaluation_or_the_validation() {
+        let card: Value = serde_json::from_slice(&shipped("fault_FL", CARD_FILE)).unwrap();
+        let f = figures_of(&card);
+        assert!(
+            f.survival_pct.unwrap() > 99.0 && f.rmse_avg.unwrap() < 0.2,
+            "{f:?}"
+        );
+        assert!(f.command.unwrap().contains("--states all"));
+        let card: Value = serde_json::from_slice(&shipped("discriminator_FL", CARD_FILE)).unwrap();
+        assert!(figures_of(&card).joint_accuracy.unwrap() > 0.95);
+        assert_eq!(kind_of(&card), Some(ModelKind::Discriminator));
+    }
+}

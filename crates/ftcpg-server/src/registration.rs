@@ -1,0 +1,118 @@
+//! What a finished job leaves: its run exported as a model folder, evaluated with the paper's
+//! protocol (fewer robots), validated and registered.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use crate::models::{CARD_FILE, NNEF_FILE, ONNX_FILE, kind_of};
+use crate::records::{JobRecord, ModelKind, ModelSource};
+use crate::state::ServerState;
+use crate::store::NewModel;
+use crate::supervisor::{JOB_CONFIG_FILE, run_dir, run_step};
+
+/// A registry name for a job's model: the run's name (made plain) and the job id's digits.
+pub fn model_name_for(job: &JobRecord) -> String {
+    let plain: String = job
+        .name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '_' || c == '-' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .take(40)
+        .collect();
+    format!("{plain}-{}", &job.id[2..10])
+}
+
+/// The healthy model folder a fault job trained on (its resolved `run.healthy_model`).
+fn healthy_folder(state: &ServerState, id: &str) -> Option<PathBuf> {
+    let text = std::fs::read_to_string(state.store.dir.job(id).join(JOB_CONFIG_FILE)).ok()?;
+    let table: toml::Table = text.parse().ok()?;
+    let path = table.get("run")?.get("healthy_model")?.as_str()?;
+    Path::new(path).parent().map(Path::to_path_buf)
+}
+
+/// Exports the run, evaluates it with the paper's protocol (fewer robots), registers it.
+pub(crate) async fn register(state: &Arc<ServerState>, job: &JobRecord) -> Result<String, String> {
+    let id = &job.id;
+    let name = model_name_for(job);
+    let scratch = state.store.dir.scratch().map_err(|e| e.to_string())?;
+    let out = scratch.join(&name);
+    let run = run_dir(state, id);
+    run_step(
+        state,
+        id,
+        vec![
+            "export".into(),
+            "--run".into(),
+            run.display().to_string(),
+            "--out".into(),
+            out.display().to_string(),
+        ],
+    )
+    .await?;
+    let robots = state.options.eval_robots.max(1).to_string();
+    let out_s = out.display().to_string();
+    let eval: Option<Vec<String>> = match job.kind {
+        ModelKind::Healthy | ModelKind::Baseline => Some(vec![
+            "eval".into(),
+            "--controller".into(),
+            "healthy".into(),
+            "--model".into(),
+            out_s.clone(),
+            "--states".into(),
+            "healthy".into(),
+        ]),
+        ModelKind::Fault => {
+            let healthy =
+                healthy_folder(state, id).ok_or("the job's config names no healthy model")?;
+            let leg = job.leg.clone().unwrap_or_else(|| "FL".into());
+            Some(vec![
+                "eval".into(),
+                "--controller".into(),
+                "ft-cpg".into(),
+                "--model".into(),
+                healthy.display().to_string(),
+                "--fault-model".into(),
+                out_s.clone(),
+                "--oracle".into(),
+                "--leg".into(),
+                leg,
+                "--states".into(),
+                "all".into(),
+            ])
+        }
+        // Its card already holds the validation figures of the last epoch.
+        ModelKind::Discriminator => None,
+    };
+    if let Some(mut args) = eval {
+        args.extend(["--robots".into(), robots, "--update-card".into()]);
+        run_step(state, id, args).await?;
+    }
+    let read = |file: &str| std::fs::read(out.join(file));
+    let card: serde_json::Value = read(CARD_FILE)
+        .ok()
+        .and_then(|b| serde_json::from_slice(&b).ok())
+        .ok_or("the export wrote no readable card.json")?;
+    let nnef = read(NNEF_FILE).map_err(|e| format!("the export wrote no NNEF: {e}"))?;
+    let kind = kind_of(&card).unwrap_or(job.kind);
+    crate::models::validate_nnef(&nnef, kind)?;
+    let record = state
+        .store
+        .add_model(NewModel {
+            name,
+            record_source: ModelSource::Job,
+            job_id: Some(id.clone()),
+            leg: job.leg.clone(),
+            onnx: read(ONNX_FILE).ok(),
+            nnef,
+            card,
+            kind,
+        })
+        .map_err(|e| e.to_string())?;
+    let _ = std::fs::remove_dir_all(&scratch);
+    Ok(record.id)
+}

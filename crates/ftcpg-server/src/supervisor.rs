@@ -1,0 +1,365 @@
+//! The job queue: runs `ftcpg train` for each queued job as a child process in its own process
+//! group, tails its metrics, then exports, evaluates and registers the result.
+
+use std::path::{Path, PathBuf};
+use std::process::Stdio;
+use std::sync::Arc;
+use std::time::Duration;
+
+use nix::sys::signal::{Signal, killpg};
+use nix::unistd::Pid;
+use tokio::io::{AsyncReadExt, AsyncSeekExt};
+use tokio::process::Command;
+
+use crate::progress::{EventLog, JobEvent, MetricsPoint, StatusChange};
+use crate::records::{JobRecord, JobStatus, now};
+use crate::state::{RunningJob, ServerState};
+
+/// Files inside a job's folder.
+pub const JOB_CONFIG_FILE: &str = "config.toml";
+pub const JOB_LOG_FILE: &str = "log.txt";
+pub const JOB_RUN_DIR: &str = "run";
+
+/// How long a cancelled trainer gets to save its checkpoint before it is killed.
+const CANCEL_GRACE: Duration = Duration::from_secs(20);
+const TAIL_PERIOD: Duration = Duration::from_millis(200);
+
+pub fn run_dir(state: &ServerState, id: &str) -> PathBuf {
+    state.store.dir.job(id).join(JOB_RUN_DIR)
+}
+
+fn has_checkpoint(run: &Path) -> bool {
+    run.join(ftcpg_train::runner::CHECKPOINT_FILE).exists()
+        || run
+            .join(ftcpg_train::discriminator::DISCRIMINATOR_CHECKPOINT_FILE)
+            .exists()
+}
+
+/// Marks jobs that were running when the server last stopped as interrupted, killing their
+/// processes if they outlived it (checked by their command line naming the job's folder).
+pub fn recover(state: &ServerState) -> Result<Vec<String>, crate::error::StoreError> {
+    let mut interrupted = Vec::new();
+    for job in state
+        .store
+        .jobs()
+        .into_iter()
+        .filter(|j| j.status.is_active())
+    {
+        if let Some(pid) = job.pid {
+            let dir = state.store.dir.job(&job.id);
+            let cmdline = std::fs::read(format!("/proc/{pid}/cmdline")).unwrap_or_default();
+            if String::from_utf8_lossy(&cmdline).contains(dir.to_string_lossy().as_ref()) {
+                let _ = killpg(Pid::from_raw(pid as i32), Signal::SIGKILL);
+            }
+        }
+        state.store.update_job(&job.id, |j| {
+            j.status = JobStatus::Interrupted;
+            j.pid = None;
+            j.finished_at = Some(now());
+            j.error = Some("the server stopped while the job ran; resume it to continue from its last checkpoint".into());
+        })?;
+        interrupted.push(job.id);
+    }
+    Ok(interrupted)
+}
+
+/// The queue's loop: starts the oldest queued jobs while fewer than the limit run.
+pub async fn run_queue(state: Arc<ServerState>) {
+    loop {
+        let running = state.running().len();
+        let free = state.options.max_running_jobs.saturating_sub(running);
+        let queued: Vec<JobRecord> = state
+            .store
+            .jobs()
+            .into_iter()
+            .filter(|j| j.status == JobStatus::Queued && !state.running().contains_key(&j.id))
+            .take(free)
+            .collect();
+        for job in queued {
+            state.running().insert(
+                job.id.clone(),
+                RunningJob {
+                    pgid: None,
+                    cancel_requested: false,
+                },
+            );
+            let state = state.clone();
+            tokio::spawn(async move {
+                let id = job.id.clone();
+                run_job(&state, job).await;
+                state.running().remove(&id);
+                state.wake.notify_one();
+            });
+        }
+        let _ = tokio::time::timeout(Duration::from_secs(1), state.wake.notified()).await;
+    }
+}
+
+/// Asks a job's process group to stop (SIGINT: the trainer saves a checkpoint), then kills it
+/// after a grace period. Returns whether a process was signalled.
+pub fn cancel_running(state: &Arc<ServerState>, id: &str) -> bool {
+    let pgid = {
+        let mut running = state.running();
+        let Some(job) = running.get_mut(id) else {
+            return false;
+        };
+        job.cancel_requested = true;
+        job.pgid
+    };
+    if let Some(pgid) = pgid {
+        let _ = killpg(Pid::from_raw(pgid), Signal::SIGINT);
+        let state = state.clone();
+        let id = id.to_owned();
+        tokio::spawn(async move {
+            tokio::time::sleep(CANCEL_GRACE).await;
+            let still = state.running().get(&id).and_then(|j| j.pgid);
+            if still == Some(pgid) {
+                let _ = killpg(Pid::from_raw(pgid), Signal::SIGKILL);
+            }
+        });
+    }
+    true
+}
+
+fn cancel_requested(state: &ServerState, id: &str) -> bool {
+    state.running().get(id).is_some_and(|j| j.cancel_requested)
+}
+
+fn set_status(state: &ServerState, log: &EventLog, id: &str, f: impl FnOnce(&mut JobRecord)) {
+    match state.store.update_job(id, f) {
+        Ok(Some(job)) => {
+            log.push(JobEvent::status(&StatusChange {
+                status: job.status,
+                model_id: job.model_id.clone(),
+                error: job.error.clone(),
+            }));
+            if job.status.is_finished() {
+                log.close();
+            }
+        }
+        Ok(None) => {}
+        Err(e) => eprintln!("ftcpg serve: cannot record job {id}: {e}"),
+    }
+}
+
+/// Reads whole new lines of the metrics file from `offset` on.
+async fn tail(path: &Path, offset: &mut u64, total: u64) -> Vec<MetricsPoint> {
+    let Ok(mut file) = tokio::fs::File::open(path).await else {
+        return Vec::new();
+    };
+    if file.seek(std::io::SeekFrom::Start(*offset)).await.is_err() {
+        return Vec::new();
+    }
+    let mut text = String::new();
+    if file.read_to_string(&mut text).await.is_err() {
+        return Vec::new();
+    }
+    let complete = text.rfind('\n').map_or(0, |i| i + 1);
+    *offset += complete as u64;
+    text[..complete]
+        .lines()
+        .filter_map(|l| MetricsPoint::from_line(l, total))
+        .collect()
+}
+
+/// Spawns one of `ftcpg`'s subcommands for a job, output appended to its log.
+fn spawn(state: &ServerState, id: &str, args: &[String]) -> std::io::Result<tokio::process::Child> {
+    let log_path = state.store.dir.job(id).join(JOB_LOG_FILE);
+    let log = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(&log_path)?;
+    let child = Command::new(&state.options.trainer)
+        .args(args)
+        .current_dir(state.store.dir.job(id))
+        .stdin(Stdio::null())
+        .stdout(log.try_clone()?)
+        .stderr(log)
+        .process_group(0)
+        .kill_on_drop(false)
+        .spawn()?;
+    if let (Some(pid), Some(job)) = (child.id(), state.running().get_mut(id)) {
+        job.pgid = Some(pid as i32);
+    }
+    Ok(child)
+}
+
+/// Runs a helper command (export, eval) to completion; its error names the command.
+pub(crate) async fn run_step(
+    state: &ServerState,
+    id: &str,
+    args: Vec<String>,
+) -> Result<(), String> {
+    let what = format!("ftcpg {}", args.join(" "));
+    let mut child = spawn(state, id, &args).map_err(|e| format!("cannot start `{what}`: {e}"))?;
+    let status = child.wait().await.map_err(|e| format!("`{what}`: {e}"))?;
+    if cancel_requested(state, id) {
+        return Err("cancelled".into());
+    }
+    status
+        .success()
+        .then_some(())
+        .ok_or_else(|| format!("`{what}` failed ({status}); see the job's log"))
+}
+
+fn last_log_line(state: &ServerState, id: &str) -> String {
+    let text =
+        std::fs::read_to_string(state.store.dir.job(id).join(JOB_LOG_FILE)).unwrap_or_default();
+    text.lines()
+        .rev()
+        .find(|l| !l.trim().is_empty())
+        .unwrap_or("no output")
+        .chars()
+        .take(500)
+        .collect()
+}
+
+async fn run_job(state: &Arc<ServerState>, job: JobRecord) {
+    let id = job.id.clone();
+    // Cancelled between the queue's look and now.
+    if state
+        .store
+        .job(&id)
+        .is_none_or(|j| j.status != JobStatus::Queued)
+    {
+        return;
+    }
+    let log = state.progress.start(&id);
+    let run = run_dir(state, &id);
+    let config = state.store.dir.job(&id).join(JOB_CONFIG_FILE);
+    let mut args: Vec<String> = vec!["train".into()];
+    if has_checkpoint(&run) {
+        args.extend(["--resume".into(), run.display().to_string()]);
+    } else {
+        args.extend([
+            "--config".into(),
+            config.display().to_string(),
+            "--out".into(),
+            run.display().to_string(),
+        ]);
+    }
+    if let Some(m) = job.max_minutes {
+        args.extend(["--max-minutes".into(), m.to_string()]);
+    }
+    let mut child = match spawn(state, &id, &args) {
+        Ok(child) => child,
+        Err(e) => {
+            set_status(state, &log, &id, |j| {
+                j.status = JobStatus::Failed;
+                j.error = Some(format!(
+                    "cannot start the trainer {}: {e}",
+                    state.options.trainer.display()
+                ));
+                j.finished_at = Some(now());
+            });
+            return;
+        }
+    };
+    let pid = child.id();
+    set_status(state, &log, &id, |j| {
+        j.status = JobStatus::Running;
+        j.pid = pid;
+        j.started_at = Some(now());
+        j.finished_at = None;
+        j.error = None;
+        j.attempts += 1;
+    });
+    let metrics = run.join(ftcpg_train::runner::METRICS_FILE);
+    let (mut offset, mut step) = (0u64, job.step);
+    let mut tick = tokio::time::interval(TAIL_PERIOD);
+    let exit = loop {
+        tokio::select! {
+            status = child.wait() => break status,
+            _ = tick.tick() => {
+                let points = tail(&metrics, &mut offset, job.total_steps).await;
+                if let Some(last) = points.last() {
+                    step = last.step;
+                    let _ = state.store.update_job(&id, |j| j.step = step);
+                }
+                for p in &points {
+                    log.push_metrics(p);
+                }
+            }
+        }
+    };
+    for p in tail(&metrics, &mut offset, job.total_steps).await {
+        step = p.step;
+        log.push_metrics(&p);
+    }
+    let _ = state.store.update_job(&id, |j| {
+        j.step = step;
+        j.pid = None;
+    });
+    let finished = |status: JobStatus, error: Option<String>| {
+        move |j: &mut JobRecord| {
+            j.status = status;
+            j.error = error;
+            j.finished_at = Some(now());
+        }
+    };
+    if cancel_requested(state, &id) {
+        set_status(
+            state,
+            &log,
+            &id,
+            finished(
+                JobStatus::Cancelled,
+                Some("cancelled; resume it to continue from its last checkpoint".into()),
+            ),
+        );
+        return;
+    }
+    match exit {
+        Ok(status) if status.success() && step >= job.total_steps => {}
+        Ok(status) if status.success() => {
+            let error = format!(
+                "stopped at step {step} of {} (its time limit); resume it to continue",
+                job.total_steps
+            );
+            set_status(
+                state,
+                &log,
+                &id,
+                finished(JobStatus::Interrupted, Some(error)),
+            );
+            return;
+        }
+        Ok(status) => {
+            let error = format!(
+                "the trainer failed ({status}): {}",
+                last_log_line(state, &id)
+            );
+            set_status(state, &log, &id, finished(JobStatus::Failed, Some(error)));
+            return;
+        }
+        Err(e) => {
+            set_status(
+                state,
+                &log,
+                &id,
+                finished(JobStatus::Failed, Some(format!("lost the trainer: {e}"))),
+            );
+            return;
+        }
+    }
+    set_status(state, &log, &id, |j| j.status = JobStatus::Evaluating);
+    match crate::registration::register(state, &job).await {
+        Ok(model_id) => set_status(state, &log, &id, |j| {
+            j.status = JobStatus::Succeeded;
+            j.model_id = Some(model_id);
+            j.finished_at = Some(now());
+        }),
+        Err(_) if cancel_requested(state, &id) => {
+            set_status(
+                state,
+                &log,
+                &id,
+                finished(
+                    JobStatus::Cancelled,
+                    Some("cancelled while evaluating".into()),
+                ),
+            );
+        }
+        Err(e) => set_status(state, &log, &id, finished(JobStatus::Failed, Some(e))),
+    }
+}
