@@ -46,6 +46,17 @@ impl Snapshot {
         let s = p.sim().sensors();
         let health = p.sim().health();
         let screen = app.joint_screen_positions();
+        // One lock, released before the snapshot is built: a guard held as a temporary inside
+        // the struct literal would be held across a second lock (a panic in wasm's
+        // single-threaded Mutex, a deadlock natively).
+        let (server_message, server_models) = {
+            let server = crate::server_client::lock(&app.server.shared);
+            let online = server.connection == crate::server_client::Connection::Online;
+            (
+                server.message.clone(),
+                online.then_some(server.models.len()),
+            )
+        };
         Snapshot {
             frames: app.frames(),
             fps,
@@ -61,13 +72,8 @@ impl Snapshot {
                 let n = &p.models().names;
                 [n.healthy.clone(), n.fault.clone(), n.discriminator.clone()]
             },
-            server_message: crate::server_client::lock(&app.server.shared)
-                .message
-                .clone(),
-            server_models: {
-                let s = crate::server_client::lock(&app.server.shared);
-                (s.connection == crate::server_client::Connection::Online).then_some(s.models.len())
-            },
+            server_message,
+            server_models,
             joints: JointId::all()
                 .zip(screen)
                 .map(|(id, screen)| JointSnapshot {

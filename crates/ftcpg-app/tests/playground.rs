@@ -124,3 +124,21 @@ fn pause_time_scale_and_the_cpg_lab() {
         "no model bundled in Models::none()"
     );
 }
+
+/// Regression: the snapshot took the server client's lock twice within one expression (a
+/// panic in the browser's single-threaded Mutex, a deadlock natively).
+#[test]
+fn a_snapshot_reads_the_server_state_once() {
+    let hook = std::sync::Arc::new(std::sync::Mutex::new(ftcpg_app::TestHook::default()));
+    let app =
+        ftcpg_app::PlaygroundApp::with_playground(Playground::new(Models::none()), false, hook);
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let snapshot = ftcpg_app::hook::Snapshot::of(&app, 60.0);
+        let _ = tx.send(snapshot.server_models);
+    });
+    let models = rx
+        .recv_timeout(std::time::Duration::from_secs(20))
+        .expect("Snapshot::of returned");
+    assert_eq!(models, None, "no server natively");
+}
