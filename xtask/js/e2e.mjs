@@ -75,7 +75,8 @@ try {
   await page.evaluate(() => window.ftcpg.loadServerModel("healthy"));
   await page.waitForFunction(() => window.ftcpg.state().model_names[0] === "healthy", null, { timeout: 30_000 });
   s = await state();
-  if (s.controller !== "healthy policy") fail(`loading the server's healthy model drives ${s.controller}`);
+  // FT-CPG was driving: it keeps driving, now with the server's π^h.
+  if (s.controller !== "FT-CPG") fail(`loading the server's healthy model switched to ${s.controller}`);
   console.log(`e2e: loaded the server's "healthy" model: ${s.server_message}`);
 
   await page.waitForTimeout(500);

@@ -6,6 +6,7 @@ export default function initializer() {
       window.ftcpg = {
         state: () => JSON.parse(handle.state()),
         setJointHealth: (joint, state) => handle.setJointHealth(joint, state),
+        loadServerModel: (name) => handle.loadServerModel(name),
       };
     },
   };
