@@ -182,7 +182,9 @@ pub fn left_panel(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
                 ui.strong("Models");
                 match &p.models().healthy_summary {
                     Some(s) => ui.label(format!("healthy policy: {s}")),
-                    None if p.models().healthy.is_some() => ui.label("healthy policy: bundled"),
+                    None if p.models().healthy.is_some() => {
+                        ui.label(format!("healthy policy: {}", p.models().names.healthy))
+                    }
                     None => ui.label("healthy policy: none bundled"),
                 };
                 for problem in &p.models().problems {
