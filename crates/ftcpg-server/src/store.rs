@@ -161,6 +161,12 @@ impl Store {
         all
     }
 
+    /// How many jobs satisfy `f`, without copying any.
+    pub fn count_jobs(&self, f: impl Fn(&JobRecord) -> bool) -> usize {
+        let jobs = self.jobs.read().unwrap_or_else(|e| e.into_inner());
+        jobs.values().filter(|j| f(j)).count()
+    }
+
     pub fn job(&self, id: &str) -> Option<JobRecord> {
         self.jobs
             .read()

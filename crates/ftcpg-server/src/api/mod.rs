@@ -98,15 +98,14 @@ pub struct Health {
 /// Liveness and a few counts.
 #[utoipa::path(get, path = "/api/health", responses((status = 200, body = Health)))]
 pub async fn health(axum::extract::State(state): axum::extract::State<AppState>) -> Json<Health> {
-    let jobs = state.store.jobs();
-    let count = |s| jobs.iter().filter(|j| j.status == s).count();
     Json(Health {
         status: "ok",
         version: env!("CARGO_PKG_VERSION"),
         models: state.store.with_models(<[_]>::len),
-        jobs_running: count(crate::records::JobStatus::Running)
-            + count(crate::records::JobStatus::Evaluating),
-        jobs_queued: count(crate::records::JobStatus::Queued),
+        jobs_running: state.store.count_jobs(|j| j.status.is_active()),
+        jobs_queued: state
+            .store
+            .count_jobs(|j| j.status == crate::records::JobStatus::Queued),
     })
 }
 
