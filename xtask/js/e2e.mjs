@@ -55,9 +55,22 @@ try {
   if (!(during.command[0] > 0.2)) fail(`holding W did not command vx (command ${during.command})`);
   if (!(forward > 0.1)) fail(`the robot did not move forward (${forward.toFixed(3)} m)`);
 
-  // Release, stop, and click the FL calf where the app says it is on screen.
+  // Stop and pause, so that the stepping legs and the following camera hold still: a frame
+  // in SwiftShader takes long enough for a trotting calf to leave its marker between the
+  // snapshot and the click. Then click the FL calf where the app says it is on screen.
   await page.keyboard.press(" ");
-  await page.waitForTimeout(500);
+  await page.keyboard.press("p");
+  await page.waitForFunction(() => window.ftcpg.state().paused, null, { timeout: 10_000 });
+  const calfScreen = () => page.evaluate(
+    () => window.ftcpg.state().joints.find((j) => j.name === "FL_calf").screen);
+  let calfAt = await calfScreen();
+  for (let i = 0; i < 50; i++) {
+    await page.waitForTimeout(100);
+    const now = await calfScreen();
+    const still = calfAt && now && Math.hypot(now[0] - calfAt[0], now[1] - calfAt[1]) < 0.5;
+    calfAt = now;
+    if (still) break;
+  }
   let s = await state();
   const calf = s.joints.find((j) => j.name === "FL_calf");
   if (!calf || !calf.screen) fail("the FL calf has no screen position");
@@ -67,6 +80,8 @@ try {
     () => window.ftcpg.state().joints.find((j) => j.name === "FL_calf").health === "locked",
     null, { timeout: 20_000, polling: 100 });
   console.log(`e2e: clicking (${calf.screen.map((v) => v.toFixed(0))}) locked the FL calf`);
+  await page.keyboard.press("p");
+  await page.waitForFunction(() => !window.ftcpg.state().paused, null, { timeout: 10_000 });
 
   // The page is a client of the server that serves it: it lists the registered models and
   // loads one into the simulation.
