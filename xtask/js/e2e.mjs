@@ -1,6 +1,7 @@
 // End-to-end test of the served playground in headless Chromium (Playwright):
 // first frame; hold W for 3 s and the robot moves forward; click the FL calf joint and it
-// locks; a screenshot that is not blank (kept as an artifact).
+// locks; the server's models are listed and load; a screenshot that is not blank (kept as an
+// artifact); a training job started from the page runs to the end and its model loads.
 //
 // usage: FTCPG_TOOLS=<dir with node_modules> node e2e.mjs <url> <screenshot.png>
 import { createRequire } from "node:module";
@@ -112,6 +113,26 @@ try {
   }, png.toString("base64"));
   console.log(`e2e: screenshot ${screenshotPath} has ${distinct} distinct colours in its samples`);
   if (distinct < 50) fail("the screenshot looks blank");
+  // The Train flow, as the Train panel drives it: start a two-iteration job from the quick
+  // preset, follow its event stream to the end, and load the model it registered.
+  const token = process.env.FTCPG_TOKEN || "e2e-token";
+  await page.evaluate((t) => window.ftcpg.startJob(t, "healthy-quick", 2), token);
+  await page.waitForFunction(
+    () => { const j = window.ftcpg.state().job; return j && !["queued", "running", "evaluating"].includes(j.status); },
+    null, { timeout: 240_000, polling: 500 });
+  s = await state();
+  if (s.job.status !== "succeeded") fail(`the job ended ${s.job.status}: ${s.job.error ?? s.server_message}`);
+  if (s.job.metrics < 2) fail(`the page got ${s.job.metrics} metrics events of a 2-iteration job`);
+  await page.waitForFunction(() => window.ftcpg.state().job.model_name, null, { timeout: 30_000 });
+  const trained = (await state()).job.model_name;
+  console.log(`e2e: the page's job ${s.job.id} succeeded (${s.job.metrics} metrics events), registered ${trained}`);
+  await page.evaluate(() => window.ftcpg.loadJobModel());
+  await page.waitForFunction((n) => window.ftcpg.state().model_names[0] === n, trained, { timeout: 30_000 });
+  await page.waitForTimeout(1000);
+  s = await state();
+  if (s.fallen) fail(`the robot fell after loading ${trained}`);
+  console.log(`e2e: loaded ${trained} into the playground: ${s.server_message}`);
+
   const panic = await page.evaluate(() => window.ftcpg.panicMessage());
   if (panic) fail(`the app panicked: ${panic}`);
   console.log("e2e: ok");

@@ -163,7 +163,15 @@ impl E2eServer {
         let data = root().join("target/e2e-data");
         let _ = std::fs::remove_dir_all(&data);
         let mut child = Command::new(root().join("target/debug/ftcpg"))
-            .args(["serve", "--port", "0", "--token", "e2e-token"])
+            .args([
+                "serve",
+                "--port",
+                "0",
+                "--token",
+                "e2e-token",
+                "--eval-robots",
+                "4",
+            ])
             .arg("--web-dir")
             .arg(web)
             .arg("--data-dir")

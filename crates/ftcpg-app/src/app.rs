@@ -147,22 +147,33 @@ impl PlaygroundApp {
                     self.playground.reset();
                     self.terrain_changed();
                 }
-                HookRequest::LoadServerModel(name) => {
-                    let model = crate::server_client::lock(&self.server.shared)
-                        .models
-                        .iter()
-                        .find(|m| m.name == name)
-                        .cloned();
-                    match model {
-                        Some(m) => self.server.load(&m, || {}),
-                        None => {
-                            crate::server_client::lock(&self.server.shared).message =
-                                Some(format!("the server lists no model named {name}"));
-                        }
+                HookRequest::LoadServerModel(name) => match self.server.model_named(&name) {
+                    Some(m) => self.server.load(&m, || {}),
+                    None => self.server_message(format!("the server lists no model named {name}")),
+                },
+                // What the Train panel's inputs and "start training" do.
+                HookRequest::StartJob {
+                    token,
+                    preset,
+                    iterations,
+                } => match self.server.choose_preset(&preset) {
+                    Ok(()) => {
+                        self.server.token = token;
+                        self.server.iterations = iterations;
+                        self.server.start_job(|| {});
                     }
-                }
+                    Err(e) => self.server_message(e),
+                },
+                HookRequest::LoadJobModel => match self.server.job_model() {
+                    Some(m) => self.server.load(&m, || {}),
+                    None => self.server_message("the job has registered no model yet".into()),
+                },
             }
         }
+    }
+
+    fn server_message(&self, message: String) {
+        crate::server_client::lock(&self.server.shared).message = Some(message);
     }
 
     fn pick(&self, pointer: egui::Pos2) -> Option<JointId> {

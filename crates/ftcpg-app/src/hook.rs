@@ -5,6 +5,7 @@ use ftcpg_robot::{JointHealth, JointId};
 use serde::Serialize;
 
 use crate::app::{PlaygroundApp, health_name};
+use crate::server_client::{FollowedJob, RemoteModel};
 
 /// What the app did last frame.
 #[derive(Clone, Debug, Default, Serialize)]
@@ -29,6 +30,8 @@ pub struct Snapshot {
     pub model_names: [String; 3],
     /// The server panel's last message (a model loaded, a refused job).
     pub server_message: Option<String>,
+    /// The training job started from this page, as its event stream told.
+    pub job: Option<JobSnapshot>,
     pub joints: Vec<JointSnapshot>,
 }
 
@@ -40,6 +43,39 @@ pub struct JointSnapshot {
     pub screen: Option<[f32; 2]>,
 }
 
+#[derive(Clone, Debug, Serialize)]
+pub struct JobSnapshot {
+    pub id: String,
+    /// queued, running, evaluating, succeeded, failed, cancelled, interrupted.
+    pub status: String,
+    pub step: f64,
+    pub total_steps: u64,
+    /// Metrics events received.
+    pub metrics: usize,
+    pub model_id: Option<String>,
+    /// The registered model's name, once the page's model list has it.
+    pub model_name: Option<String>,
+    pub error: Option<String>,
+}
+
+impl JobSnapshot {
+    fn of(job: &FollowedJob, models: &[RemoteModel]) -> Self {
+        JobSnapshot {
+            id: job.id.clone(),
+            status: job.status.clone(),
+            step: job.step(),
+            total_steps: job.total_steps,
+            metrics: job.events,
+            model_id: job.model_id.clone(),
+            model_name: models
+                .iter()
+                .find(|m| Some(&m.id) == job.model_id.as_ref())
+                .map(|m| m.name.clone()),
+            error: job.error.clone(),
+        }
+    }
+}
+
 impl Snapshot {
     pub fn of(app: &PlaygroundApp, fps: f32) -> Self {
         let p = &app.playground;
@@ -49,12 +85,16 @@ impl Snapshot {
         // One lock, released before the snapshot is built: a guard held as a temporary inside
         // the struct literal would be held across a second lock (a panic in wasm's
         // single-threaded Mutex, a deadlock natively).
-        let (server_message, server_models) = {
+        let (server_message, server_models, job) = {
             let server = crate::server_client::lock(&app.server.shared);
             let online = server.connection == crate::server_client::Connection::Online;
             (
                 server.message.clone(),
                 online.then_some(server.models.len()),
+                server
+                    .job
+                    .as_ref()
+                    .map(|j| JobSnapshot::of(j, &server.models)),
             )
         };
         Snapshot {
@@ -74,6 +114,7 @@ impl Snapshot {
             },
             server_message,
             server_models,
+            job,
             joints: JointId::all()
                 .zip(screen)
                 .map(|(id, screen)| JointSnapshot {
@@ -94,6 +135,15 @@ pub enum HookRequest {
     Reset,
     /// Download the server's model of this name and drive with it.
     LoadServerModel(String),
+    /// Start a training job from the server's preset of this name, as the Train panel does.
+    StartJob {
+        token: String,
+        preset: String,
+        /// 0 keeps the preset's.
+        iterations: u64,
+    },
+    /// Load the model the followed job registered ("load into playground").
+    LoadJobModel,
 }
 
 #[derive(Clone, Debug, Default)]

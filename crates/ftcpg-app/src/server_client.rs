@@ -88,10 +88,15 @@ impl SseParser {
 pub struct FollowedJob {
     pub id: String,
     pub status: String,
-    /// (step, mean episode reward) and (step, mean tracking RMSE).
+    /// Metrics events received.
+    pub events: usize,
+    /// (step, mean reward per policy step), (step, mean tracking RMSE) for a policy and
+    /// (step, mean settled joint accuracy) for a discriminator.
     pub reward: Vec<[f64; 2]>,
     pub rmse: Vec<[f64; 2]>,
+    pub accuracy: Vec<[f64; 2]>,
     pub total_steps: u64,
+    last_step: f64,
     pub eta_seconds: Option<f64>,
     pub model_id: Option<String>,
     pub error: Option<String>,
@@ -106,10 +111,15 @@ impl FollowedJob {
         match event.name.as_str() {
             "metrics" => {
                 let step = v["step"].as_f64().unwrap_or(0.0);
+                self.events += 1;
+                self.last_step = step;
                 self.total_steps = v["total_steps"].as_u64().unwrap_or(self.total_steps);
                 self.eta_seconds = v["eta_seconds"].as_f64();
-                if let Some(r) = v["reward"].as_f64() {
+                if let Some(r) = v["step_reward"].as_f64() {
                     self.reward.push([step, r]);
+                }
+                if let Some(a) = v["accuracy"].as_f64() {
+                    self.accuracy.push([step, a]);
                 }
                 if let Some(rmse) = v["tracking_rmse"].as_array() {
                     let values: Vec<f64> =
@@ -132,11 +142,9 @@ impl FollowedJob {
         }
     }
 
+    /// The last iteration (epoch) the stream reported.
     pub fn step(&self) -> f64 {
-        self.reward
-            .last()
-            .or(self.rmse.last())
-            .map_or(0.0, |p| p[0])
+        self.last_step
     }
 }
 
@@ -178,6 +186,41 @@ pub(crate) fn lock(shared: &Arc<Mutex<Shared>>) -> std::sync::MutexGuard<'_, Sha
 }
 
 impl ServerClient {
+    /// The server's model of this name, as last listed.
+    pub fn model_named(&self, name: &str) -> Option<RemoteModel> {
+        lock(&self.shared)
+            .models
+            .iter()
+            .find(|m| m.name == name)
+            .cloned()
+    }
+
+    /// The model the followed job registered, once the model list has it.
+    pub fn job_model(&self) -> Option<RemoteModel> {
+        let s = lock(&self.shared);
+        let id = s.job.as_ref()?.model_id.as_ref()?;
+        s.models.iter().find(|m| &m.id == id).cloned()
+    }
+
+    /// Chooses the Train panel's preset by name; the error lists the presets there are.
+    pub fn choose_preset(&mut self, name: &str) -> Result<(), String> {
+        let s = lock(&self.shared);
+        match s.presets.iter().position(|p| p.name == name) {
+            Some(i) => {
+                self.preset = i;
+                Ok(())
+            }
+            None => Err(format!(
+                "the server has no preset {name}; it has: {}",
+                s.presets
+                    .iter()
+                    .map(|p| p.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )),
+        }
+    }
+
     /// Asks `/api/health` once; then lists the models and presets.
     pub fn connect(&self, repaint: impl Fn() + Send + Sync + 'static) {
         {
@@ -334,17 +377,44 @@ mod tests {
             p.push(b"event: metrics\nid: 0\ndata: {\"step\":1,")
                 .is_empty()
         );
-        let events = p.push(b"\"reward\":2.5}\n\nevent: status\r\ndata: {\"status\":\"succeeded\",\"model_id\":\"m_1\"}\r\n\r\n: keep-alive\n\n");
+        let events = p.push(b"\"step_reward\":0.5}\n\nevent: status\r\ndata: {\"status\":\"succeeded\",\"model_id\":\"m_1\"}\r\n\r\n: keep-alive\n\n");
         assert_eq!(events.len(), 2);
         let mut job = FollowedJob::default();
         for e in &events {
             job.apply(e);
         }
-        assert_eq!(job.reward, vec![[1.0, 2.5]]);
+        assert_eq!(job.reward, vec![[1.0, 0.5]]);
         assert_eq!(
             (job.status.as_str(), job.model_id.as_deref()),
             ("succeeded", Some("m_1"))
         );
+    }
+
+    /// A PPO run's first iterations end no episode: their events still count and move the step
+    /// (the page once showed a finished two-iteration job as "0 metrics").
+    #[test]
+    fn metrics_without_episodes_still_count() {
+        let mut job = FollowedJob::default();
+        for (step, data) in [
+            (
+                1,
+                r#"{"step":1,"total_steps":2,"step_reward":0.01,"reward":null,"tracking_rmse":null}"#,
+            ),
+            (
+                2,
+                r#"{"step":2,"total_steps":2,"step_reward":null,"reward":null,"accuracy":0.9}"#,
+            ),
+        ] {
+            job.apply(&SseEvent {
+                name: "metrics".into(),
+                data: data.into(),
+            });
+            assert_eq!(job.step(), f64::from(step));
+        }
+        assert_eq!((job.events, job.total_steps), (2, 2));
+        assert_eq!(job.reward, vec![[1.0, 0.01]]);
+        assert_eq!(job.accuracy, vec![[2.0, 0.9]]);
+        assert!(job.rmse.is_empty());
     }
 
     #[test]

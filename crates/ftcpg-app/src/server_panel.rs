@@ -173,17 +173,19 @@ fn online(app: &mut PlaygroundApp, ui: &mut egui::Ui, ctx: &egui::Context) {
             .height(110.0)
             .legend(egui_plot::Legend::default())
             .show(ui, |plot| {
-                plot.line(Line::new(
-                    "episode reward",
-                    PlotPoints::from(job.reward.clone()),
-                ));
-                plot.line(Line::new(
-                    "tracking RMSE",
-                    PlotPoints::from(job.rmse.clone()),
-                ));
+                let curves = [
+                    ("reward per step", &job.reward),
+                    ("tracking RMSE", &job.rmse),
+                    ("joint accuracy", &job.accuracy),
+                ];
+                for (name, points) in curves {
+                    if !points.is_empty() {
+                        plot.line(Line::new(name, PlotPoints::from(points.clone())));
+                    }
+                }
             });
-        if let Some(id) = &job.model_id {
-            let model = models.iter().find(|m| &m.id == id).cloned();
+        if job.model_id.is_some() {
+            let model = app.server.job_model();
             let clicked = ui
                 .add_enabled(model.is_some(), egui::Button::new("load into playground"))
                 .clicked();

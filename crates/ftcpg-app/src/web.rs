@@ -44,19 +44,41 @@ impl WebHandle {
     /// Downloads the server's model `name` and drives with it (see `state().model_names`).
     #[wasm_bindgen(js_name = loadServerModel)]
     pub fn load_server_model(&self, name: &str) -> Result<(), JsValue> {
-        let mut hook = self
-            .hook
-            .lock()
-            .map_err(|_| JsValue::from_str("the app stopped"))?;
-        hook.requests
-            .push(crate::hook::HookRequest::LoadServerModel(name.to_owned()));
-        Ok(())
+        self.request(crate::hook::HookRequest::LoadServerModel(name.to_owned()))
+    }
+
+    /// Starts a training job from the server's preset `preset` with the Train panel's token and
+    /// iterations (0 keeps the preset's); follow it in `state().job`.
+    #[wasm_bindgen(js_name = startJob)]
+    pub fn start_job(&self, token: &str, preset: &str, iterations: u32) -> Result<(), JsValue> {
+        self.request(crate::hook::HookRequest::StartJob {
+            token: token.to_owned(),
+            preset: preset.to_owned(),
+            iterations: iterations.into(),
+        })
+    }
+
+    /// Loads the model the followed job registered, as "load into playground" does.
+    #[wasm_bindgen(js_name = loadJobModel)]
+    pub fn load_job_model(&self) -> Result<(), JsValue> {
+        self.request(crate::hook::HookRequest::LoadJobModel)
     }
 
     /// A message if the app panicked (it then stops drawing).
     #[wasm_bindgen(js_name = panicMessage)]
     pub fn panic_message(&self) -> Option<String> {
         self.runner.panic_summary().map(|s| s.message())
+    }
+}
+
+impl WebHandle {
+    fn request(&self, request: crate::hook::HookRequest) -> Result<(), JsValue> {
+        self.hook
+            .lock()
+            .map_err(|_| JsValue::from_str("the app stopped"))?
+            .requests
+            .push(request);
+        Ok(())
     }
 }
 

@@ -7,6 +7,8 @@ export default function initializer() {
         state: () => JSON.parse(handle.state()),
         setJointHealth: (joint, state) => handle.setJointHealth(joint, state),
         loadServerModel: (name) => handle.loadServerModel(name),
+        startJob: (token, preset, iterations) => handle.startJob(token, preset, iterations),
+        loadJobModel: () => handle.loadJobModel(),
       };
     },
   };

@@ -18,6 +18,8 @@ pub struct MetricsPoint {
     /// PPO iteration or discriminator epoch.
     pub step: u64,
     pub total_steps: u64,
+    /// Mean reward per policy step of the iteration's batch (PPO, every iteration).
+    pub step_reward: Option<f64>,
     /// Mean episode reward (PPO, when an episode ended).
     pub reward: Option<f64>,
     /// RMS tracking error of v_x, v_y, ω_z (PPO).
@@ -49,6 +51,7 @@ impl MetricsPoint {
         Some(Self {
             step,
             total_steps,
+            step_reward: v["mean_step_reward"].as_f64(),
             reward: v["mean_episode_reward"].as_f64(),
             tracking_rmse: rmse,
             fall_rate: v["fall_rate"].as_f64(),
@@ -238,8 +241,8 @@ mod tests {
         let ppo = r#"{"iteration":4,"samples":100,"mean_step_reward":0.1,"mean_episode_reward":2.5,"fall_rate":0.25,"tracking_rmse":[0.1,0.2,0.3],"wall_seconds":8.0}"#;
         let p = MetricsPoint::from_line(ppo, 10).unwrap();
         assert_eq!(
-            (p.step, p.reward, p.eta_seconds),
-            (4, Some(2.5), Some(12.0))
+            (p.step, p.step_reward, p.reward, p.eta_seconds),
+            (4, Some(0.1), Some(2.5), Some(12.0))
         );
         assert_eq!(p.tracking_rmse, Some([0.1, 0.2, 0.3]));
         let disc = r#"{"epoch":1,"train_loss":0.08,"wall_seconds":70.0,"validation":{"loss":0.04,"settled_joint_accuracy":[0.9,1.0,0.95]}}"#;
