@@ -2,61 +2,23 @@
 //! wrk on the model listing and a model download against `/api/health` as the baseline of the
 //! same minute, and 50 SSE subscribers to one job, each checked to have every event.
 
-use std::io::{BufRead, BufReader, Read, Write};
+use std::io::{Read, Write};
 use std::net::TcpStream;
-use std::process::{Child, Command, Stdio};
+use std::process::Command;
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, bail};
 
+use crate::serve_process::ServeProcess;
 use crate::tasks::{output, root, run};
 
 const TOKEN: &str = "bench-token";
 const SUBSCRIBERS: usize = 50;
 
-struct Server {
-    child: Child,
-    addr: String,
-}
-
-impl Drop for Server {
-    fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
-    }
-}
-
-fn start_server(data: &std::path::Path) -> Result<Server> {
-    let mut child = Command::new(root().join("target/release/ftcpg"))
-        .args([
-            "serve",
-            "--port",
-            "0",
-            "--max-jobs",
-            "2",
-            "--eval-robots",
-            "1",
-            "--token",
-            TOKEN,
-        ])
-        .arg("--data-dir")
-        .arg(data)
-        .arg("--models-dir")
-        .arg(root().join("models"))
-        .arg("--configs-dir")
-        .arg(root().join("configs"))
-        .stdout(Stdio::piped())
-        .spawn()
-        .context("cannot start target/release/ftcpg serve")?;
-    let mut lines = BufReader::new(child.stdout.take().context("stdout")?).lines();
-    let addr = loop {
-        let line = lines.next().context("ftcpg serve exited early")??;
-        if let Some(url) = line.strip_prefix("ftcpg serve: listening on http://") {
-            break url.trim_end_matches('/').to_owned();
-        }
-    };
-    std::thread::spawn(move || for _ in lines {});
-    Ok(Server { child, addr })
+fn start_server(data: &std::path::Path) -> Result<ServeProcess> {
+    let binary = root().join("target/release/ftcpg");
+    let options = ["--max-jobs", "2", "--eval-robots", "1", "--token", TOKEN];
+    ServeProcess::start(&binary, data, &options)
 }
 
 /// One HTTP/1.1 request with `Connection: close`; returns the raw response.
@@ -141,7 +103,6 @@ pub fn bench_server() -> Result<()> {
     }
     run("cargo", &["build", "--release", "-p", "ftcpg"])?;
     let data = root().join("target/bench-server-data");
-    let _ = std::fs::remove_dir_all(&data);
     let server = start_server(&data)?;
     let addr = server.addr.clone();
     let busy = start_job(&addr, 100_000)?;

@@ -7,11 +7,12 @@ use std::process::Command;
 
 use anyhow::{Context, Result, bail};
 
+use crate::serve_process::ServeProcess;
 use crate::tasks::{root, run, run_with_env};
 
 const WASM_BINDGEN_VERSION: &str = "0.2.130";
 
-fn tools() -> PathBuf {
+pub fn tools() -> PathBuf {
     root().join("target/tools")
 }
 
@@ -126,12 +127,26 @@ pub fn browser_tests() -> Result<u64> {
     )?;
 
     let dir = crate::web::build_web(false)?;
-    let server = E2eServer::start(&dir)?;
+    let web = dir.to_str().context("utf-8 path")?;
+    // The debug `ftcpg` the workspace tests built (a no-op after them).
+    run("cargo", &["test", "--workspace", "--no-run"])?;
+    let server = ServeProcess::start(
+        &root().join("target/debug/ftcpg"),
+        &root().join("target/e2e-data"),
+        &[
+            "--token",
+            "e2e-token",
+            "--eval-robots",
+            "4",
+            "--web-dir",
+            web,
+        ],
+    )?;
     let artifacts = root().join("target/artifacts");
     std::fs::create_dir_all(&artifacts)?;
     let shot = artifacts.join("playground.png");
     let script = root().join("xtask/js/e2e.mjs");
-    let url = format!("{}/", server.url);
+    let url = server.url();
     let status = Command::new("node")
         .arg(&script)
         .arg(&url)
@@ -146,61 +161,4 @@ pub fn browser_tests() -> Result<u64> {
     }
     eprintln!("screenshot kept in {}", shot.display());
     Ok(2)
-}
-
-/// `ftcpg serve` (the debug build `cargo test --workspace` made) on a free port with a fresh
-/// data folder, as `cargo xtask serve` runs it; killed when dropped.
-struct E2eServer {
-    child: std::process::Child,
-    url: String,
-}
-
-impl E2eServer {
-    fn start(web: &std::path::Path) -> Result<Self> {
-        use std::io::{BufRead, BufReader};
-        // A no-op after the workspace tests; it builds `target/debug/ftcpg` with their features.
-        run("cargo", &["test", "--workspace", "--no-run"])?;
-        let data = root().join("target/e2e-data");
-        let _ = std::fs::remove_dir_all(&data);
-        let mut child = Command::new(root().join("target/debug/ftcpg"))
-            .args([
-                "serve",
-                "--port",
-                "0",
-                "--token",
-                "e2e-token",
-                "--eval-robots",
-                "4",
-            ])
-            .arg("--web-dir")
-            .arg(web)
-            .arg("--data-dir")
-            .arg(&data)
-            .arg("--models-dir")
-            .arg(root().join("models"))
-            .arg("--configs-dir")
-            .arg(root().join("configs"))
-            .stdout(std::process::Stdio::piped())
-            .spawn()
-            .context("cannot start ftcpg serve")?;
-        let mut lines = BufReader::new(child.stdout.take().context("piped stdout")?).lines();
-        let url = loop {
-            let Some(line) = lines.next() else {
-                let _ = child.kill();
-                bail!("ftcpg serve exited before printing its URL");
-            };
-            if let Some(url) = line?.strip_prefix("ftcpg serve: listening on ") {
-                break url.trim_end_matches('/').to_owned();
-            }
-        };
-        std::thread::spawn(move || for _ in lines {});
-        Ok(Self { child, url })
-    }
-}
-
-impl Drop for E2eServer {
-    fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
-    }
 }

@@ -3,14 +3,16 @@
 
 mod bench;
 mod bench_server;
+mod bench_web;
 mod browser;
+mod serve_process;
 mod tasks;
 mod web;
 
 use std::process::ExitCode;
 
 const USAGE: &str =
-    "usage: cargo xtask <serve | test | build-web | bench-sim | bench-server | wasm-check>
+    "usage: cargo xtask <serve | test | build-web | bench-sim | bench-server | bench-web | wasm-check>
   serve       builds the playground for the browser and a release ftcpg, then runs
               `ftcpg serve` (playground, model registry, training jobs) on
               http://127.0.0.1:8080/ (--no-build; other options go to ftcpg serve,
@@ -21,6 +23,8 @@ const USAGE: &str =
               the wasm targets, chromium, npm tools and the wasm-bindgen test runner if missing
   bench-sim   physics speed: rapier settings, parallel scaling, wasm/native, MuJoCo ratio
   bench-server  server load on loopback with a job running (wrk, 50 SSE subscribers)
+  bench-web   the playground in headless Chromium: first frame, frame time at 1280x720,
+              tick cost per controller, gzipped bundle size
   wasm-check  only the wasm32 builds and the determinism digest under Node";
 
 fn main() -> ExitCode {
@@ -31,6 +35,7 @@ fn main() -> ExitCode {
         Some("build-web") => web::build_web(true).map(|_| ()),
         Some("bench-sim") => bench::bench_sim(&args[1..]),
         Some("bench-server") => bench_server::bench_server(),
+        Some("bench-web") => bench_web::bench_web(),
         Some("wasm-check") => tasks::wasm_check(),
         Some("-h" | "--help" | "help") => {
             println!("{USAGE}");

@@ -33,6 +33,8 @@ pub struct PlaygroundApp {
     pub(crate) panels: crate::panels::PanelState,
     /// The `ftcpg serve` behind the page, if any.
     pub server: crate::server_client::ServerClient,
+    /// The last `measureTicks` result.
+    pub(crate) tick_cost: Option<crate::playground::TickCost>,
 }
 
 impl std::fmt::Debug for PlaygroundApp {
@@ -85,6 +87,7 @@ impl PlaygroundApp {
             hook,
             panels: Default::default(),
             server: Default::default(),
+            tick_cost: None,
         }
     }
 
@@ -143,6 +146,14 @@ impl PlaygroundApp {
                     self.playground.set_joint_health(id, health)
                 }
                 HookRequest::CycleJoint(id) => self.playground.cycle_joint(id),
+                HookRequest::SetController(choice) => {
+                    if let Err(e) = self.playground.set_controller(choice) {
+                        self.playground.message = Some(e);
+                    }
+                }
+                HookRequest::MeasureTicks(ticks) => {
+                    self.tick_cost = Some(self.playground.measure_ticks(ticks));
+                }
                 HookRequest::Reset => {
                     self.playground.reset();
                     self.terrain_changed();
@@ -265,8 +276,9 @@ impl PlaygroundApp {
             .add(egui_wgpu::Callback::new_paint_callback(rect, frame));
     }
 
-    fn publish_snapshot(&self, fps: f32) {
-        let snapshot = Snapshot::of(self, fps);
+    fn publish_snapshot(&self, fps: f32, cpu_seconds: Option<f32>) {
+        let mut snapshot = Snapshot::of(self, fps);
+        snapshot.frame_cpu_ms = cpu_seconds.map(|s| s * 1000.0);
         if let Ok(mut h) = self.hook.lock() {
             h.snapshot = snapshot;
         }
@@ -306,7 +318,7 @@ pub fn health_name(h: JointHealth) -> &'static str {
 }
 
 impl eframe::App for PlaygroundApp {
-    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
         self.apply_hook_requests();
         crate::server_panel::install_downloads(self);
@@ -318,7 +330,7 @@ impl eframe::App for PlaygroundApp {
         crate::panels::right_panel(self, ui);
         egui::CentralPanel::no_frame().show(ui, |ui| self.view_3d(ui));
         self.frames += 1;
-        self.publish_snapshot(1.0 / (dt as f32).max(1e-3));
+        self.publish_snapshot(1.0 / (dt as f32).max(1e-3), frame.info().cpu_usage);
         ctx.request_repaint();
     }
 

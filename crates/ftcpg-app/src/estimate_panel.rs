@@ -2,18 +2,19 @@
 //! map, the ẑ FT-CPG acts on, and whether the mask lets π^f in.
 
 use eframe::egui::{self, Color32, RichText};
-use ftcpg_robot::{JointHealth, JointKind, LegState};
+use ftcpg_robot::{JointHealth, JointKind, Leg, LegState};
 
 use crate::panels::color_of;
 
 /// Draws the panel section; `truth` is the leg's real state, for comparison.
 pub fn estimate_section(
     ui: &mut egui::Ui,
+    leg: Leg,
     estimate: LegState,
     probabilities: [[f32; 3]; 3],
     truth: LegState,
 ) {
-    ui.strong("Discriminator (FL leg)");
+    ui.strong(format!("Discriminator ({leg} leg)"));
     ui.label("P(state) per joint from the last 10 observations; FT-CPG acts on the most probable");
     egui::Grid::new("estimate")
         .spacing([4.0, 4.0])

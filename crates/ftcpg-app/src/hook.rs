@@ -5,6 +5,7 @@ use ftcpg_robot::{JointHealth, JointId};
 use serde::Serialize;
 
 use crate::app::{PlaygroundApp, health_name};
+use crate::playground::{ControllerChoice, TickCost};
 use crate::server_client::{FollowedJob, RemoteModel};
 
 /// What the app did last frame.
@@ -12,6 +13,9 @@ use crate::server_client::{FollowedJob, RemoteModel};
 pub struct Snapshot {
     pub frames: u64,
     pub fps: f32,
+    /// What the previous frame cost on the CPU (simulation, UI and tessellation), as eframe
+    /// measures it; the rest of a frame's time is the browser's and the GPU's.
+    pub frame_cpu_ms: Option<f32>,
     /// Simulated seconds.
     pub time: f64,
     pub paused: bool,
@@ -21,8 +25,10 @@ pub struct Snapshot {
     pub fallen: bool,
     /// The command the controller gets (v_x, v_y, ω_z).
     pub command: [f32; 3],
-    /// FT-CPG's ẑ for the FL leg (e.g. "(0, 2, 0)"), `null` under other controllers.
+    /// FT-CPG's ẑ for the leg it guards (e.g. "(0, 2, 0)"), `null` under other controllers.
     pub leg_estimate: Option<String>,
+    /// The leg FT-CPG guards ("FL", …), `null` under other controllers.
+    pub guarded_leg: Option<String>,
     /// Models the page's server lists; `null` without a server (or before it answered).
     pub server_models: Option<usize>,
     /// Where the healthy policy, fault policy and discriminator in use came from: "bundled" or
@@ -32,6 +38,8 @@ pub struct Snapshot {
     pub server_message: Option<String>,
     /// The training job started from this page, as its event stream told.
     pub job: Option<JobSnapshot>,
+    /// The last `measureTicks` result.
+    pub tick_cost: Option<TickCost>,
     pub joints: Vec<JointSnapshot>,
 }
 
@@ -100,6 +108,7 @@ impl Snapshot {
         Snapshot {
             frames: app.frames(),
             fps,
+            frame_cpu_ms: None,
             time: s.time,
             paused: p.paused,
             controller: p.choice().label().to_owned(),
@@ -108,6 +117,7 @@ impl Snapshot {
             fallen: s.fallen(),
             command: p.command().to_array(),
             leg_estimate: p.leg_estimate().map(|(z, _)| z.to_string()),
+            guarded_leg: p.guarded_leg().map(|l| l.to_string()),
             model_names: {
                 let n = &p.models().names;
                 [n.healthy.clone(), n.fault.clone(), n.discriminator.clone()]
@@ -115,6 +125,7 @@ impl Snapshot {
             server_message,
             server_models,
             job,
+            tick_cost: app.tick_cost.clone(),
             joints: JointId::all()
                 .zip(screen)
                 .map(|(id, screen)| JointSnapshot {
@@ -133,6 +144,9 @@ pub enum HookRequest {
     SetJointHealth(JointId, JointHealth),
     CycleJoint(JointId),
     Reset,
+    SetController(ControllerChoice),
+    /// Time this many physics ticks run back to back (see `TickCost`).
+    MeasureTicks(u32),
     /// Download the server's model of this name and drive with it.
     LoadServerModel(String),
     /// Start a training job from the server's preset of this name, as the Train panel does.

@@ -172,11 +172,18 @@ pub fn left_panel(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
                         ui.label(health_name(h));
                     }
                 });
-                if let Some((estimate, probabilities)) = p.leg_estimate() {
+                if let (Some((estimate, probabilities)), Some(leg)) =
+                    (p.leg_estimate(), p.guarded_leg())
+                {
                     ui.separator();
-                    let leg = p.models().ft_cpg_leg().unwrap_or(Leg::FrontLeft);
                     let truth = p.sim().health().leg(leg);
-                    crate::estimate_panel::estimate_section(ui, estimate, probabilities, truth);
+                    crate::estimate_panel::estimate_section(
+                        ui,
+                        leg,
+                        estimate,
+                        probabilities,
+                        truth,
+                    );
                 }
                 ui.separator();
                 ui.strong("Models");

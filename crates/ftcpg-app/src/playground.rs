@@ -21,12 +21,40 @@ const MAX_FRAME_SECONDS: f64 = 0.25;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ControllerChoice {
-    /// FT-CPG for faults of the FL leg: π^h + π^f masked by the discriminator's ẑ.
+    /// FT-CPG for faults of one leg (FL as bundled; any leg with a server's models): π^h + π^f
+    /// masked by the discriminator's ẑ.
     FtCpg,
     /// π^h driving the CPG (needs the bundled healthy model).
     Healthy,
     /// The CPG with the CPG lab's settings; ignores the command.
     OpenLoop,
+}
+
+impl std::str::FromStr for ControllerChoice {
+    type Err = String;
+
+    /// "ft-cpg", "healthy" or "open-loop".
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "ft-cpg" => Ok(Self::FtCpg),
+            "healthy" => Ok(Self::Healthy),
+            "open-loop" => Ok(Self::OpenLoop),
+            _ => Err(format!(
+                "unknown controller {s:?}: ft-cpg, healthy or open-loop"
+            )),
+        }
+    }
+}
+
+/// What simulation and controller cost, measured with ticks run back to back.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct TickCost {
+    pub controller: &'static str,
+    pub ticks: u32,
+    /// Wall-clock microseconds per 5 ms physics tick, the controller's share included.
+    pub us_per_tick: f64,
+    /// Simulated seconds per wall-clock second at that cost.
+    pub real_time_factor: f64,
 }
 
 impl ControllerChoice {
@@ -198,6 +226,14 @@ impl Playground {
 
     /// FT-CPG's ẑ and the discriminator's probabilities per joint (hip, thigh, calf ×
     /// healthy / locked / power loss), when FT-CPG drives.
+    /// The leg the running FT-CPG guards (its fault policy's and discriminator's leg).
+    pub fn guarded_leg(&self) -> Option<Leg> {
+        match &self.controller {
+            Active::FtCpg(c) => Some(c.leg()),
+            _ => None,
+        }
+    }
+
     pub fn leg_estimate(&self) -> Option<(LegState, [[f32; 3]; 3])> {
         match &self.controller {
             Active::FtCpg(c) => Some(c.estimate()),
@@ -363,6 +399,23 @@ impl Playground {
             steps += 1;
         }
         steps
+    }
+
+    /// Runs `ticks` physics steps (the controller on every 4th) as fast as they go and times
+    /// them; the robot walks on by `ticks` × 5 ms meanwhile.
+    pub fn measure_ticks(&mut self, ticks: u32) -> TickCost {
+        let ticks = ticks.max(1);
+        let start = web_time::Instant::now();
+        for _ in 0..ticks {
+            self.physics_step();
+        }
+        let us_per_tick = start.elapsed().as_secs_f64() * 1e6 / f64::from(ticks);
+        TickCost {
+            controller: self.choice.label(),
+            ticks,
+            us_per_tick,
+            real_time_factor: f64::from(self.sim.config().dt) * 1e6 / us_per_tick.max(1e-9),
+        }
     }
 
     /// One controller period (4 physics steps), for single-stepping while paused.

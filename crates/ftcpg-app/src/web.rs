@@ -58,6 +58,19 @@ impl WebHandle {
         })
     }
 
+    /// Switches to "ft-cpg", "healthy" or "open-loop" from the next frame (as the panel does).
+    #[wasm_bindgen(js_name = setController)]
+    pub fn set_controller(&self, name: &str) -> Result<(), JsValue> {
+        let choice = name.parse().map_err(|e: String| JsValue::from_str(&e))?;
+        self.request(crate::hook::HookRequest::SetController(choice))
+    }
+
+    /// Next frame, runs `ticks` physics ticks back to back and times them: `state().tick_cost`.
+    #[wasm_bindgen(js_name = measureTicks)]
+    pub fn measure_ticks(&self, ticks: u32) -> Result<(), JsValue> {
+        self.request(crate::hook::HookRequest::MeasureTicks(ticks))
+    }
+
     /// Loads the model the followed job registered, as "load into playground" does.
     #[wasm_bindgen(js_name = loadJobModel)]
     pub fn load_job_model(&self) -> Result<(), JsValue> {

@@ -50,6 +50,10 @@ fn ft_cpg_names_a_locked_fl_leg_and_keeps_walking() {
     let mut p = Playground::new(Models::bundled());
     run_seconds(&mut p, 1.0);
     let (estimate, _) = p.leg_estimate().expect("FT-CPG reports its estimate");
+    assert_eq!(
+        p.guarded_leg().map(|l| l.to_string()).as_deref(),
+        Some("FL")
+    );
     assert!(
         estimate.is_healthy(),
         "a healthy leg reads healthy, got {estimate}"
@@ -141,4 +145,24 @@ fn a_snapshot_reads_the_server_state_once() {
         .recv_timeout(std::time::Duration::from_secs(20))
         .expect("Snapshot::of returned");
     assert_eq!(models, None, "no server natively");
+}
+
+#[test]
+fn measured_ticks_move_the_simulation_and_are_timed() {
+    let mut p = Playground::new(Models::bundled());
+    for (name, label) in [("open-loop", "open-loop CPG"), ("ft-cpg", "FT-CPG")] {
+        p.set_controller(name.parse().unwrap()).unwrap();
+        let before = p.sim().sensors().time;
+        let cost = p.measure_ticks(200);
+        let simulated = p.sim().sensors().time - before;
+        assert!(
+            (simulated - 1.0).abs() < 1e-6,
+            "200 ticks are 1 s, got {simulated}"
+        );
+        assert_eq!((cost.controller, cost.ticks), (label, 200));
+        assert!(cost.us_per_tick > 0.0 && cost.real_time_factor.is_finite());
+    }
+    assert!(p.guarded_leg().is_some());
+    let err = "ft_cpg".parse::<ControllerChoice>().unwrap_err();
+    assert!(err.contains("ft-cpg, healthy or open-loop"), "{err}");
 }

@@ -9,6 +9,8 @@ export default function initializer() {
         loadServerModel: (name) => handle.loadServerModel(name),
         startJob: (token, preset, iterations) => handle.startJob(token, preset, iterations),
         loadJobModel: () => handle.loadJobModel(),
+        setController: (name) => handle.setController(name),
+        measureTicks: (ticks) => handle.measureTicks(ticks),
       };
     },
   };
