@@ -12,8 +12,8 @@ use crate::tasks::{root, run};
 pub fn bench_web() -> Result<()> {
     ensure_chromium()?;
     ensure_npm_tools()?;
-    // The bundle as `cargo xtask serve` ships it (wasm-opt when installed).
-    let dir = crate::web::build_web(true)?;
+    // The bundle as `cargo xtask serve` ships it.
+    let dir = crate::web::build_web(false)?;
     run("cargo", &["build", "--release", "-p", "ftcpg"])?;
     let web = dir.to_str().context("utf-8 path")?;
     let server = ServeProcess::start(

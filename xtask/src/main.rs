@@ -15,9 +15,10 @@ const USAGE: &str =
     "usage: cargo xtask <serve | test | build-web | bench-sim | bench-server | bench-web | wasm-check>
   serve       builds the playground for the browser and a release ftcpg, then runs
               `ftcpg serve` (playground, model registry, training jobs) on
-              http://127.0.0.1:8080/ (--no-build; other options go to ftcpg serve,
+              http://127.0.0.1:8080/ (--no-build; --wasm-opt runs binaryen's wasm-opt,
+              slow and not smaller once gzipped; other options go to ftcpg serve,
               e.g. --port N, --data-dir DIR)
-  build-web   only the browser bundle, into target/web
+  build-web   only the browser bundle, into target/playground (--wasm-opt)
   test        formatting, clippy (native and wasm rules), all tests, the wasm32 builds, the
               native/wasm determinism check and the browser tests (headless Chromium); installs
               the wasm targets, chromium, npm tools and the wasm-bindgen test runner if missing
@@ -32,7 +33,7 @@ fn main() -> ExitCode {
     let result = match args.first().map(String::as_str) {
         Some("test") => tasks::test(),
         Some("serve") => web::serve(&args[1..]),
-        Some("build-web") => web::build_web(true).map(|_| ()),
+        Some("build-web") => web::build_web(args.iter().any(|a| a == "--wasm-opt")).map(|_| ()),
         Some("bench-sim") => bench::bench_sim(&args[1..]),
         Some("bench-server") => bench_server::bench_server(),
         Some("bench-web") => bench_web::bench_web(),

@@ -18,7 +18,8 @@ fn wasm_opt() -> Option<PathBuf> {
 }
 
 /// Builds the playground for the browser into `target/playground` and returns that folder;
-/// `optimize` runs wasm-opt when it is installed (minutes on a 2-core machine, so tests skip it).
+/// `optimize` runs wasm-opt when it is installed. Off unless asked for: on the 2-core machine
+/// `wasm-opt -Oz` took 11 min and made the gzipped bundle larger (5.08 MB against 4.92 MB).
 pub fn build_web(optimize: bool) -> Result<PathBuf> {
     ensure_wasm_targets()?;
     run(
@@ -43,6 +44,9 @@ pub fn build_web(optimize: bool) -> Result<PathBuf> {
         .web(true)?
         .typescript(false)
         .omit_default_module_path(false)
+        // 2.7 MB of function names: panics still say what happened without them.
+        .remove_name_section(true)
+        .remove_producers_section(true)
         .generate(&out)
         .context("wasm-bindgen failed")?;
     let bg = out.join("ftcpg_app_bg.wasm");
@@ -57,6 +61,7 @@ pub fn build_web(optimize: bool) -> Result<PathBuf> {
                     "--enable-nontrapping-float-to-int",
                     "--enable-sign-ext",
                     "--enable-mutable-globals",
+                    "--enable-simd",
                     bg_s,
                     "-o",
                     bg_s,
@@ -84,8 +89,16 @@ pub fn build_web(optimize: bool) -> Result<PathBuf> {
 /// workspace root (shipped models and config presets); other options go to `ftcpg serve`.
 pub fn serve(args: &[String]) -> Result<()> {
     let build = !args.iter().any(|a| a == "--no-build");
-    let pass: Vec<&String> = args.iter().filter(|a| *a != "--no-build").collect();
-    let dir = if build { build_web(true)? } else { web_dir() };
+    let optimize = args.iter().any(|a| a == "--wasm-opt");
+    let pass: Vec<&String> = args
+        .iter()
+        .filter(|a| !matches!(a.as_str(), "--no-build" | "--wasm-opt"))
+        .collect();
+    let dir = if build {
+        build_web(optimize)?
+    } else {
+        web_dir()
+    };
     if !dir.join("index.html").exists() {
         bail!("{} has no bundle; run without --no-build", dir.display());
     }
