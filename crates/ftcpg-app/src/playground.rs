@@ -14,8 +14,10 @@ use crate::models::{ModelRole, Models};
 
 /// Physics steps per controller update (200 Hz / 50 Hz).
 pub const DECIMATION: u64 = 4;
-/// At most this much simulated time per frame, so a stalled tab does not freeze on catch-up.
-const MAX_FRAME_SECONDS: f64 = 0.25;
+/// At most this much wall clock is caught up per frame, so a stalled tab does not freeze on
+/// catch-up; half a second keeps real time in a software-rendered browser (about 4 fps in
+/// headless Chromium on 2 cores, where 0.25 s let the simulation fall to 0.89× real time).
+const MAX_FRAME_SECONDS: f64 = 0.5;
 
 /// Which controller drives the robot.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]

@@ -118,6 +118,12 @@ fn pause_time_scale_and_the_cpg_lab() {
     p.time_scale = 0.25;
     assert_eq!(p.advance(0.08), 4, "a quarter of 80 ms is four 5 ms steps");
     assert_eq!(p.advance(f64::NAN), 0);
+    p.time_scale = 1.0;
+    let caught_up = p.advance(3.0);
+    assert!(
+        (99..=100).contains(&caught_up),
+        "a 3 s stall catches up half a second, took {caught_up} steps"
+    );
     p.lab.set_gait(Gait::Pronk);
     p.lab.frequency = 1.5;
     p.apply_lab().unwrap();
