@@ -4,26 +4,15 @@
 // the gzipped size of the bundle.
 //
 // usage: FTCPG_TOOLS=<dir with node_modules> node bench-web.mjs <url> <bundle dir>
-import { createRequire } from "node:module";
 import fs from "node:fs";
 import path from "node:path";
 import zlib from "node:zlib";
-
-const require = createRequire(path.resolve(process.env.FTCPG_TOOLS || ".", "package.json"));
-const { chromium } = require("playwright-core");
+import { launchChromium } from "./chromium.mjs";
 
 const [url, bundle] = process.argv.slice(2);
 const TICKS = 2000;
 
-const browser = await chromium.launch({
-  executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
-  headless: true,
-  args: [
-    "--no-sandbox", "--disable-quic", "--no-first-run", "--disable-background-networking",
-    "--disable-component-update", "--disable-sync", "--use-angle=swiftshader",
-    "--enable-unsafe-swiftshader", "--ignore-gpu-blocklist",
-  ],
-});
+const browser = await launchChromium();
 try {
   const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
   page.on("pageerror", (e) => console.log(`[page error] ${e}`));

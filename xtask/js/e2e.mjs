@@ -4,12 +4,8 @@
 // artifact); a training job started from the page runs to the end and its model loads.
 //
 // usage: FTCPG_TOOLS=<dir with node_modules> node e2e.mjs <url> <screenshot.png>
-import { createRequire } from "node:module";
-import path from "node:path";
 
-// ES modules ignore NODE_PATH, so resolve playwright-core from the tools folder explicitly.
-const require = createRequire(path.resolve(process.env.FTCPG_TOOLS || ".", "package.json"));
-const { chromium } = require("playwright-core");
+import { launchChromium } from "./chromium.mjs";
 
 const [url, screenshotPath] = process.argv.slice(2);
 const fail = (msg) => {
@@ -18,15 +14,7 @@ const fail = (msg) => {
   throw new Error(msg);
 };
 
-const browser = await chromium.launch({
-  executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
-  headless: true,
-  args: [
-    "--no-sandbox", "--disable-quic", "--no-first-run", "--disable-background-networking",
-    "--disable-component-update", "--disable-sync", "--use-angle=swiftshader",
-    "--enable-unsafe-swiftshader", "--ignore-gpu-blocklist",
-  ],
-});
+const browser = await launchChromium();
 try {
   const page = await browser.newPage({ viewport: { width: 1400, height: 860 } });
   page.on("console", (m) => console.log(`[page ${m.type()}] ${m.text()}`));
