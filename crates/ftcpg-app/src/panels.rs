@@ -77,11 +77,7 @@ pub fn top_bar(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
                     .text("× real time"),
             );
             if ui
-                .button(if p.paused {
-                    "▶ run (P)"
-                } else {
-                    "⏸ pause (P)"
-                })
+                .button(if p.paused { "run (P)" } else { "pause (P)" })
                 .clicked()
             {
                 p.paused = !p.paused;

@@ -169,21 +169,20 @@ fn online(app: &mut PlaygroundApp, ui: &mut egui::Ui, ctx: &egui::Context) {
         if let Some(e) = &job.error {
             ui.colored_label(Color32::from_rgb(240, 160, 60), e);
         }
-        Plot::new("job-curve")
-            .height(110.0)
-            .legend(egui_plot::Legend::default())
-            .show(ui, |plot| {
-                let curves = [
-                    ("reward per step", &job.reward),
-                    ("tracking RMSE", &job.rmse),
-                    ("joint accuracy", &job.accuracy),
-                ];
-                for (name, points) in curves {
-                    if !points.is_empty() {
-                        plot.line(Line::new(name, PlotPoints::from(points.clone())));
-                    }
-                }
-            });
+        // One plot per curve: reward per step (≈ 0.03) would lie flat beside RMSE (≈ 0.3).
+        let curves = [
+            ("reward per step", &job.reward),
+            ("tracking RMSE (m/s, rad/s)", &job.rmse),
+            ("settled joint accuracy", &job.accuracy),
+        ];
+        for (name, points) in curves.into_iter().filter(|(_, p)| !p.is_empty()) {
+            ui.label(RichText::new(name).small());
+            Plot::new(("job-curve", name))
+                .height(70.0)
+                .show(ui, |plot| {
+                    plot.line(Line::new(name, PlotPoints::from(points.clone())));
+                });
+        }
         if job.model_id.is_some() {
             let model = app.server.job_model();
             let clicked = ui
