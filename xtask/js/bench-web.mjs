@@ -11,10 +11,12 @@ import { launchChromium } from "./chromium.mjs";
 
 const [url, bundle] = process.argv.slice(2);
 const TICKS = 2000;
+// FTCPG_VIEWPORT=640x360 to see how the frame time scales with the pixels drawn.
+const [width, height] = (process.env.FTCPG_VIEWPORT || "1280x720").split("x").map(Number);
 
 const browser = await launchChromium();
 try {
-  const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
+  const page = await browser.newPage({ viewport: { width, height } });
   page.on("pageerror", (e) => console.log(`[page error] ${e}`));
   const t0 = Date.now();
   await page.goto(url);
@@ -63,7 +65,7 @@ try {
   const gzipped = files.reduce((s, f) => s + gz(f), 0);
 
   const base = costs["open-loop"].us_per_tick;
-  console.log(`bench-web: Chromium headless, WebGL2 on SwiftShader, 1280x720`);
+  console.log(`bench-web: Chromium headless, WebGL2 on SwiftShader, ${width}x${height}`);
   console.log(`  navigation to first frame: ${firstFrame.toFixed(2)} s (target <= 3 s)`);
   console.log(`  frames: ${fps.toFixed(1)} fps = ${(1000 / fps).toFixed(1)} ms per frame over ${seconds.toFixed(1)} s with FT-CPG walking (target 60 fps); simulation kept ${realTime.toFixed(2)}x real time`);
   console.log(`  of a frame, the app's CPU time (simulation, UI, tessellation): median ${cpuMedian.toFixed(1)} ms; the rest is the browser's and SwiftShader's`);
