@@ -1,6 +1,7 @@
 //! The ftcpg server: the playground's files, a model registry and training jobs over HTTP.
 
 mod api;
+mod child_process;
 mod data_dir;
 mod db;
 mod error;

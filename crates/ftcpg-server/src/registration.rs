@@ -4,11 +4,12 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+use crate::child_process::run_step;
 use crate::models::{CARD_FILE, NNEF_FILE, ONNX_FILE, kind_of};
 use crate::records::{JobRecord, ModelKind, ModelSource};
 use crate::state::ServerState;
 use crate::store::NewModel;
-use crate::supervisor::{JOB_CONFIG_FILE, run_dir, run_step};
+use crate::supervisor::{JOB_CONFIG_FILE, run_dir};
 
 /// A registry name for a job's model: the run's name (made plain) and the job id's digits.
 pub fn model_name_for(job: &JobRecord) -> String {

@@ -2,16 +2,14 @@
 //! group, tails its metrics, then exports, evaluates and registers the result.
 
 use std::path::{Path, PathBuf};
-use std::process::Stdio;
 use std::sync::Arc;
 use std::time::Duration;
 
 use nix::sys::signal::{Signal, killpg};
 use nix::unistd::Pid;
-use tokio::io::{AsyncReadExt, AsyncSeekExt};
-use tokio::process::Command;
 
-use crate::progress::{EventLog, JobEvent, MetricsPoint, StatusChange};
+use crate::child_process::{last_log_line, spawn, tail};
+use crate::progress::{EventLog, JobEvent, StatusChange};
 use crate::records::{JobRecord, JobStatus, now};
 use crate::state::{RunningJob, ServerState};
 
@@ -121,7 +119,7 @@ pub fn cancel_running(state: &Arc<ServerState>, id: &str) -> bool {
     true
 }
 
-fn cancel_requested(state: &ServerState, id: &str) -> bool {
+pub(crate) fn cancel_requested(state: &ServerState, id: &str) -> bool {
     state.running().get(id).is_some_and(|j| j.cancel_requested)
 }
 
@@ -140,78 +138,6 @@ fn set_status(state: &ServerState, log: &EventLog, id: &str, f: impl FnOnce(&mut
         Ok(None) => {}
         Err(e) => eprintln!("ftcpg serve: cannot record job {id}: {e}"),
     }
-}
-
-/// Reads whole new lines of the metrics file from `offset` on.
-async fn tail(path: &Path, offset: &mut u64, total: u64) -> Vec<MetricsPoint> {
-    let Ok(mut file) = tokio::fs::File::open(path).await else {
-        return Vec::new();
-    };
-    if file.seek(std::io::SeekFrom::Start(*offset)).await.is_err() {
-        return Vec::new();
-    }
-    let mut text = String::new();
-    if file.read_to_string(&mut text).await.is_err() {
-        return Vec::new();
-    }
-    let complete = text.rfind('\n').map_or(0, |i| i + 1);
-    *offset += complete as u64;
-    text[..complete]
-        .lines()
-        .filter_map(|l| MetricsPoint::from_line(l, total))
-        .collect()
-}
-
-/// Spawns one of `ftcpg`'s subcommands for a job, output appended to its log.
-fn spawn(state: &ServerState, id: &str, args: &[String]) -> std::io::Result<tokio::process::Child> {
-    let log_path = state.store.dir.job(id).join(JOB_LOG_FILE);
-    let log = std::fs::OpenOptions::new()
-        .create(true)
-        .append(true)
-        .open(&log_path)?;
-    let child = Command::new(&state.options.trainer)
-        .args(args)
-        .current_dir(state.store.dir.job(id))
-        .stdin(Stdio::null())
-        .stdout(log.try_clone()?)
-        .stderr(log)
-        .process_group(0)
-        .kill_on_drop(false)
-        .spawn()?;
-    if let (Some(pid), Some(job)) = (child.id(), state.running().get_mut(id)) {
-        job.pgid = Some(pid as i32);
-    }
-    Ok(child)
-}
-
-/// Runs a helper command (export, eval) to completion; its error names the command.
-pub(crate) async fn run_step(
-    state: &ServerState,
-    id: &str,
-    args: Vec<String>,
-) -> Result<(), String> {
-    let what = format!("ftcpg {}", args.join(" "));
-    let mut child = spawn(state, id, &args).map_err(|e| format!("cannot start `{what}`: {e}"))?;
-    let status = child.wait().await.map_err(|e| format!("`{what}`: {e}"))?;
-    if cancel_requested(state, id) {
-        return Err("cancelled".into());
-    }
-    status
-        .success()
-        .then_some(())
-        .ok_or_else(|| format!("`{what}` failed ({status}); see the job's log"))
-}
-
-fn last_log_line(state: &ServerState, id: &str) -> String {
-    let text =
-        std::fs::read_to_string(state.store.dir.job(id).join(JOB_LOG_FILE)).unwrap_or_default();
-    text.lines()
-        .rev()
-        .find(|l| !l.trim().is_empty())
-        .unwrap_or("no output")
-        .chars()
-        .take(500)
-        .collect()
 }
 
 async fn run_job(state: &Arc<ServerState>, job: JobRecord) {
