@@ -223,50 +223,35 @@ async fn run_job(state: &Arc<ServerState>, job: JobRecord) {
             j.finished_at = Some(now());
         }
     };
-    if cancel_requested(state, &id) {
-        set_status(
-            state,
-            &log,
-            &id,
-            finished(
-                JobStatus::Cancelled,
-                Some("cancelled; resume it to continue from its last checkpoint".into()),
-            ),
-        );
+    // How the trainer ended, unless it ran to the end and the job goes on to evaluation.
+    let ended = if cancel_requested(state, &id) {
+        Some((
+            JobStatus::Cancelled,
+            "cancelled; resume it to continue from its last checkpoint".to_owned(),
+        ))
+    } else {
+        match exit {
+            Ok(status) if status.success() && step >= job.total_steps => None,
+            Ok(status) if status.success() => Some((
+                JobStatus::Interrupted,
+                format!(
+                    "stopped at step {step} of {} (its time limit); resume it to continue",
+                    job.total_steps
+                ),
+            )),
+            Ok(status) => Some((
+                JobStatus::Failed,
+                format!(
+                    "the trainer failed ({status}): {}",
+                    last_log_line(state, &id)
+                ),
+            )),
+            Err(e) => Some((JobStatus::Failed, format!("lost the trainer: {e}"))),
+        }
+    };
+    if let Some((status, error)) = ended {
+        set_status(state, &log, &id, finished(status, Some(error)));
         return;
-    }
-    match exit {
-        Ok(status) if status.success() && step >= job.total_steps => {}
-        Ok(status) if status.success() => {
-            let error = format!(
-                "stopped at step {step} of {} (its time limit); resume it to continue",
-                job.total_steps
-            );
-            set_status(
-                state,
-                &log,
-                &id,
-                finished(JobStatus::Interrupted, Some(error)),
-            );
-            return;
-        }
-        Ok(status) => {
-            let error = format!(
-                "the trainer failed ({status}): {}",
-                last_log_line(state, &id)
-            );
-            set_status(state, &log, &id, finished(JobStatus::Failed, Some(error)));
-            return;
-        }
-        Err(e) => {
-            set_status(
-                state,
-                &log,
-                &id,
-                finished(JobStatus::Failed, Some(format!("lost the trainer: {e}"))),
-            );
-            return;
-        }
     }
     set_status(state, &log, &id, |j| j.status = JobStatus::Evaluating);
     match crate::registration::register(state, &job).await {
