@@ -50,24 +50,42 @@ try {
   await page.keyboard.press(" ");
   await page.keyboard.press("p");
   await page.waitForFunction(() => window.ftcpg.state().paused, null, { timeout: 10_000 });
-  const calfScreen = () => page.evaluate(
-    () => window.ftcpg.state().joints.find((j) => j.name === "FL_calf").screen);
-  let calfAt = await calfScreen();
-  for (let i = 0; i < 50; i++) {
-    await page.waitForTimeout(100);
-    const now = await calfScreen();
+  // The camera keeps easing towards the trunk after the pause, a few frames a second here:
+  // compare positions of consecutive frames, not of consecutive polls of one frame.
+  const calfScreen = () => page.evaluate(() => {
+    const s = window.ftcpg.state();
+    return [s.frames, s.joints.find((j) => j.name === "FL_calf").screen];
+  });
+  let [frame, calfAt] = await calfScreen();
+  for (let i = 0; i < 150; i++) {
+    await page.waitForTimeout(200);
+    const [nowFrame, now] = await calfScreen();
+    if (nowFrame === frame) continue;
     const still = calfAt && now && Math.hypot(now[0] - calfAt[0], now[1] - calfAt[1]) < 0.5;
-    calfAt = now;
+    [frame, calfAt] = [nowFrame, now];
     if (still) break;
   }
   let s = await state();
   const calf = s.joints.find((j) => j.name === "FL_calf");
   if (!calf || !calf.screen) fail("the FL calf has no screen position");
   if (calf.health !== "healthy") fail(`FL calf starts ${calf.health}`);
+  // The default camera looks at the left legs; a link or a nearer marker in front would take
+  // the click instead.
+  if (!calf.visible) fail(`the FL calf is hidden at (${calf.screen}) in the default view`);
+  // Point first, as a user does: the app highlights the joint under the pointer.
+  await page.mouse.move(calf.screen[0], calf.screen[1]);
+  await page.waitForFunction(() => window.ftcpg.state().hovered === "FL_calf", null,
+    { timeout: 10_000, polling: 100 }).catch(async () =>
+    fail(`pointing at (${calf.screen}) highlights ${(await state()).hovered}, not the FL calf`));
   await page.mouse.click(calf.screen[0], calf.screen[1]);
   await page.waitForFunction(
     () => window.ftcpg.state().joints.find((j) => j.name === "FL_calf").health === "locked",
-    null, { timeout: 20_000, polling: 100 });
+    null, { timeout: 20_000, polling: 100 }).catch(async (e) => {
+    await page.screenshot({ path: screenshotPath });
+    const joints = (await state()).joints.filter((j) => j.health !== "healthy");
+    fail(`clicking (${calf.screen}) did not lock the FL calf (${e.message}); ` +
+      `faulty joints: ${JSON.stringify(joints)}; screenshot in ${screenshotPath}`);
+  });
   console.log(`e2e: clicking (${calf.screen.map((v) => v.toFixed(0))}) locked the FL calf`);
   await page.keyboard.press("p");
   await page.waitForFunction(() => !window.ftcpg.state().paused, null, { timeout: 10_000 });

@@ -13,7 +13,7 @@ use crate::hook::{HookRequest, Snapshot, TestHook};
 use crate::models::Models;
 use crate::playground::Playground;
 use crate::render::{Globals, GroundMesh, SceneFrame};
-use crate::scene::{self, MARKER_RADIUS};
+use crate::scene;
 
 /// The command ranges of training (Section III.C.1).
 pub const MAX_COMMAND: [f32; 3] = [0.5, 0.4, 0.8];
@@ -187,18 +187,18 @@ impl PlaygroundApp {
         crate::server_client::lock(&self.server.shared).message = Some(message);
     }
 
-    fn pick(&self, pointer: egui::Pos2) -> Option<JointId> {
+    pub fn hovered(&self) -> Option<JointId> {
+        self.hovered
+    }
+
+    /// The joint a click at `pointer` (in points) lands on.
+    pub fn pick(&self, pointer: egui::Pos2) -> Option<JointId> {
         let r = self.view_rect;
         let aspect = r.width() / r.height().max(1.0);
         let ndc_x = 2.0 * (pointer.x - r.left()) / r.width() - 1.0;
         let ndc_y = 1.0 - 2.0 * (pointer.y - r.top()) / r.height();
         let ray = self.camera.ray(ndc_x, ndc_y, aspect);
-        scene::joint_positions(self.playground.sim())
-            .iter()
-            .enumerate()
-            .filter_map(|(i, p)| ray.hit_sphere(*p, MARKER_RADIUS * 1.4).map(|t| (t, i)))
-            .min_by(|a, b| a.0.total_cmp(&b.0))
-            .and_then(|(_, i)| JointId::from_index(i))
+        crate::pick::pick_joint(self.playground.sim(), self.playground.spec(), &ray)
     }
 
     /// Where each joint is on the page, in points (CSS pixels on the web).

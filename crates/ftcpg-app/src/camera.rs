@@ -18,7 +18,8 @@ impl Default for OrbitCamera {
     fn default() -> Self {
         Self {
             target: Vec3::new(0.0, 0.0, 0.25),
-            yaw: -2.2,
+            // Behind the robot's left side, where the paper's faulty legs FL and HL are.
+            yaw: 2.2,
             pitch: 0.35,
             distance: 1.6,
             fov_y: 45f32.to_radians(),

@@ -40,6 +40,8 @@ pub struct Snapshot {
     pub job: Option<JobSnapshot>,
     /// The last `measureTicks` result.
     pub tick_cost: Option<TickCost>,
+    /// The joint under the mouse pointer, if any.
+    pub hovered: Option<String>,
     pub joints: Vec<JointSnapshot>,
 }
 
@@ -49,6 +51,8 @@ pub struct JointSnapshot {
     pub health: &'static str,
     /// Position on the page, in CSS pixels (points); `null` when behind the camera.
     pub screen: Option<[f32; 2]>,
+    /// Whether a click at `screen` picks this joint (no link or nearer marker hides it).
+    pub visible: bool,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -126,11 +130,14 @@ impl Snapshot {
             server_models,
             job,
             tick_cost: app.tick_cost.clone(),
+            hovered: app.hovered().map(|id| id.to_string()),
             joints: JointId::all()
                 .zip(screen)
                 .map(|(id, screen)| JointSnapshot {
                     name: id.to_string(),
                     health: health_name(health.joint(id)),
+                    visible: screen
+                        .is_some_and(|[x, y]| app.pick(eframe::egui::pos2(x, y)) == Some(id)),
                     screen,
                 })
                 .collect(),

@@ -13,6 +13,7 @@ pub mod lab;
 pub mod meshes;
 pub mod models;
 pub mod panels;
+pub mod pick;
 pub mod playground;
 pub mod render;
 pub mod scene;

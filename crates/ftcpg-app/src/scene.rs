@@ -75,26 +75,24 @@ pub fn joint_positions(sim: &Simulation) -> [Vec3; NUM_JOINTS] {
     core::array::from_fn(|i| Vec3::from_array(poses[1 + i].translation))
 }
 
-/// The robot as primitives, and the joint markers (last, in joint order).
-pub fn robot_instances(
-    sim: &Simulation,
-    spec: &RobotSpec,
-    highlight: Option<JointId>,
-) -> Vec<Instance> {
+/// The links as primitives, each with its link's index (0 the trunk, 1 + i the child link of
+/// joint i).
+pub fn link_instances(sim: &Simulation, spec: &RobotSpec) -> Vec<(usize, Instance)> {
     let poses = sim.link_poses();
-    let mut out = Vec::with_capacity(48);
+    let mut out = Vec::with_capacity(16);
     let trunk = pose_of(poses[0].translation, poses[0].rotation);
     if let Some(g) = spec.trunk.visual.or(spec.trunk.collision) {
-        out.push(shape_instance(&g, trunk, [0.30, 0.32, 0.36, 1.0]));
+        out.push((0, shape_instance(&g, trunk, [0.30, 0.32, 0.36, 1.0])));
     }
     // A lighter head plate so the front is obvious.
-    out.push(Instance {
+    let head = Instance {
         mesh: Mesh::Cube,
         translation: trunk.0 + trunk.1 * Vec3::new(0.19, 0.0, 0.0),
         rotation: trunk.1,
         scale: Vec3::new(0.01, 0.09, 0.10),
         color: [0.85, 0.85, 0.80, 1.0],
-    });
+    };
+    out.push((0, head));
     let link_colors = [
         [0.42, 0.44, 0.48, 1.0],
         [0.24, 0.25, 0.28, 1.0],
@@ -102,16 +100,27 @@ pub fn robot_instances(
     ];
     for (l, leg) in spec.legs.iter().enumerate() {
         for k in 0..3 {
-            let p = &poses[1 + 3 * l + k];
+            let link = 1 + 3 * l + k;
+            let p = &poses[link];
             if let Some(g) = leg.links[k].visual.or(leg.links[k].collision) {
-                out.push(shape_instance(
-                    &g,
-                    pose_of(p.translation, p.rotation),
-                    link_colors[k],
-                ));
+                let pose = pose_of(p.translation, p.rotation);
+                out.push((link, shape_instance(&g, pose, link_colors[k])));
             }
         }
     }
+    out
+}
+
+/// The robot as primitives, and the joint markers (last, in joint order).
+pub fn robot_instances(
+    sim: &Simulation,
+    spec: &RobotSpec,
+    highlight: Option<JointId>,
+) -> Vec<Instance> {
+    let mut out: Vec<Instance> = link_instances(sim, spec)
+        .into_iter()
+        .map(|(_, instance)| instance)
+        .collect();
     let contacts = sim.sensors().foot_contacts;
     for (l, foot) in sim.foot_positions().iter().enumerate() {
         out.push(Instance {
