@@ -59,9 +59,15 @@ pub fn onnx_to_nnef(onnx: &[u8], kind: ModelKind) -> Result<Vec<u8>, String> {
     Ok(nnef)
 }
 
+/// The mean to 9 significant digits. Figures are stored as JSON, and serde_json parses a
+/// 17-digit float up to one unit in the last place off (a restart changed 96.85185185185185
+/// to …183); numbers of at most 15 digits parse back exactly.
 fn mean(values: impl Iterator<Item = f64>) -> Option<f64> {
     let (sum, count) = values.fold((0.0, 0usize), |(s, c), v| (s + v, c + 1));
-    (count > 0).then(|| sum / count as f64)
+    (count > 0).then(|| {
+        let m = sum / count as f64;
+        format!("{m:.8e}").parse().unwrap_or(m)
+    })
 }
 
 /// Survival and RMSE from the card's widest evaluation (most leg states; the latest of equals),
@@ -144,6 +150,19 @@ mod tests {
             assert!(diff < 1e-4, "{name}: {diff}");
         }
         assert!(onnx_to_nnef(b"not onnx", ModelKind::Healthy).is_err());
+    }
+
+    #[test]
+    fn figures_survive_a_json_round_trip() {
+        // The mean of these 27 survival rates is 96.85185185185185, which serde_json read
+        // back as 96.85185185185183 after a server restart.
+        let rates = [100.0; 22]
+            .into_iter()
+            .chain([95.0, 70.0, 75.0, 90.0, 85.0]);
+        let m = mean(rates).unwrap();
+        assert!((m - 96.851_851_851_851_85).abs() < 1e-6);
+        let back: f64 = serde_json::from_str(&serde_json::to_string(&m).unwrap()).unwrap();
+        assert_eq!(back.to_bits(), m.to_bits());
     }
 
     #[test]
