@@ -61,19 +61,7 @@ pub fn bench_sim(extra: &[String]) -> Result<()> {
             "scenario",
         ],
     )?;
-    run(
-        "cargo",
-        &[
-            "build",
-            "--release",
-            "--target",
-            "wasm32-wasip1",
-            "-p",
-            "ftcpg-sim",
-            "--example",
-            "scenario",
-        ],
-    )?;
+    crate::tasks::build_wasi_example("ftcpg-sim", "scenario")?;
 
     let ftcpg = root().join("target/release/ftcpg");
     let mut args = vec!["bench", "sim"];

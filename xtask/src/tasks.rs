@@ -75,6 +75,26 @@ fn package_args(flag_each: &str) -> Vec<&str> {
     WASM_SAFE.iter().flat_map(|p| [flag_each, *p]).collect()
 }
 
+/// Builds `example` of `package` for wasm32-wasip1 (release) and returns the .wasm's path.
+pub fn build_wasi_example(package: &str, example: &str) -> Result<PathBuf> {
+    run(
+        "cargo",
+        &[
+            "build",
+            "--release",
+            "--target",
+            "wasm32-wasip1",
+            "-p",
+            package,
+            "--example",
+            example,
+        ],
+    )?;
+    Ok(root().join(format!(
+        "target/wasm32-wasip1/release/examples/{example}.wasm"
+    )))
+}
+
 /// The wasm-safe crates build for the browser, follow the wasm clippy rules, pull in no
 /// native-only dependency, and replay the pinned scenario bit for bit under Node.
 pub fn wasm_check() -> Result<()> {
@@ -114,31 +134,39 @@ pub fn wasm_check() -> Result<()> {
         }
     }
 
-    run(
-        "cargo",
-        &[
-            "build",
-            "--release",
-            "--target",
-            "wasm32-wasip1",
-            "-p",
-            "ftcpg-sim",
-            "--example",
-            "scenario",
-        ],
-    )?;
-    let wasm = root().join("target/wasm32-wasip1/release/examples/scenario.wasm");
-    let runner = root().join("xtask/js/wasi-run.mjs");
-    // The example exits non-zero when its digest differs from the pinned one.
-    run(
-        "node",
-        &[
-            "--no-warnings",
-            runner.to_str().expect("utf-8"),
-            wasm.to_str().expect("utf-8"),
-        ],
-    )?;
-    eprintln!("wasm32 determinism digest matches the pinned native one");
+    // The examples exit non-zero when their digest differs from the pinned one: the
+    // simulation alone, then FT-CPG's three networks driving it.
+    for (package, example) in [
+        ("ftcpg-sim", "scenario"),
+        ("ftcpg-control", "ft_cpg_scenario"),
+    ] {
+        run(
+            "cargo",
+            &[
+                "build",
+                "--release",
+                "--target",
+                "wasm32-wasip1",
+                "-p",
+                package,
+                "--example",
+                example,
+            ],
+        )?;
+        let wasm = root().join(format!(
+            "target/wasm32-wasip1/release/examples/{example}.wasm"
+        ));
+        let runner = root().join("xtask/js/wasi-run.mjs");
+        run(
+            "node",
+            &[
+                "--no-warnings",
+                runner.to_str().expect("utf-8"),
+                wasm.to_str().expect("utf-8"),
+            ],
+        )?;
+    }
+    eprintln!("wasm32 determinism digests (simulation, FT-CPG) match the pinned native ones");
     Ok(())
 }
 

@@ -11,6 +11,7 @@ use ftcpg_nn::{Network, NnError};
 use ftcpg_robot::{NUM_JOINTS, RobotHealth, RobotSpec};
 
 mod ft_cpg;
+pub mod reference;
 pub use ft_cpg::{DISCRIMINATOR_HISTORY, FtCpg, FtCpgOptions, LegStateSource, masked_fault_action};
 use ftcpg_sim::Sensors;
 

@@ -1,17 +1,26 @@
-//! Policies and the leg-state discriminator as NNEF: writing them (and ONNX) from trained weights, running them with tract.
+//! Policies and the leg-state discriminator as NNEF: writing them (and ONNX) from trained weights, running them bit for bit alike natively and in wasm.
 //!
-//! The browser and the native controllers load the same NNEF archive with `tract-nnef`; the
-//! observation normalisation the trainer learned is part of the graph, so a model file is
-//! everything a controller needs.
+//! The browser and the native controllers load the same NNEF archive with a small interpreter
+//! of our own (the NNEF subset that MLPs and our Transformer encoder use, including the graphs
+//! tract writes when it converts ONNX); the observation normalisation the trainer learned is
+//! part of the graph, so a model file is everything a controller needs. tract stays the
+//! reference the interpreter is tested against, and converts ONNX on the server.
 
+mod attributes;
+mod compile;
+mod dat;
 mod encoder;
 mod encoder_nnef;
 #[cfg(feature = "onnx")]
 mod encoder_onnx;
 mod nnef;
+mod nnef_text;
 #[cfg(feature = "onnx")]
 mod onnx;
+mod ops;
+mod program;
 mod runtime;
+mod tensor;
 mod weights;
 
 pub use encoder::{EncoderWeights, LAYER_NORM_EPSILON, LayerNormWeights};

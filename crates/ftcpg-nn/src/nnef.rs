@@ -1,16 +1,11 @@
 //! Writes an [`MlpWeights`] as an NNEF archive (graph.nnef + tensor files in a tar).
 
-use tract_nnef::prelude::Tensor;
-
+use crate::dat;
 use crate::runtime::NnError;
 use crate::weights::MlpWeights;
 
 pub(crate) fn tensor_bytes(data: &[f32], shape: &[usize]) -> Result<Vec<u8>, NnError> {
-    let tensor = Tensor::from_shape(shape, data).map_err(|e| NnError::Export(e.to_string()))?;
-    let mut bytes = Vec::new();
-    tract_nnef::tensors::write_tensor(&mut bytes, &tensor)
-        .map_err(|e| NnError::Export(e.to_string()))?;
-    Ok(bytes)
+    dat::write_f32(data, shape).map_err(NnError::Export)
 }
 
 /// The NNEF graph text: normalisation, then `linear` / `elu` layers, batch size 1.

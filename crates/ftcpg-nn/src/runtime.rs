@@ -1,8 +1,13 @@
-//! Runs an NNEF network with tract (natively and in wasm).
+//! Loads an NNEF archive and runs it with our own interpreter ([`crate::tensor`]): the same
+//! bits natively and in wasm, where tract's kernels differ per CPU (FMA, SIMD widths).
 
+use std::collections::HashMap;
+use std::io::Read;
 use std::sync::Arc;
 
-use tract_nnef::prelude::*;
+use crate::program::Program;
+use crate::tensor::Tensor;
+use crate::{dat, nnef_text};
 
 /// Why a model could not be written, loaded or run.
 #[derive(Debug, thiserror::Error)]
@@ -17,12 +22,10 @@ pub enum NnError {
     Export(String),
 }
 
-type Plan = Arc<TypedSimplePlan>;
-
-/// A loaded, optimised network with one input row and one output row.
+/// A loaded network with one input row and one output row.
 #[derive(Clone)]
 pub struct Network {
-    plan: Plan,
+    program: Arc<Program>,
     input_dim: usize,
     output_dim: usize,
 }
@@ -36,43 +39,82 @@ impl std::fmt::Debug for Network {
     }
 }
 
-fn fixed_dims(fact: &TypedFact) -> Option<Vec<usize>> {
-    fact.shape.as_concrete().map(|s| s.to_vec())
+/// The files of a tar archive, gzipped or not, by name without a leading `./`.
+fn archive_files(bytes: &[u8]) -> Result<HashMap<String, Vec<u8>>, String> {
+    let plain;
+    let tar_bytes = if bytes.starts_with(&[0x1f, 0x8b]) {
+        let mut out = Vec::new();
+        flate2::read::GzDecoder::new(bytes)
+            .read_to_end(&mut out)
+            .map_err(|e| format!("bad gzip: {e}"))?;
+        plain = out;
+        &plain[..]
+    } else {
+        bytes
+    };
+    let mut files = HashMap::new();
+    let mut archive = tar::Archive::new(tar_bytes);
+    for entry in archive
+        .entries()
+        .map_err(|e| format!("not a tar archive: {e}"))?
+    {
+        let mut entry = entry.map_err(|e| format!("bad tar entry: {e}"))?;
+        let name = entry
+            .path()
+            .map_err(|e| format!("bad tar entry: {e}"))?
+            .to_string_lossy()
+            .trim_start_matches("./")
+            .to_owned();
+        let mut data = Vec::new();
+        entry
+            .read_to_end(&mut data)
+            .map_err(|e| format!("cannot read {name}: {e}"))?;
+        files.insert(name, data);
+    }
+    Ok(files)
+}
+
+fn load(bytes: &[u8]) -> Result<Program, String> {
+    let files = archive_files(bytes)?;
+    let text = files
+        .get("graph.nnef")
+        .ok_or("the archive has no graph.nnef")?;
+    let text = std::str::from_utf8(text).map_err(|_| "graph.nnef is not UTF-8")?;
+    let graph = nnef_text::parse(text)?;
+    let variable = |label: &str| {
+        let file = files
+            .get(&format!("{label}.dat"))
+            .ok_or(format!("the archive has no {label}.dat"))?;
+        let (shape, data) = dat::read_f32(file).map_err(|e| format!("{label}.dat: {e}"))?;
+        Tensor::new(shape, data)
+    };
+    Program::compile(&graph, &variable)
 }
 
 impl Network {
     /// Loads an NNEF archive (tar or tar.gz bytes); the graph must map one [1, n] input to one
     /// [1, m] output.
     pub fn from_nnef(bytes: &[u8]) -> Result<Self, NnError> {
-        let load = |e: TractError| NnError::Load(format!("{e:#}"));
-        let model = tract_nnef::nnef()
-            .model_for_read(&mut &bytes[..])
-            .map_err(load)?;
-        if model.inputs.len() != 1 || model.outputs.len() != 1 {
-            return Err(NnError::Load(format!(
-                "expected one input and one output, found {} and {}",
-                model.inputs.len(),
-                model.outputs.len()
-            )));
-        }
-        let dims = |fact: TractResult<&TypedFact>, what: &str| -> Result<usize, NnError> {
-            let fact = fact.map_err(load)?;
-            match fixed_dims(fact).as_deref() {
-                Some([1, n]) if fact.datum_type == f32::datum_type() => Ok(*n),
-                _ => Err(NnError::Load(format!(
-                    "the {what} must be f32 of shape [1, n], found {fact:?}"
-                ))),
+        let program = load(bytes).map_err(NnError::Load)?;
+        let input_dim = match program.input_shape() {
+            [1, n] => *n,
+            s => {
+                return Err(NnError::Load(format!(
+                    "the input must be of shape [1, n], found {s:?}"
+                )));
             }
         };
-        let input_dim = dims(model.input_fact(0), "input")?;
-        let output_dim = dims(model.output_fact(0), "output")?;
-        let plan = model
-            .into_optimized()
-            .map_err(load)?
-            .into_runnable()
-            .map_err(load)?;
+        let probe = Tensor::new(vec![1, input_dim], vec![0.0; input_dim]).map_err(NnError::Load)?;
+        let output_dim = match program.run(&probe).map_err(NnError::Load)?.shape.as_slice() {
+            [1, m] => *m,
+            s => {
+                return Err(NnError::Load(format!(
+                    "the output must be of shape [1, m], found {s:?}"
+                )));
+            }
+        };
         Ok(Self {
-            plan,
+            program: Arc::new(program),
             input_dim,
             output_dim,
         })
@@ -94,10 +136,7 @@ impl Network {
                 got: input.len(),
             });
         }
-        let run = |e: TractError| NnError::Run(format!("{e:#}"));
-        let tensor = Tensor::from_shape(&[1, self.input_dim], input).map_err(run)?;
-        let outputs = self.plan.run(tvec!(tensor.into_tvalue())).map_err(run)?;
-        let view = outputs[0].to_plain_array_view::<f32>().map_err(run)?;
-        Ok(view.iter().copied().collect())
+        let tensor = Tensor::new(vec![1, self.input_dim], input.to_vec()).map_err(NnError::Run)?;
+        Ok(self.program.run(&tensor).map_err(NnError::Run)?.data)
     }
 }

@@ -49,7 +49,7 @@ fn random_encoder(seed: u32) -> EncoderWeights {
 }
 
 #[test]
-fn tract_runs_the_exported_encoder_like_the_reference() {
+fn the_interpreter_runs_the_exported_encoder_like_the_reference() {
     let weights = random_encoder(3);
     let net = Network::from_nnef(&write_encoder_nnef(&weights).unwrap()).unwrap();
     assert_eq!((net.input_dim(), net.output_dim()), (730, 9));

@@ -1,4 +1,5 @@
-//! The exported NNEF graph computes what the weights say, and bad bytes are errors.
+//! The exported NNEF graph, run by our interpreter, computes what the weights say, and bad
+//! bytes are errors.
 
 mod common;
 
@@ -28,7 +29,7 @@ pub fn random_weights(sizes: &[usize], seed: u32) -> MlpWeights {
 }
 
 #[test]
-fn tract_runs_the_exported_network_like_the_reference() {
+fn the_interpreter_runs_the_exported_network_like_the_reference() {
     for sizes in [vec![73, 64, 32, 12], vec![106, 48, 24], vec![5, 3]] {
         let weights = random_weights(&sizes, 3);
         let net = Network::from_nnef(&write_nnef(&weights).unwrap()).unwrap();
@@ -39,8 +40,8 @@ fn tract_runs_the_exported_network_like_the_reference() {
         for k in 0..20 {
             // Inputs large enough that some hit the ±5 normalisation clip.
             let x = values(sizes[0], 1000 + k, 8.0);
-            let (ours, tract) = (weights.forward(&x), net.run(&x).unwrap());
-            for (a, b) in ours.iter().zip(&tract) {
+            let (ours, run) = (weights.forward(&x), net.run(&x).unwrap());
+            for (a, b) in ours.iter().zip(&run) {
                 assert!((a - b).abs() < 1e-5, "{a} vs {b}");
             }
         }

@@ -11,7 +11,7 @@ pub const NNEF_FILE: &str = "policy.nnef.tar";
 pub const ONNX_FILE: &str = "policy.onnx";
 pub const CARD_FILE: &str = "card.json";
 
-/// Checks that tract loads `nnef` and that it maps [1, n] → [1, m] with the kind's sizes.
+/// Checks that the controllers' runtime loads `nnef` and that it maps [1, n] → [1, m] with the kind's sizes.
 pub fn validate_nnef(nnef: &[u8], kind: ModelKind) -> Result<(), String> {
     let network =
         ftcpg_nn::Network::from_nnef(nnef).map_err(|e| format!("not a usable NNEF model: {e}"))?;

@@ -15,6 +15,20 @@ pub fn values(n: usize, seed: u32, scale: f32) -> Vec<f32> {
         .collect()
 }
 
+/// Runs a tract model on `rows` rows of `width` inputs.
+pub fn run_tract(model: tract_onnx::prelude::TypedModel, rows: usize, x: &[f32]) -> Vec<f32> {
+    use tract_onnx::prelude::*;
+    let plan = model.into_optimized().unwrap().into_runnable().unwrap();
+    let input = Tensor::from_shape(&[rows, x.len() / rows], x).unwrap();
+    let out = plan.run(tvec!(input.into_tvalue())).unwrap();
+    out[0]
+        .to_plain_array_view::<f32>()
+        .unwrap()
+        .iter()
+        .copied()
+        .collect()
+}
+
 /// Runs ONNX bytes in tract-onnx on `rows` rows of `width` inputs.
 #[cfg(feature = "onnx")]
 pub fn run_onnx(bytes: &[u8], rows: usize, width: usize, x: &[f32]) -> Vec<f32> {
@@ -24,16 +38,7 @@ pub fn run_onnx(bytes: &[u8], rows: usize, width: usize, x: &[f32]) -> Vec<f32> 
         .unwrap()
         .with_input_fact(0, f32::fact([rows, width]).into())
         .unwrap()
-        .into_optimized()
-        .unwrap()
-        .into_runnable()
+        .into_typed()
         .unwrap();
-    let input = Tensor::from_shape(&[rows, width], x).unwrap().into_tvalue();
-    let out = model.run(tvec!(input)).unwrap();
-    out[0]
-        .to_plain_array_view::<f32>()
-        .unwrap()
-        .iter()
-        .copied()
-        .collect()
+    run_tract(model, rows, x)
 }
