@@ -8,9 +8,10 @@ use ftcpg_env::VelocityCommand;
 use ftcpg_robot::{JointHealth, JointId};
 use glam::Vec3;
 
-use crate::camera::OrbitCamera;
+use crate::camera::{OrbitCamera, Ray};
 use crate::hook::{HookRequest, Snapshot, TestHook};
 use crate::models::Models;
+use crate::pick::PickScene;
 use crate::playground::Playground;
 use crate::render::{Globals, GroundMesh, SceneFrame};
 use crate::scene;
@@ -193,12 +194,21 @@ impl PlaygroundApp {
 
     /// The joint a click at `pointer` (in points) lands on.
     pub fn pick(&self, pointer: egui::Pos2) -> Option<JointId> {
+        self.pick_scene().pick(&self.ray_at(pointer))
+    }
+
+    /// This frame's link boxes and joints, to pick with many rays.
+    pub fn pick_scene(&self) -> PickScene {
+        PickScene::new(self.playground.sim(), self.playground.spec())
+    }
+
+    /// The camera ray through `pointer` (in points).
+    pub fn ray_at(&self, pointer: egui::Pos2) -> Ray {
         let r = self.view_rect;
         let aspect = r.width() / r.height().max(1.0);
         let ndc_x = 2.0 * (pointer.x - r.left()) / r.width() - 1.0;
         let ndc_y = 1.0 - 2.0 * (pointer.y - r.top()) / r.height();
-        let ray = self.camera.ray(ndc_x, ndc_y, aspect);
-        crate::pick::pick_joint(self.playground.sim(), self.playground.spec(), &ray)
+        self.camera.ray(ndc_x, ndc_y, aspect)
     }
 
     /// Where each joint is on the page, in points (CSS pixels on the web).

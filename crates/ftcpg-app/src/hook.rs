@@ -94,6 +94,7 @@ impl Snapshot {
         let s = p.sim().sensors();
         let health = p.sim().health();
         let screen = app.joint_screen_positions();
+        let picks = app.pick_scene();
         // One lock, released before the snapshot is built: a guard held as a temporary inside
         // the struct literal would be held across a second lock (a panic in wasm's
         // single-threaded Mutex, a deadlock natively).
@@ -136,8 +137,9 @@ impl Snapshot {
                 .map(|(id, screen)| JointSnapshot {
                     name: id.to_string(),
                     health: health_name(health.joint(id)),
-                    visible: screen
-                        .is_some_and(|[x, y]| app.pick(eframe::egui::pos2(x, y)) == Some(id)),
+                    visible: screen.is_some_and(|[x, y]| {
+                        picks.pick(&app.ray_at(eframe::egui::pos2(x, y))) == Some(id)
+                    }),
                     screen,
                 })
                 .collect(),

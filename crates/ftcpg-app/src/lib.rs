@@ -19,6 +19,7 @@ pub mod render;
 pub mod scene;
 pub mod server_client;
 pub mod server_panel;
+pub mod settings;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 

@@ -42,28 +42,45 @@ fn bounds(instance: &Instance) -> Vec3 {
     }
 }
 
-/// The joint whose marker the ray meets first, unless a link surface lies in front of it
-/// (a far-side hip behind the trunk, say). A joint's own child link, which houses it, never
-/// hides it.
-pub fn pick_joint(sim: &Simulation, spec: &RobotSpec, ray: &Ray) -> Option<JointId> {
-    let links = scene::link_instances(sim, spec);
-    let joints = scene::joint_positions(sim);
-    let occluded = |joint: usize, t_joint: f32| {
-        links
-            .iter()
-            .filter(|(link, _)| *link != 1 + joint)
-            .any(|(_, shape)| {
-                hit_box(ray, shape.translation, shape.rotation, bounds(shape)).is_some_and(|t| {
-                    let entry = ray.origin + t * ray.direction;
-                    t < t_joint && (entry - joints[joint]).length() > HOUSING
+/// The link boxes and joint centres of one frame: built once, then asked for many rays (the
+/// test hook checks all 12 joints every frame).
+#[derive(Debug)]
+pub struct PickScene {
+    links: Vec<(usize, Instance)>,
+    joints: [Vec3; NUM_JOINTS],
+}
+
+impl PickScene {
+    pub fn new(sim: &Simulation, spec: &RobotSpec) -> Self {
+        Self {
+            links: scene::link_instances(sim, spec),
+            joints: scene::joint_positions(sim),
+        }
+    }
+
+    /// The joint whose marker the ray meets first, unless a link surface lies in front of it
+    /// (a far-side hip behind the trunk, say). A joint's own child link, which houses it,
+    /// never hides it.
+    pub fn pick(&self, ray: &Ray) -> Option<JointId> {
+        let occluded = |joint: usize, t_joint: f32| {
+            self.links
+                .iter()
+                .filter(|(link, _)| *link != 1 + joint)
+                .any(|(_, shape)| {
+                    hit_box(ray, shape.translation, shape.rotation, bounds(shape)).is_some_and(
+                        |t| {
+                            let entry = ray.origin + t * ray.direction;
+                            t < t_joint && (entry - self.joints[joint]).length() > HOUSING
+                        },
+                    )
                 })
-            })
-    };
-    (0..NUM_JOINTS)
-        .filter_map(|i| ray.hit_sphere(joints[i], PICK_RADIUS).map(|t| (t, i)))
-        .filter(|&(t, i)| !occluded(i, t))
-        .min_by(|a, b| a.0.total_cmp(&b.0))
-        .and_then(|(_, i)| JointId::from_index(i))
+        };
+        (0..NUM_JOINTS)
+            .filter_map(|i| ray.hit_sphere(self.joints[i], PICK_RADIUS).map(|t| (t, i)))
+            .filter(|&(t, i)| !occluded(i, t))
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .and_then(|(_, i)| JointId::from_index(i))
+    }
 }
 
 #[cfg(test)]
@@ -96,7 +113,7 @@ mod tests {
         // From the right side and behind, through the trunk, missing the FR hip.
         let through_trunk = ray_to(hip, hip + Vec3::new(-1.5, -2.0, 0.0));
         assert_ne!(
-            pick_joint(&sim, &spec, &through_trunk),
+            PickScene::new(&sim, &spec).pick(&through_trunk),
             Some(joint("FL_hip"))
         );
         // The same ray without the check would have picked it.
@@ -113,7 +130,7 @@ mod tests {
         let joints = scene::joint_positions(&sim);
         let pick_at = |name: &str| {
             let [x, y] = camera.project(joints[joint(name).index()], 1.6).unwrap();
-            pick_joint(&sim, &spec, &camera.ray(x, y, 1.6))
+            PickScene::new(&sim, &spec).pick(&camera.ray(x, y, 1.6))
         };
         // The default view looks at the robot's left side from behind.
         for name in [

@@ -85,3 +85,20 @@ fn onnx_export_runs_in_tract_onnx_like_the_reference() {
         }
     }
 }
+
+#[test]
+fn gzipped_archives_load_like_plain_ones() {
+    use std::io::Write;
+    let weights = random_weights(&[6, 4, 2], 5);
+    let plain = write_nnef(&weights).unwrap();
+    let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::default());
+    gz.write_all(&plain).unwrap();
+    let gz = gz.finish().unwrap();
+    let x = values(6, 77, 2.0);
+    let (a, b) = (
+        Network::from_nnef(&plain).unwrap(),
+        Network::from_nnef(&gz).unwrap(),
+    );
+    assert_eq!(a.run(&x).unwrap(), b.run(&x).unwrap());
+    assert!(Network::from_nnef(&gz[..gz.len() / 2]).is_err());
+}
