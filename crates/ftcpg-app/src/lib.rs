@@ -9,6 +9,7 @@ pub mod estimate_panel;
 pub mod history;
 pub mod hook;
 mod http;
+pub mod job_events;
 pub mod lab;
 pub mod meshes;
 pub mod models;
