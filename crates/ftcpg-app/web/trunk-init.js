@@ -1,17 +1,39 @@
-// Trunk's initializer: after the module loads, start the playground and expose window.ftcpg.
+// Trunk's initializer. Trunk calls onSuccess with the raw wasm exports and only then publishes
+// the JS bindings as window.wasmBindings, announced by "TrunkApplicationStarted": start the
+// playground there, as index.html does for `cargo xtask serve`.
 export default function initializer() {
+  const status = () => document.getElementById("status");
+  const fail = (e) => {
+    const s = status();
+    if (s) {
+      s.textContent = "The playground could not start: " + e +
+        ". It needs WebGL2 or WebGPU (any current Chrome, Firefox or Safari).";
+      s.className = "error";
+    }
+    window.ftcpg = { error: String(e) };
+  };
   return {
-    onSuccess: async (wasm) => {
-      const handle = await wasm.start("ftcpg-canvas");
-      window.ftcpg = {
-        state: () => JSON.parse(handle.state()),
-        setJointHealth: (joint, state) => handle.setJointHealth(joint, state),
-        loadServerModel: (name) => handle.loadServerModel(name),
-        startJob: (token, preset, iterations) => handle.startJob(token, preset, iterations),
-        loadJobModel: () => handle.loadJobModel(),
-        setController: (name) => handle.setController(name),
-        measureTicks: (ticks) => handle.measureTicks(ticks),
-      };
+    onStart: () => {
+      addEventListener("TrunkApplicationStarted", async () => {
+        try {
+          const handle = await window.wasmBindings.start("ftcpg-canvas");
+          window.ftcpg = {
+            state: () => JSON.parse(handle.state()),
+            setJointHealth: (joint, state) => handle.setJointHealth(joint, state),
+            loadServerModel: (name) => handle.loadServerModel(name),
+            startJob: (token, preset, iterations) => handle.startJob(token, preset, iterations),
+            loadJobModel: () => handle.loadJobModel(),
+            setController: (name) => handle.setController(name),
+            measureTicks: (ticks) => handle.measureTicks(ticks),
+            panicMessage: () => handle.panicMessage(),
+          };
+          status()?.remove();
+          document.getElementById("ftcpg-canvas").focus();
+        } catch (e) {
+          fail(e);
+        }
+      }, { once: true });
     },
+    onFailure: fail,
   };
 }
