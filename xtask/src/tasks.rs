@@ -140,22 +140,7 @@ pub fn wasm_check() -> Result<()> {
         ("ftcpg-sim", "scenario"),
         ("ftcpg-control", "ft_cpg_scenario"),
     ] {
-        run(
-            "cargo",
-            &[
-                "build",
-                "--release",
-                "--target",
-                "wasm32-wasip1",
-                "-p",
-                package,
-                "--example",
-                example,
-            ],
-        )?;
-        let wasm = root().join(format!(
-            "target/wasm32-wasip1/release/examples/{example}.wasm"
-        ));
+        let wasm = build_wasi_example(package, example)?;
         let runner = root().join("xtask/js/wasi-run.mjs");
         run(
             "node",
