@@ -33,6 +33,7 @@ pub struct LocomotionEnv {
     rng: SplitMix64,
     command: VelocityCommand,
     fault_leg: Option<Leg>,
+    leg_state_weights: Option<[f32; LegState::COUNT]>,
     steps: u32,
 }
 
@@ -50,6 +51,7 @@ impl LocomotionEnv {
             rng: SplitMix64::new(seed),
             command: VelocityCommand::default(),
             fault_leg: None,
+            leg_state_weights: None,
             steps: 0,
         };
         env.reset();
@@ -57,7 +59,7 @@ impl LocomotionEnv {
     }
 
     /// A new episode: fresh terrain, randomised robot, new command, and (in phase 2) a new
-    /// leg state drawn 1:1:1 per joint.
+    /// leg state drawn 1:1:1 per joint, or by the weights a curriculum set.
     pub fn reset(&mut self) {
         let r = self.config.randomization;
         let mut draw = |[lo, hi]: [f32; 2]| if hi > lo { self.rng.range(lo, hi) } else { lo };
@@ -80,10 +82,21 @@ impl LocomotionEnv {
         self.steps = 0;
         self.fault_leg = None;
         if let FaultSampling::Leg(leg) = self.config.faults {
-            let state = LegState::from_index(self.rng.below(LegState::COUNT as u64) as usize)
-                .expect("index below COUNT");
+            let index = match &self.leg_state_weights {
+                None => self.rng.below(LegState::COUNT as u64) as usize,
+                Some(weights) => weighted_index(weights, self.rng.next_f32()),
+            };
+            let state = LegState::from_index(index).expect("index below COUNT");
             self.set_leg_state(leg, state);
         }
+    }
+
+    /// Phase 2: draw the leg state of later episodes in proportion to `weights` (indexed as
+    /// [`LegState::index`]) instead of 1:1:1 per joint; `None` restores 1:1:1.
+    pub fn set_leg_state_weights(&mut self, weights: Option<[f32; LegState::COUNT]>) {
+        self.leg_state_weights = weights.filter(|w| {
+            w.iter().all(|x| x.is_finite() && *x >= 0.0) && w.iter().sum::<f32>() > 0.0
+        });
     }
 
     pub fn config(&self) -> &EnvConfig {
@@ -190,5 +203,65 @@ impl LocomotionEnv {
     /// Joint health of every joint, for evaluation and display.
     pub fn joint_health(&self, id: JointId) -> JointHealth {
         self.sim.health().joint(id)
+    }
+}
+
+/// The index whose share of the cumulative weights holds `u` ∈ [0, 1).
+fn weighted_index(weights: &[f32; LegState::COUNT], u: f32) -> usize {
+    let total: f32 = weights.iter().sum();
+    let mut target = u * total;
+    for (i, w) in weights.iter().enumerate() {
+        if target < *w {
+            return i;
+        }
+        target -= w;
+    }
+    // Rounding can leave `target` a hair above the last weight: the last positive one.
+    weights.iter().rposition(|w| *w > 0.0).unwrap_or(0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn weighted_draws_follow_the_weights() {
+        let mut w = [0.0; LegState::COUNT];
+        w[3] = 1.0;
+        w[26] = 3.0;
+        let mut rng = SplitMix64::new(7);
+        let mut counts = [0u32; LegState::COUNT];
+        for _ in 0..8000 {
+            counts[weighted_index(&w, rng.next_f32())] += 1;
+        }
+        assert_eq!(counts.iter().sum::<u32>(), counts[3] + counts[26]);
+        let share = counts[26] as f32 / 8000.0;
+        assert!((share - 0.75).abs() < 0.02, "{share}");
+        assert_eq!(weighted_index(&w, 0.999_999_9), 26);
+    }
+
+    #[test]
+    fn a_curriculum_sets_the_leg_states_of_new_episodes() {
+        let config = EnvConfig {
+            faults: FaultSampling::Leg(Leg::HindRight),
+            ..EnvConfig::default()
+        };
+        let mut env = LocomotionEnv::new(config, 3).unwrap();
+        let mut only = [0.0; LegState::COUNT];
+        only[17] = 1.0;
+        env.set_leg_state_weights(Some(only));
+        for _ in 0..5 {
+            env.reset();
+            assert_eq!(env.leg_state().index(), 17);
+        }
+        // Weights that cannot be normalised are refused: back to 1:1:1.
+        env.set_leg_state_weights(Some([0.0; LegState::COUNT]));
+        let seen: std::collections::HashSet<usize> = (0..60)
+            .map(|_| {
+                env.reset();
+                env.leg_state().index()
+            })
+            .collect();
+        assert!(seen.len() > 10, "{seen:?}");
     }
 }

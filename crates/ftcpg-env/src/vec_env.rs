@@ -1,5 +1,7 @@
 //! Many independent environments stepped together, with automatic reset.
 
+use ftcpg_robot::LegState;
+
 use crate::config::{EnvConfig, EnvConfigError};
 use crate::env::{LocomotionEnv, StepOutcome};
 use crate::layout::{FAULT_ACTION_DIM, FAULT_OBS_DIM, HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM};
@@ -12,6 +14,8 @@ pub struct EpisodeStats {
     pub fell: bool,
     /// RMS velocity-tracking error over the episode, v_x, v_y, ω_z.
     pub tracking_rmse: [f32; 3],
+    /// The reported leg's state when the episode ended.
+    pub leg_state: LegState,
 }
 
 /// Per-environment results of one vectorised step.
@@ -61,6 +65,14 @@ impl VecEnv {
         &self.envs
     }
 
+    /// Phase 2: every environment draws its next leg states by `weights` (see
+    /// [`LocomotionEnv::set_leg_state_weights`]).
+    pub fn set_leg_state_weights(&mut self, weights: Option<[f32; LegState::COUNT]>) {
+        for env in &mut self.envs {
+            env.set_leg_state_weights(weights);
+        }
+    }
+
     /// Writes every environment's s^h into `out` (n × 73, row-major).
     pub fn healthy_observations(&self, out: &mut [f32]) {
         for (env, row) in self.envs.iter().zip(out.chunks_exact_mut(HEALTHY_OBS_DIM)) {
@@ -96,7 +108,7 @@ impl VecEnv {
             self.envs.len() * HEALTHY_ACTION_DIM,
             "one action row per env"
         );
-        let step_one = |(k, env): (usize, &mut LocomotionEnv)| -> StepOutcome {
+        let step_one = |(k, env): (usize, &mut LocomotionEnv)| -> (StepOutcome, LegState) {
             let h: &[f32; HEALTHY_ACTION_DIM] = healthy[k * HEALTHY_ACTION_DIM..]
                 [..HEALTHY_ACTION_DIM]
                 .try_into()
@@ -107,22 +119,24 @@ impl VecEnv {
                     .expect("row of 24")
             });
             let outcome = env.step(h, f);
+            let leg_state = env.leg_state();
             if outcome.terminated || outcome.truncated {
                 // The caller reads the next observation from the new episode.
                 env.reset();
             }
-            outcome
+            (outcome, leg_state)
         };
         #[cfg(feature = "parallel")]
-        let outcomes: Vec<StepOutcome> = {
+        let outcomes: Vec<(StepOutcome, LegState)> = {
             use rayon::prelude::*;
             self.envs.par_iter_mut().enumerate().map(step_one).collect()
         };
         #[cfg(not(feature = "parallel"))]
-        let outcomes: Vec<StepOutcome> = self.envs.iter_mut().enumerate().map(step_one).collect();
+        let outcomes: Vec<(StepOutcome, LegState)> =
+            self.envs.iter_mut().enumerate().map(step_one).collect();
 
         let mut result = VecStep::default();
-        for (o, run) in outcomes.iter().zip(&mut self.running) {
+        for ((o, leg_state), run) in outcomes.iter().zip(&mut self.running) {
             run.reward += o.reward;
             run.steps += 1;
             for k in 0..3 {
@@ -135,6 +149,7 @@ impl VecEnv {
                     steps: run.steps,
                     fell: o.terminated,
                     tracking_rmse: run.sq_error.map(|e| libm::sqrtf(e / n)),
+                    leg_state: *leg_state,
                 });
                 *run = Running::default();
             }

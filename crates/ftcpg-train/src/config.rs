@@ -5,6 +5,7 @@ use std::path::Path;
 use ftcpg_env::{EnvConfig, EnvConfigError};
 use serde::{Deserialize, Serialize};
 
+use crate::curriculum::CurriculumConfig;
 use crate::ppo::{PpoConfig, PpoConfigError};
 
 /// How long and how wide to train, and where progress is saved.
@@ -45,6 +46,8 @@ pub struct TrainConfig {
     pub run: RunConfig,
     pub ppo: PpoConfig,
     pub env: EnvConfig,
+    /// Phase 2 only: draw leg states by recent fall rate instead of 1:1:1.
+    pub curriculum: Option<CurriculumConfig>,
 }
 
 /// Why a config was refused.
@@ -67,6 +70,17 @@ pub enum ConfigError {
         value: String,
         reason: &'static str,
     },
+    #[error("bad config: curriculum.{name} = {value}: {reason}")]
+    Curriculum {
+        name: &'static str,
+        value: String,
+        reason: &'static str,
+    },
+    #[error(
+        "a resumed run keeps its config except run.iterations and [curriculum]; these differ: {}",
+        .0.join(", ")
+    )]
+    Amendment(Vec<String>),
 }
 
 /// toml's message with its position, on one line (its own Display draws a snippet).
@@ -105,9 +119,42 @@ impl TrainConfig {
         toml::to_string(self).expect("configs always serialise")
     }
 
+    /// This config with `amended`'s run.iterations and [curriculum], if nothing else differs.
+    pub fn amend(&self, amended: &TrainConfig) -> Result<TrainConfig, ConfigError> {
+        let mut next = self.clone();
+        next.run.iterations = amended.run.iterations;
+        next.curriculum = amended.curriculum;
+        let differ = differing_keys(
+            &toml::Value::try_from(&next).expect("configs always serialise"),
+            &toml::Value::try_from(amended).expect("configs always serialise"),
+            "",
+        );
+        if !differ.is_empty() {
+            return Err(ConfigError::Amendment(differ));
+        }
+        next.validate()?;
+        Ok(next)
+    }
+
     pub fn validate(&self) -> Result<(), ConfigError> {
         self.env.validate()?;
         self.ppo.validate()?;
+        if let Some(curriculum) = &self.curriculum {
+            if self.env.faults == ftcpg_env::FaultSampling::None {
+                return Err(ConfigError::Curriculum {
+                    name: "start_iteration",
+                    value: curriculum.start_iteration.to_string(),
+                    reason: "a leg-state curriculum needs phase 2 (env.faults names a leg)",
+                });
+            }
+            if let Some((name, value, reason)) = curriculum.problem() {
+                return Err(ConfigError::Curriculum {
+                    name,
+                    value,
+                    reason,
+                });
+            }
+        }
         let run = &self.run;
         let bad = |name, value: String, reason| {
             Err(ConfigError::Run {
@@ -165,6 +212,32 @@ impl TrainConfig {
     }
 }
 
+/// Dotted keys whose values differ between two TOML trees.
+fn differing_keys(a: &toml::Value, b: &toml::Value, prefix: &str) -> Vec<String> {
+    match (a, b) {
+        (toml::Value::Table(ta), toml::Value::Table(tb)) => {
+            let mut keys: Vec<&String> = ta.keys().chain(tb.keys()).collect();
+            keys.sort();
+            keys.dedup();
+            keys.into_iter()
+                .flat_map(|k| {
+                    let path = if prefix.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{prefix}.{k}")
+                    };
+                    match (ta.get(k), tb.get(k)) {
+                        (Some(x), Some(y)) => differing_keys(x, y, &path),
+                        _ => vec![path],
+                    }
+                })
+                .collect()
+        }
+        _ if a == b => Vec::new(),
+        _ => vec![prefix.to_owned()],
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -199,6 +272,39 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(err.contains("kp"), "{err}");
+    }
+
+    #[test]
+    fn a_resumed_run_takes_only_iterations_and_a_curriculum() {
+        let phase_two = "[run]\nhealthy_model = \"h.nnef.tar\"\n[env]\nfaults = { leg = \"HR\" }\n";
+        let stored = TrainConfig::from_toml(phase_two).unwrap();
+        let with = format!("{phase_two}[curriculum]\nstart_iteration = 7\n");
+        let mut amended = TrainConfig::from_toml(&with).unwrap();
+        amended.run.iterations = 9;
+        let next = stored.amend(&amended).unwrap();
+        assert_eq!(next.run.iterations, 9);
+        assert_eq!(next.curriculum.unwrap().start_iteration, 7);
+
+        amended.ppo.learning_rate *= 2.0;
+        amended.run.num_envs = 3;
+        let err = stored.amend(&amended).unwrap_err().to_string();
+        assert!(
+            err.contains("ppo.learning_rate") && err.contains("run.num_envs"),
+            "{err}"
+        );
+
+        let err = TrainConfig::from_toml("[curriculum]\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("curriculum") && err.contains("phase 2"),
+            "{err}"
+        );
+        let err =
+            TrainConfig::from_toml(&format!("{phase_two}[curriculum]\nuniform_share = 2.0\n"))
+                .unwrap_err()
+                .to_string();
+        assert!(err.contains("curriculum.uniform_share"), "{err}");
     }
 
     #[test]

@@ -2,6 +2,7 @@
 
 pub mod checkpoint;
 pub mod config;
+pub mod curriculum;
 pub mod discriminator;
 pub mod eval;
 pub mod export;

@@ -6,6 +6,7 @@ use ftcpg_nn::Network;
 use rayon::prelude::*;
 
 use crate::config::TrainConfig;
+use crate::curriculum::LegStateCurriculum;
 use crate::ppo::VecEnvironment;
 
 /// A phase-2 run's own copy of the frozen π^h.
@@ -73,16 +74,41 @@ pub struct FaultPhaseEnv {
     envs: VecEnv,
     healthy: Network,
     healthy_obs: Vec<f32>,
+    curriculum: Option<LegStateCurriculum>,
+    curriculum_active: bool,
 }
 
 impl FaultPhaseEnv {
-    pub fn new(envs: VecEnv, healthy: Network) -> Self {
+    pub fn new(envs: VecEnv, healthy: Network, curriculum: Option<LegStateCurriculum>) -> Self {
         let healthy_obs = vec![0.0; envs.len() * HEALTHY_OBS_DIM];
         Self {
             envs,
             healthy,
             healthy_obs,
+            curriculum,
+            curriculum_active: false,
         }
+    }
+
+    /// Called before each PPO iteration: the curriculum draws leg states from its start on.
+    pub fn begin_iteration(&mut self, iteration: u64) {
+        self.curriculum_active = self
+            .curriculum
+            .as_ref()
+            .is_some_and(|c| c.is_active(iteration));
+        self.apply_curriculum();
+    }
+
+    pub fn curriculum(&self) -> Option<&LegStateCurriculum> {
+        self.curriculum.as_ref()
+    }
+
+    fn apply_curriculum(&mut self) {
+        let weights = match &self.curriculum {
+            Some(c) if self.curriculum_active => Some(c.weights()),
+            _ => None,
+        };
+        self.envs.set_leg_state_weights(weights);
     }
 }
 
@@ -114,6 +140,13 @@ impl VecEnvironment for FaultPhaseEnv {
                     .expect("π^h was checked to map 73 inputs to 12 when it was loaded")
             })
             .collect();
-        self.envs.step_fault(&healthy, actions)
+        let step = self.envs.step_fault(&healthy, actions);
+        if let Some(c) = &mut self.curriculum
+            && !step.finished.is_empty()
+        {
+            c.record(&step.finished);
+            self.apply_curriculum();
+        }
+        step
     }
 }

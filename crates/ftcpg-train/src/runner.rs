@@ -11,6 +11,7 @@ use serde::Serialize;
 
 use crate::checkpoint::{Checkpoint, CheckpointError};
 use crate::config::TrainConfig;
+use crate::curriculum::LegStateCurriculum;
 use crate::phase::{FaultPhaseEnv, HEALTHY_POLICY_FILE, Phase, load_healthy_policy};
 use crate::ppo::{IterationStats, Ppo, VecEnvironment};
 
@@ -20,6 +21,8 @@ pub const METRICS_FILE: &str = "metrics.jsonl";
 pub const CONFIG_FILE: &str = "config.toml";
 /// Every `ftcpg train` invocation of the run, one per line.
 pub const COMMANDS_FILE: &str = "commands.txt";
+/// The leg-state curriculum's counts (phase 2 with `[curriculum]`), saved with each checkpoint.
+pub const CURRICULUM_FILE: &str = "curriculum.json";
 
 #[derive(Debug, thiserror::Error)]
 pub enum TrainError {
@@ -36,6 +39,8 @@ pub enum TrainError {
     Env(#[from] ftcpg_env::EnvConfigError),
     #[error(transparent)]
     Phase(#[from] crate::phase::PhaseError),
+    #[error("{path} is corrupt: {reason}")]
+    Curriculum { path: String, reason: String },
 }
 
 /// How the loop ended.
@@ -64,6 +69,23 @@ pub struct Run {
     pub ppo: Ppo,
     /// Wall-clock seconds of earlier chunks.
     pub prior_seconds: f64,
+    /// Phase 2 with `[curriculum]`: its counts so far.
+    pub curriculum: Option<LegStateCurriculum>,
+}
+
+/// The environments of either phase.
+enum PhaseEnvs {
+    Healthy(VecEnv),
+    Fault(Box<FaultPhaseEnv>),
+}
+
+impl PhaseEnvs {
+    fn as_dyn(&mut self) -> &mut dyn VecEnvironment {
+        match self {
+            PhaseEnvs::Healthy(e) => e,
+            PhaseEnvs::Fault(e) => e.as_mut(),
+        }
+    }
 }
 
 impl Run {
@@ -105,6 +127,7 @@ impl Run {
         let (obs_dim, act_dim) = phase.dims();
         let ppo = Ppo::new(config.ppo.clone(), obs_dim, act_dim, config.run.seed);
         Ok(Self {
+            curriculum: config.curriculum.map(LegStateCurriculum::new),
             config,
             dir: dir.to_path_buf(),
             ppo,
@@ -116,15 +139,59 @@ impl Run {
     pub fn resume(dir: &Path) -> Result<Self, TrainError> {
         let checkpoint = Checkpoint::load(&dir.join(CHECKPOINT_FILE))?;
         let config = TrainConfig::from_toml(&checkpoint.config_toml)?;
-        Ok(Self {
+        let mut run = Self {
             config,
             dir: dir.to_path_buf(),
             ppo: checkpoint.ppo,
             prior_seconds: checkpoint.wall_seconds,
-        })
+            curriculum: None,
+        };
+        run.curriculum = run.load_curriculum()?;
+        Ok(run)
+    }
+
+    /// Continues the run in `dir` with `amended`'s iterations and curriculum (nothing else may
+    /// differ from the config it was started with).
+    pub fn resume_amended(dir: &Path, amended: &TrainConfig) -> Result<Self, TrainError> {
+        let mut run = Self::resume(dir)?;
+        run.config = run.config.amend(amended)?;
+        run.curriculum = run.load_curriculum()?;
+        Ok(run)
+    }
+
+    /// The saved curriculum counts under the current config, or fresh ones.
+    fn load_curriculum(&self) -> Result<Option<LegStateCurriculum>, TrainError> {
+        let Some(config) = self.config.curriculum else {
+            return Ok(None);
+        };
+        let path = self.dir.join(CURRICULUM_FILE);
+        let Ok(text) = std::fs::read_to_string(&path) else {
+            return Ok(Some(LegStateCurriculum::new(config)));
+        };
+        let corrupt = |reason: String| TrainError::Curriculum {
+            path: path.display().to_string(),
+            reason,
+        };
+        let mut saved: LegStateCurriculum =
+            serde_json::from_str(&text).map_err(|e| corrupt(e.to_string()))?;
+        if !saved.is_consistent() {
+            return Err(corrupt("expected 27 finite counts per list".into()));
+        }
+        saved.config = config;
+        Ok(Some(saved))
     }
 
     pub fn save(&self, wall_seconds: f64) -> Result<(), TrainError> {
+        if let Some(curriculum) = &self.curriculum {
+            let path = self.dir.join(CURRICULUM_FILE);
+            let text = serde_json::to_string_pretty(curriculum).expect("counts serialise");
+            crate::checkpoint::write_atomic(&path, text.as_bytes()).map_err(|source| {
+                TrainError::Io {
+                    path: path.display().to_string(),
+                    source,
+                }
+            })?;
+        }
         Checkpoint::new(self.config.to_toml(), self.ppo.clone(), wall_seconds)
             .save(&self.dir.join(CHECKPOINT_FILE))?;
         Ok(())
@@ -142,8 +209,8 @@ impl Run {
         // Each chunk draws new episodes: the env seed moves with the iteration it starts at.
         let env_seed = run.seed ^ self.ppo.iteration.wrapping_mul(0x2545_F491_4F6C_DD1D);
         let envs = VecEnv::new(self.config.env, run.num_envs, env_seed)?;
-        let mut envs: Box<dyn VecEnvironment> = match Phase::of(&self.config) {
-            Phase::Healthy => Box::new(envs),
+        let mut envs = match Phase::of(&self.config) {
+            Phase::Healthy => PhaseEnvs::Healthy(envs),
             Phase::Fault => {
                 let path = self.dir.join(HEALTHY_POLICY_FILE);
                 let bytes = std::fs::read(&path).map_err(|source| TrainError::Io {
@@ -151,7 +218,11 @@ impl Run {
                     source,
                 })?;
                 let healthy = load_healthy_policy(&bytes, &path.display().to_string())?;
-                Box::new(FaultPhaseEnv::new(envs, healthy))
+                PhaseEnvs::Fault(Box::new(FaultPhaseEnv::new(
+                    envs,
+                    healthy,
+                    self.curriculum.take(),
+                )))
             }
         };
         let metrics_path = self.dir.join(METRICS_FILE);
@@ -175,7 +246,13 @@ impl Run {
             if max_seconds.is_some_and(|m| clock.elapsed().as_secs_f64() >= m) {
                 break StopReason::TimeLimit;
             }
-            let stats = self.ppo.iterate(envs.as_mut());
+            if let PhaseEnvs::Fault(e) = &mut envs {
+                e.begin_iteration(self.ppo.iteration);
+            }
+            let stats = self.ppo.iterate(envs.as_dyn());
+            if let PhaseEnvs::Fault(e) = &envs {
+                self.curriculum = e.curriculum().cloned();
+            }
             let wall = self.prior_seconds + clock.elapsed().as_secs_f64();
             let line = MetricsLine {
                 stats: &stats,
@@ -191,6 +268,9 @@ impl Run {
             }
         };
         metrics.flush().map_err(io)?;
+        if let PhaseEnvs::Fault(e) = &envs {
+            self.curriculum = e.curriculum().cloned();
+        }
         self.save(self.prior_seconds + clock.elapsed().as_secs_f64())?;
         Ok(reason)
     }

@@ -1,14 +1,15 @@
 //! Phase 2 end to end in seconds: π^f (106 → 24) trains on top of a frozen π^h loaded from NNEF,
 //! the run keeps its own copy of π^h, and a π^h of the wrong shape is refused before anything
-//! is written.
+//! is written; a run resumed with a leg-state curriculum keeps its counts.
 
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
 use ftcpg_nn::{MlpWeights, write_nnef};
 use ftcpg_train::config::TrainConfig;
+use ftcpg_train::curriculum::CurriculumConfig;
 use ftcpg_train::phase::HEALTHY_POLICY_FILE;
-use ftcpg_train::runner::{CHECKPOINT_FILE, Run, StopReason};
+use ftcpg_train::runner::{CHECKPOINT_FILE, CURRICULUM_FILE, Run, StopReason};
 
 fn policy(inputs: usize, outputs: usize) -> Vec<u8> {
     write_nnef(&MlpWeights::single_layer(inputs, 0.005, vec![0.1; outputs])).unwrap()
@@ -60,5 +61,47 @@ fn the_fault_policy_trains_on_a_frozen_healthy_policy() {
     resumed.config.run.iterations = 3;
     resumed.train(None, &stop, |_, _| {}).unwrap();
     assert_eq!(resumed.ppo.iteration, 3);
+    std::fs::remove_dir_all(&root).unwrap();
+}
+
+#[test]
+fn a_resumed_run_takes_a_curriculum_and_keeps_its_counts() {
+    let root = std::env::temp_dir().join(format!("ftcpg-curriculum-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    std::fs::create_dir_all(&root).unwrap();
+    let healthy = root.join("healthy.nnef.tar");
+    std::fs::write(&healthy, policy(73, 12)).unwrap();
+    let dir = root.join("run");
+    let stop = AtomicBool::new(false);
+    let mut run = Run::start(config(&healthy), &dir).unwrap();
+    run.train(None, &stop, |_, _| {}).unwrap();
+    assert!(!dir.join(CURRICULUM_FILE).exists());
+
+    // Anything beyond iterations and [curriculum] is refused, and the run is untouched.
+    let mut amended = config(&healthy);
+    amended.ppo.epochs = 3;
+    let err = Run::resume_amended(&dir, &amended).unwrap_err().to_string();
+    assert!(err.contains("ppo.epochs"), "{err}");
+
+    let mut amended = config(&healthy);
+    amended.run.iterations = 4;
+    amended.curriculum = Some(CurriculumConfig {
+        start_iteration: 3,
+        ..CurriculumConfig::default()
+    });
+    let mut run = Run::resume_amended(&dir, &amended).unwrap();
+    run.train(None, &stop, |_, _| {}).unwrap();
+    let counts = run.curriculum.clone().unwrap();
+    // 4 envs × 8 steps × 2 iterations of 5-step episodes ended about 12 of them.
+    let episodes: f32 = counts.episodes.iter().sum();
+    assert!(episodes > 5.0, "{episodes}");
+
+    let resumed = Run::resume(&dir).unwrap();
+    assert_eq!(resumed.config.curriculum.unwrap().start_iteration, 3);
+    assert_eq!(resumed.curriculum.unwrap(), counts);
+
+    std::fs::write(dir.join(CURRICULUM_FILE), "{\"episodes\": [1]}").unwrap();
+    let err = Run::resume(&dir).unwrap_err().to_string();
+    assert!(err.contains(CURRICULUM_FILE), "{err}");
     std::fs::remove_dir_all(&root).unwrap();
 }

@@ -78,6 +78,7 @@ impl VecEnvironment for PointMass {
                     steps: EPISODE,
                     fell: false,
                     tracking_rmse: [self.distance(k), 0.0, 0.0],
+                    leg_state: Default::default(),
                 });
                 self.reset(k);
             }

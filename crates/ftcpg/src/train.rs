@@ -16,8 +16,9 @@ use ftcpg_train::runner::{COMMANDS_FILE, Run, StopReason};
 
 #[derive(Args, Debug)]
 pub struct TrainArgs {
-    /// Training config (TOML), e.g. configs/healthy.toml.
-    #[arg(long, required_unless_present = "resume", conflicts_with = "resume")]
+    /// Training config (TOML), e.g. configs/healthy.toml. With --resume it amends the run:
+    /// only run.iterations and [curriculum] may differ from the config the run started with.
+    #[arg(long, required_unless_present = "resume")]
     pub config: Option<PathBuf>,
     /// Continue the run saved in this folder (its checkpoint, optimiser, normaliser and RNG).
     #[arg(long, value_name = "RUN_DIR")]
@@ -103,7 +104,10 @@ fn report_stop(reason: StopReason, what: &str, dir: &Path) {
 /// `ftcpg train` for a discriminator config or run folder.
 fn train_discriminator(args: &TrainArgs) -> Result<()> {
     let mut run = match (&args.resume, &args.config) {
-        (Some(dir), _) => DiscriminatorRun::resume(dir)
+        (Some(_), Some(_)) => {
+            bail!("a discriminator run resumes with its own config: drop --config")
+        }
+        (Some(dir), None) => DiscriminatorRun::resume(dir)
             .with_context(|| format!("cannot resume {}", dir.display()))?,
         (None, Some(path)) => {
             let text = std::fs::read_to_string(path)
@@ -158,9 +162,11 @@ pub fn train(args: &TrainArgs) -> Result<()> {
         return train_discriminator(args);
     }
     let mut run = match (&args.resume, &args.config) {
-        (Some(dir), _) => {
+        (Some(dir), None) => {
             Run::resume(dir).with_context(|| format!("cannot resume {}", dir.display()))?
         }
+        (Some(dir), Some(path)) => Run::resume_amended(dir, &TrainConfig::load(path)?)
+            .with_context(|| format!("cannot resume {} with {}", dir.display(), path.display()))?,
         (None, Some(path)) => {
             let config = TrainConfig::load(path)?;
             let dir = args

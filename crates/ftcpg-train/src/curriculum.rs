@@ -1,0 +1,179 @@
+//! A leg-state curriculum for phase 2: draw more often the leg states the policy falls in.
+//!
+//! The paper draws every joint healthy / locked / power loss 1:1:1. Falls are rare in most of
+//! the 27 states and concentrated in a few (hip and thigh hanging), so those few give PPO little
+//! signal. The curriculum keeps a share of episodes 1:1:1 and draws the rest in proportion to
+//! each state's recent fall rate.
+
+use ftcpg_env::EpisodeStats;
+use ftcpg_robot::LegState;
+use serde::{Deserialize, Serialize};
+
+/// A fall-rate estimate starts as this many episodes with [`PRIOR_FALL_RATE`].
+const PRIOR_EPISODES: f32 = 1.0;
+const PRIOR_FALL_RATE: f32 = 0.2;
+
+/// `[curriculum]` of a phase-2 config.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CurriculumConfig {
+    /// First iteration that draws by the curriculum; before it, 1:1:1 while the estimate warms up.
+    pub start_iteration: u64,
+    /// Share of episodes still drawn 1:1:1 (0–1).
+    pub uniform_share: f32,
+    /// Episodes (over all states) after which an observation counts half.
+    pub half_life_episodes: f32,
+}
+
+impl Default for CurriculumConfig {
+    fn default() -> Self {
+        Self {
+            start_iteration: 0,
+            uniform_share: 0.5,
+            half_life_episodes: 500.0,
+        }
+    }
+}
+
+impl CurriculumConfig {
+    /// Why the settings cannot work, if they cannot.
+    pub fn problem(&self) -> Option<(&'static str, String, &'static str)> {
+        if !(0.0..=1.0).contains(&self.uniform_share) {
+            return Some((
+                "uniform_share",
+                self.uniform_share.to_string(),
+                "must be within 0–1",
+            ));
+        }
+        if !(self.half_life_episodes.is_finite() && self.half_life_episodes >= 1.0) {
+            return Some((
+                "half_life_episodes",
+                self.half_life_episodes.to_string(),
+                "must be at least 1",
+            ));
+        }
+        None
+    }
+}
+
+/// Decayed episode and fall counts per leg state: the curriculum's whole state.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LegStateCurriculum {
+    pub config: CurriculumConfig,
+    /// Indexed by [`LegState::index`].
+    pub episodes: Vec<f32>,
+    pub falls: Vec<f32>,
+}
+
+impl LegStateCurriculum {
+    pub fn new(config: CurriculumConfig) -> Self {
+        Self {
+            config,
+            episodes: vec![0.0; LegState::COUNT],
+            falls: vec![0.0; LegState::COUNT],
+        }
+    }
+
+    /// Whether the counts are the right size (a hand-edited or truncated file is not).
+    pub fn is_consistent(&self) -> bool {
+        let ok = |v: &[f32]| v.len() == LegState::COUNT && v.iter().all(|x| x.is_finite());
+        ok(&self.episodes) && ok(&self.falls)
+    }
+
+    /// Adds finished episodes, each after the older counts decayed by one episode.
+    pub fn record(&mut self, finished: &[EpisodeStats]) {
+        let keep = libm::powf(0.5, 1.0 / self.config.half_life_episodes);
+        for episode in finished {
+            for (e, f) in self.episodes.iter_mut().zip(&mut self.falls) {
+                *e *= keep;
+                *f *= keep;
+            }
+            let s = episode.leg_state.index();
+            self.episodes[s] += 1.0;
+            if episode.fell {
+                self.falls[s] += 1.0;
+            }
+        }
+    }
+
+    /// Estimated fall rate of each leg state.
+    pub fn fall_rates(&self) -> [f32; LegState::COUNT] {
+        std::array::from_fn(|s| {
+            (self.falls[s] + PRIOR_EPISODES * PRIOR_FALL_RATE) / (self.episodes[s] + PRIOR_EPISODES)
+        })
+    }
+
+    /// The probability of drawing each leg state: the uniform share, and the rest by fall rate.
+    pub fn weights(&self) -> [f32; LegState::COUNT] {
+        let rates = self.fall_rates();
+        let total: f32 = rates.iter().sum();
+        let u = self.config.uniform_share;
+        let n = LegState::COUNT as f32;
+        std::array::from_fn(|s| u / n + (1.0 - u) * rates[s] / total)
+    }
+
+    /// Whether iteration `iteration` draws by the curriculum.
+    pub fn is_active(&self, iteration: u64) -> bool {
+        iteration >= self.config.start_iteration
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn episode(state: usize, fell: bool) -> EpisodeStats {
+        EpisodeStats {
+            reward: 0.0,
+            steps: 10,
+            fell,
+            tracking_rmse: [0.0; 3],
+            leg_state: LegState::from_index(state).unwrap(),
+        }
+    }
+
+    #[test]
+    fn states_that_fall_are_drawn_more_often() {
+        let mut c = LegStateCurriculum::new(CurriculumConfig::default());
+        let uniform = c.weights();
+        assert!(uniform.iter().all(|w| (w - 1.0 / 27.0).abs() < 1e-6));
+        let mut batch = Vec::new();
+        for s in 0..LegState::COUNT {
+            for k in 0..20 {
+                batch.push(episode(s, s == 26 && k % 2 == 0));
+            }
+        }
+        c.record(&batch);
+        let w = c.weights();
+        assert!((w.iter().sum::<f32>() - 1.0).abs() < 1e-5);
+        assert!(w[26] > 5.0 * w[0], "{w:?}");
+        // The uniform share is a floor: no state is ever starved.
+        assert!(w.iter().all(|x| *x >= 0.5 / 27.0 - 1e-6));
+    }
+
+    #[test]
+    fn old_episodes_fade() {
+        let config = CurriculumConfig {
+            half_life_episodes: 10.0,
+            ..CurriculumConfig::default()
+        };
+        let mut c = LegStateCurriculum::new(config);
+        c.record(&[episode(5, true)]);
+        c.record(&vec![episode(0, false); 10]);
+        assert!((c.falls[5] - 0.5).abs() < 1e-4, "{}", c.falls[5]);
+    }
+
+    #[test]
+    fn bad_settings_are_named() {
+        let bad = CurriculumConfig {
+            uniform_share: 1.5,
+            ..CurriculumConfig::default()
+        };
+        assert_eq!(bad.problem().unwrap().0, "uniform_share");
+        let bad = CurriculumConfig {
+            half_life_episodes: 0.0,
+            ..CurriculumConfig::default()
+        };
+        assert_eq!(bad.problem().unwrap().0, "half_life_episodes");
+    }
+}
