@@ -105,8 +105,9 @@ impl Tensor {
         let shape = Self::broadcast_shape(&a.shape, &b.shape)?;
         if let (Some((da, ma)), Some((db, mb))) = (a.repeats_in(&shape), b.repeats_in(&shape)) {
             let len = shape.iter().product();
-            let (ia, ib) = (Self::repeat(da, ma, len), Self::repeat(db, mb, len));
-            let data = ia.zip(ib).map(|(i, j)| f(a.data[i], b.data[j])).collect();
+            // Spelled out, both sides are plain slices: the loop below vectorises.
+            let (ea, eb) = (a.expand(da, ma, len), b.expand(db, mb, len));
+            let data = ea.iter().zip(eb.iter()).map(|(x, y)| f(*x, *y)).collect();
             return Ok(Self { shape, data });
         }
         let (ia, ib) = (a.broadcast_offsets(&shape)?, b.broadcast_offsets(&shape)?);
@@ -118,12 +119,24 @@ impl Tensor {
         Ok(Self { shape, data })
     }
 
-    /// `(k / d) % m` for k in 0..len, counted without dividing.
-    fn repeat(d: usize, m: usize, len: usize) -> impl Iterator<Item = usize> {
-        (0..m)
-            .flat_map(move |i| std::iter::repeat_n(i, d))
-            .cycle()
-            .take(len)
+    /// The `len` values `data[(k / d) % m]` (see [`Self::repeats_in`]); borrowed when that is
+    /// `data` itself.
+    fn expand(&self, d: usize, m: usize, len: usize) -> std::borrow::Cow<'_, [f32]> {
+        if d == 1 && m == len {
+            return std::borrow::Cow::Borrowed(&self.data);
+        }
+        let mut out = Vec::with_capacity(len);
+        while out.len() < len {
+            if d == 1 {
+                out.extend_from_slice(&self.data[..m]);
+            } else {
+                for v in &self.data[..m] {
+                    out.extend(std::iter::repeat_n(*v, d));
+                }
+            }
+        }
+        out.truncate(len);
+        std::borrow::Cow::Owned(out)
     }
 
     /// When `self` broadcast to `shape` is one block of axes repeated (a bias row [1, n]
@@ -288,28 +301,90 @@ impl Tensor {
             batch_b.broadcast_offsets(&batch)?,
         );
         let mut data = vec![0.0; ia.len() * m * n];
+        if m * n * k == 0 {
+            // Empty products are zeros (and `chunks_exact` takes no zero sizes).
+            let mut shape = batch;
+            shape.extend([m, n]);
+            return Ok(Self { shape, data });
+        }
         for (c, (pa, pb)) in data.chunks_exact_mut(m * n).zip(ia.iter().zip(&ib)) {
             let am = &a.data[pa * m * k..(pa + 1) * m * k];
             let bm = &b.data[pb * n * k..(pb + 1) * n * k];
-            for i in 0..m {
-                let row = &am[i * k..(i + 1) * k];
-                let out = &mut c[i * n..(i + 1) * n];
-                if transpose_b {
-                    for (j, o) in out.iter_mut().enumerate() {
-                        *o = dot(row, &bm[j * k..(j + 1) * k]);
-                    }
-                } else {
-                    for (kk, x) in row.iter().enumerate() {
-                        for (o, y) in out.iter_mut().zip(&bm[kk * n..(kk + 1) * n]) {
-                            *o += x * y;
-                        }
+            if transpose_b {
+                for (row, out) in am.chunks_exact(k).zip(c.chunks_exact_mut(n)) {
+                    for (o, column) in out.iter_mut().zip(bm.chunks_exact(k)) {
+                        *o = dot(row, column);
                     }
                 }
+            } else {
+                rows_times_matrix(am, bm, k, c);
             }
         }
         let mut shape = batch;
         shape.extend([m, n]);
         Ok(Self { shape, data })
+    }
+}
+
+/// Columns of [`rows_times_matrix`] kept in registers at a time.
+const COLUMN_BLOCK: usize = 16;
+
+/// `out[i][j] = Σ_kk rows[i][kk] · matrix[kk][j]` (row-major, `k` columns in `rows`), each sum
+/// taken in `kk` order. Two rows and a block of columns accumulate in registers across the
+/// whole matrix, so each loaded block of the matrix serves both rows.
+fn rows_times_matrix(rows: &[f32], matrix: &[f32], k: usize, out: &mut [f32]) {
+    let n = out.len() / (rows.len() / k).max(1);
+    let mut pairs_in = rows.chunks_exact(2 * k);
+    let mut pairs_out = out.chunks_exact_mut(2 * n);
+    for (pair, out) in (&mut pairs_in).zip(&mut pairs_out) {
+        let (a0, a1) = pair.split_at(k);
+        let (o0, o1) = out.split_at_mut(n);
+        let blocked = n - n % COLUMN_BLOCK;
+        for j0 in (0..blocked).step_by(COLUMN_BLOCK) {
+            let mut acc0 = [0.0f32; COLUMN_BLOCK];
+            let mut acc1 = [0.0f32; COLUMN_BLOCK];
+            for ((x0, x1), b) in a0.iter().zip(a1).zip(matrix.chunks_exact(n)) {
+                let b: &[f32; COLUMN_BLOCK] = b[j0..j0 + COLUMN_BLOCK].try_into().expect("a block");
+                for l in 0..COLUMN_BLOCK {
+                    acc0[l] += x0 * b[l];
+                    acc1[l] += x1 * b[l];
+                }
+            }
+            o0[j0..j0 + COLUMN_BLOCK].copy_from_slice(&acc0);
+            o1[j0..j0 + COLUMN_BLOCK].copy_from_slice(&acc1);
+        }
+        row_times_columns(a0, matrix, blocked, o0);
+        row_times_columns(a1, matrix, blocked, o1);
+    }
+    for (row, out) in pairs_in
+        .remainder()
+        .chunks_exact(k)
+        .zip(pairs_out.into_remainder().chunks_exact_mut(n))
+    {
+        let blocked = n - n % COLUMN_BLOCK;
+        for j0 in (0..blocked).step_by(COLUMN_BLOCK) {
+            let mut acc = [0.0f32; COLUMN_BLOCK];
+            for (x, b) in row.iter().zip(matrix.chunks_exact(n)) {
+                let b: &[f32; COLUMN_BLOCK] = b[j0..j0 + COLUMN_BLOCK].try_into().expect("a block");
+                for l in 0..COLUMN_BLOCK {
+                    acc[l] += x * b[l];
+                }
+            }
+            out[j0..j0 + COLUMN_BLOCK].copy_from_slice(&acc);
+        }
+        row_times_columns(row, matrix, blocked, out);
+    }
+}
+
+/// `out[j]` for the columns `from..` that do not fill a block, in the same `kk` order.
+fn row_times_columns(row: &[f32], matrix: &[f32], from: usize, out: &mut [f32]) {
+    let n = out.len();
+    let tail = &mut out[from..];
+    tail.fill(0.0);
+    for (x, b) in row.iter().zip(matrix.chunks_exact(n)) {
+        for (o, y) in tail.iter_mut().zip(&b[from..]) {
+            *o += x * y;
+        }
     }
 }
 
@@ -379,6 +454,21 @@ mod tests {
             (&[2, 1, 2][..], &[4.0, 5.0, 10.0, 11.0][..])
         );
         assert!(Tensor::matmul(&a, &a, false, false).is_err());
+        let empty = Tensor::matmul(&t(&[2, 0], &[]), &t(&[0, 3], &[]), false, false).unwrap();
+        assert_eq!(
+            (empty.shape.as_slice(), empty.data.as_slice()),
+            (&[2, 3][..], &[0.0; 6][..])
+        );
+        // Odd rows and columns beyond the blocks take the same path as the blocked ones.
+        let wide: Vec<f32> = (0..3 * 37).map(|i| (i % 7) as f32 - 3.0).collect();
+        let rows: Vec<f32> = (0..5 * 3).map(|i| (i % 5) as f32 * 0.5).collect();
+        let p = Tensor::matmul(&t(&[5, 3], &rows), &t(&[3, 37], &wide), false, false).unwrap();
+        for i in 0..5 {
+            for j in 0..37 {
+                let want: f32 = (0..3).map(|kk| rows[i * 3 + kk] * wide[kk * 37 + j]).sum();
+                assert_eq!(p.data[i * 37 + j], want, "({i}, {j})");
+            }
+        }
     }
 
     #[test]
