@@ -248,6 +248,7 @@ impl Program {
                 constants: Vec::new(),
                 steps: Vec::new(),
                 output: Source::Input,
+                output_shape: Vec::new(),
             },
             trial: Vec::new(),
             variables,
@@ -260,6 +261,11 @@ impl Program {
             .names
             .get(output)
             .ok_or(format!("the output `{output}` is never assigned"))?;
+        b.program.output_shape = b
+            .shapes
+            .get(output)
+            .cloned()
+            .ok_or(format!("the output `{output}` has no known shape"))?;
         Ok(b.program)
     }
 }

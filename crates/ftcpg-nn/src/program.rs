@@ -53,6 +53,8 @@ pub(crate) struct Program {
     pub constants: Vec<Tensor>,
     pub steps: Vec<Step>,
     pub output: Source,
+    /// Found while compiling, from the trial run on a zero input.
+    pub output_shape: Vec<usize>,
 }
 
 impl Program {

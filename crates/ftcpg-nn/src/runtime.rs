@@ -104,8 +104,7 @@ impl Network {
                 )));
             }
         };
-        let probe = Tensor::new(vec![1, input_dim], vec![0.0; input_dim]).map_err(NnError::Load)?;
-        let output_dim = match program.run(&probe).map_err(NnError::Load)?.shape.as_slice() {
+        let output_dim = match program.output_shape.as_slice() {
             [1, m] => *m,
             s => {
                 return Err(NnError::Load(format!(
