@@ -35,6 +35,9 @@ pub struct CommandRanges {
     pub zero_probability: f32,
     /// Seconds between resamplings within an episode.
     pub resample_seconds: f32,
+    /// Probability that a (non-zero) command moves along one axis only, the other two zero
+    /// (pure forward, sideways or turning, as the evaluation protocol commands); 0 in the paper.
+    pub single_axis_probability: f32,
 }
 
 impl Default for CommandRanges {
@@ -45,6 +48,7 @@ impl Default for CommandRanges {
             wz: 0.8,
             zero_probability: 0.05,
             resample_seconds: 10.0,
+            single_axis_probability: 0.0,
         }
     }
 }
@@ -57,9 +61,54 @@ impl CommandRanges {
             rng.range(-self.wz, self.wz),
         );
         if rng.next_f32() < self.zero_probability {
-            VelocityCommand::default()
-        } else {
-            cmd
+            return VelocityCommand::default();
         }
+        // No draw at all when off, so runs from before this option replay unchanged.
+        if self.single_axis_probability > 0.0 && rng.next_f32() < self.single_axis_probability {
+            let [vx, vy, wz] = cmd.to_array();
+            return match rng.below(3) {
+                0 => VelocityCommand::new(vx, 0.0, 0.0),
+                1 => VelocityCommand::new(0.0, vy, 0.0),
+                _ => VelocityCommand::new(0.0, 0.0, wz),
+            };
+        }
+        cmd
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn single_axis_commands_move_along_one_axis() {
+        let ranges = CommandRanges {
+            zero_probability: 0.0,
+            single_axis_probability: 1.0,
+            ..CommandRanges::default()
+        };
+        let mut rng = SplitMix64::new(5);
+        let mut axes = [0; 3];
+        for _ in 0..300 {
+            let c = ranges.sample(&mut rng).to_array();
+            let moving: Vec<usize> = (0..3).filter(|a| c[*a] != 0.0).collect();
+            assert_eq!(moving.len(), 1, "{c:?}");
+            axes[moving[0]] += 1;
+        }
+        assert!(axes.iter().all(|n| *n > 70), "{axes:?}");
+    }
+
+    #[test]
+    fn without_single_axis_commands_the_draws_are_the_papers() {
+        let mut a = SplitMix64::new(9);
+        let mut b = SplitMix64::new(9);
+        let c = CommandRanges::default().sample(&mut a);
+        let expected =
+            VelocityCommand::new(b.range(-0.5, 0.5), b.range(-0.4, 0.4), b.range(-0.8, 0.8));
+        assert_eq!(c, expected);
+        assert_eq!(a.next_u64(), {
+            b.next_f32();
+            b.next_u64()
+        });
     }
 }

@@ -153,6 +153,13 @@ impl EnvConfig {
                 "must be a probability",
             );
         }
+        if !(0.0..=1.0).contains(&c.single_axis_probability) {
+            return range(
+                "commands.single_axis_probability",
+                c.single_axis_probability.to_string(),
+                "must be a probability",
+            );
+        }
         if !(c.resample_seconds.is_finite() && c.resample_seconds > 0.0) {
             return range(
                 "commands.resample_seconds",

@@ -77,7 +77,8 @@ pub enum ConfigError {
         reason: &'static str,
     },
     #[error(
-        "a resumed run keeps its config except run.iterations and [curriculum]; these differ: {}",
+        "a resumed run keeps its config except {}; these differ: {}",
+        AMENDABLE.join(", "),
         .0.join(", ")
     )]
     Amendment(Vec<String>),
@@ -119,21 +120,25 @@ impl TrainConfig {
         toml::to_string(self).expect("configs always serialise")
     }
 
-    /// This config with `amended`'s run.iterations and [curriculum], if nothing else differs.
+    /// `amended`, if it differs from this config only in [`AMENDABLE`] keys.
     pub fn amend(&self, amended: &TrainConfig) -> Result<TrainConfig, ConfigError> {
-        let mut next = self.clone();
-        next.run.iterations = amended.run.iterations;
-        next.curriculum = amended.curriculum;
-        let differ = differing_keys(
-            &toml::Value::try_from(&next).expect("configs always serialise"),
+        let differ: Vec<String> = differing_keys(
+            &toml::Value::try_from(self).expect("configs always serialise"),
             &toml::Value::try_from(amended).expect("configs always serialise"),
             "",
-        );
+        )
+        .into_iter()
+        .filter(|key| {
+            !AMENDABLE
+                .iter()
+                .any(|a| key == a || key.starts_with(&format!("{a}.")))
+        })
+        .collect();
         if !differ.is_empty() {
             return Err(ConfigError::Amendment(differ));
         }
-        next.validate()?;
-        Ok(next)
+        amended.validate()?;
+        Ok(amended.clone())
     }
 
     pub fn validate(&self) -> Result<(), ConfigError> {
@@ -212,6 +217,13 @@ impl TrainConfig {
     }
 }
 
+/// What a resumed run may change: how long it trains and what it is shown, not the learner.
+pub const AMENDABLE: [&str; 3] = [
+    "run.iterations",
+    "curriculum",
+    "env.commands.single_axis_probability",
+];
+
 /// Dotted keys whose values differ between two TOML trees.
 fn differing_keys(a: &toml::Value, b: &toml::Value, prefix: &str) -> Vec<String> {
     match (a, b) {
@@ -275,14 +287,16 @@ mod tests {
     }
 
     #[test]
-    fn a_resumed_run_takes_only_iterations_and_a_curriculum() {
+    fn a_resumed_run_takes_only_the_amendable_keys() {
         let phase_two = "[run]\nhealthy_model = \"h.nnef.tar\"\n[env]\nfaults = { leg = \"HR\" }\n";
         let stored = TrainConfig::from_toml(phase_two).unwrap();
         let with = format!("{phase_two}[curriculum]\nstart_iteration = 7\n");
         let mut amended = TrainConfig::from_toml(&with).unwrap();
         amended.run.iterations = 9;
+        amended.env.commands.single_axis_probability = 0.3;
         let next = stored.amend(&amended).unwrap();
         assert_eq!(next.run.iterations, 9);
+        assert_eq!(next.env.commands.single_axis_probability, 0.3);
         assert_eq!(next.curriculum.unwrap().start_iteration, 7);
 
         amended.ppo.learning_rate *= 2.0;

@@ -64,6 +64,18 @@ pub struct StateResult {
     pub figures: GroupResult,
     /// Only with sudden faults.
     pub recovery: Option<Recovery>,
+    /// Every robot that fell: when, and what it was told to do then.
+    pub falls: Vec<Fall>,
+}
+
+/// One robot's fall.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Fall {
+    pub robot: usize,
+    /// Seconds from the start.
+    pub at_s: f32,
+    /// v_x, v_y (m/s), ω_z (rad/s) commanded at the fall.
+    pub command: [f32; 3],
 }
 
 /// States grouped by how many joints failed (the rows of Tables I and II).
@@ -98,6 +110,7 @@ struct RobotRun {
     samples: usize,
     /// Seconds from a sudden fault until the robot tracked again.
     recovery: Option<f32>,
+    fall: Option<Fall>,
 }
 
 /// One policy step of a traced robot: the command and the measured base velocity.
@@ -153,6 +166,7 @@ fn run_robot(
         sq: [0.0; 3],
         samples: 0,
         recovery: None,
+        fall: None,
     };
     let mut faulted_at = None;
     for k in 0..steps {
@@ -174,6 +188,11 @@ fn run_robot(
         let s = sim.sensors();
         if s.fallen() || !s.is_finite() {
             run.survived = false;
+            run.fall = Some(Fall {
+                robot,
+                at_s: t + POLICY_DT,
+                command: command.to_array(),
+            });
             return Ok(run);
         }
         let measured = [
@@ -285,6 +304,11 @@ pub fn evaluate(
                     .collect();
                 recovery_of(&runs)
             }),
+            falls: results
+                .iter()
+                .filter(|(s, _)| *s == k)
+                .filter_map(|(_, r)| r.fall)
+                .collect(),
         })
         .collect();
     let groups = (0..=3)
@@ -309,68 +333,6 @@ pub fn evaluate(
         groups,
         total: group(None, &per_state),
     })
-}
-
-impl EvalReport {
-    /// Tables I and II in Markdown: one row per group of faulty joints, then per state.
-    pub fn markdown(&self) -> String {
-        let mut t = format!(
-            "{} — leg {}, {} robots per state, terrain {}, seed {}\n\n| faulty joints | states | survival % | RMSE v_x | RMSE v_y | RMSE ω_z | RMSE avg |\n|---|---|---|---|---|---|---|\n",
-            self.controller, self.leg, self.robots_per_state, self.terrain, self.seed
-        );
-        let row = |label: String, states: usize, g_surv: f64, r: [f64; 3], avg: f64| {
-            format!(
-                "| {label} | {states} | {g_surv:.2} | {:.4} | {:.4} | {:.4} | {avg:.4} |\n",
-                r[0], r[1], r[2]
-            )
-        };
-        for g in &self.groups {
-            t += &row(
-                g.faulty_joints.map_or("all".into(), |k| k.to_string()),
-                g.states,
-                g.survival_pct,
-                g.rmse,
-                g.rmse_avg,
-            );
-        }
-        t += &row(
-            "all".into(),
-            self.total.states,
-            self.total.survival_pct,
-            self.total.rmse,
-            self.total.rmse_avg,
-        );
-        if self.states.len() > 1 {
-            t += "\n| leg state | survival % | RMSE v_x | RMSE v_y | RMSE ω_z | RMSE avg |\n|---|---|---|---|---|---|\n";
-            for s in &self.states {
-                let f = &s.figures;
-                t += &format!(
-                    "| {} | {:.2} | {:.4} | {:.4} | {:.4} | {:.4} |\n",
-                    s.state, f.survival_pct, f.rmse[0], f.rmse[1], f.rmse[2], f.rmse_avg
-                );
-            }
-        }
-        if self.states.iter().any(|s| s.recovery.is_some()) {
-            t += &format!(
-                "\n| leg state | recovered (error < {RECOVERY_ERROR} m/s) | mean s | median s | max s |\n|---|---|---|---|---|\n"
-            );
-            let secs = |v: Option<f64>| v.map_or("–".to_owned(), |v| format!("{v:.2}"));
-            for s in &self.states {
-                if let Some(r) = &s.recovery {
-                    t += &format!(
-                        "| {} | {}/{} | {} | {} | {} |\n",
-                        s.state,
-                        r.recovered,
-                        r.robots,
-                        secs(r.mean_seconds),
-                        secs(r.median_seconds),
-                        secs(r.max_seconds)
-                    );
-                }
-            }
-        }
-        t
-    }
 }
 
 #[cfg(test)]

@@ -5,6 +5,7 @@ pub mod config;
 pub mod curriculum;
 pub mod discriminator;
 pub mod eval;
+pub mod eval_table;
 pub mod export;
 pub mod nn;
 pub mod phase;

@@ -16,8 +16,9 @@ use ftcpg_train::runner::{COMMANDS_FILE, Run, StopReason};
 
 #[derive(Args, Debug)]
 pub struct TrainArgs {
-    /// Training config (TOML), e.g. configs/healthy.toml. With --resume it amends the run:
-    /// only run.iterations and [curriculum] may differ from the config the run started with.
+    /// Training config (TOML), e.g. configs/healthy.toml. With --resume it amends the run: only
+    /// run.iterations, [curriculum] and env.commands.single_axis_probability may differ from the
+    /// config the run started with.
     #[arg(long, required_unless_present = "resume")]
     pub config: Option<PathBuf>,
     /// Continue the run saved in this folder (its checkpoint, optimiser, normaliser and RNG).

@@ -1,0 +1,117 @@
+//! Tables I and II (and the falls and recovery tables) of an [`EvalReport`] in Markdown.
+
+use crate::eval::{EvalReport, Fall, RECOVERY_ERROR};
+
+/// Falls counted by the command's largest component and its sign: v_x +, v_x −, v_y +, v_y −,
+/// ω_z +, ω_z − (a standing command counts as v_x +).
+pub fn falls_by_command(falls: &[Fall]) -> [usize; 6] {
+    let mut counts = [0; 6];
+    for f in falls {
+        let mut axis = 0;
+        for a in 1..3 {
+            if f.command[a].abs() > f.command[axis].abs() {
+                axis = a;
+            }
+        }
+        let negative = f.command[axis] < 0.0;
+        counts[2 * axis + usize::from(negative)] += 1;
+    }
+    counts
+}
+
+impl EvalReport {
+    /// Tables I and II in Markdown: one row per group of faulty joints, then per state.
+    pub fn markdown(&self) -> String {
+        let mut t = format!(
+            "{} — leg {}, {} robots per state, terrain {}, seed {}\n\n| faulty joints | states | survival % | RMSE v_x | RMSE v_y | RMSE ω_z | RMSE avg |\n|---|---|---|---|---|---|---|\n",
+            self.controller, self.leg, self.robots_per_state, self.terrain, self.seed
+        );
+        let row = |label: String, states: usize, g_surv: f64, r: [f64; 3], avg: f64| {
+            format!(
+                "| {label} | {states} | {g_surv:.2} | {:.4} | {:.4} | {:.4} | {avg:.4} |\n",
+                r[0], r[1], r[2]
+            )
+        };
+        for g in &self.groups {
+            t += &row(
+                g.faulty_joints.map_or("all".into(), |k| k.to_string()),
+                g.states,
+                g.survival_pct,
+                g.rmse,
+                g.rmse_avg,
+            );
+        }
+        t += &row(
+            "all".into(),
+            self.total.states,
+            self.total.survival_pct,
+            self.total.rmse,
+            self.total.rmse_avg,
+        );
+        if self.states.len() > 1 {
+            t += "\n| leg state | survival % | RMSE v_x | RMSE v_y | RMSE ω_z | RMSE avg |\n|---|---|---|---|---|---|\n";
+            for s in &self.states {
+                let f = &s.figures;
+                t += &format!(
+                    "| {} | {:.2} | {:.4} | {:.4} | {:.4} | {:.4} |\n",
+                    s.state, f.survival_pct, f.rmse[0], f.rmse[1], f.rmse[2], f.rmse_avg
+                );
+            }
+        }
+        if self.states.iter().any(|s| !s.falls.is_empty()) {
+            t += "\n| leg state | falls | while v_x + | v_x − | v_y + | v_y − | ω_z + | ω_z − | median s |\n|---|---|---|---|---|---|---|---|---|\n";
+            for s in self.states.iter().filter(|s| !s.falls.is_empty()) {
+                let counts = falls_by_command(&s.falls);
+                let mut times: Vec<f32> = s.falls.iter().map(|f| f.at_s).collect();
+                times.sort_by(f32::total_cmp);
+                t += &format!("| {} | {} |", s.state, s.falls.len());
+                for c in counts {
+                    t += &format!(" {c} |");
+                }
+                t += &format!(" {:.2} |\n", times[times.len() / 2]);
+            }
+        }
+        if self.states.iter().any(|s| s.recovery.is_some()) {
+            t += &format!(
+                "\n| leg state | recovered (error < {RECOVERY_ERROR} m/s) | mean s | median s | max s |\n|---|---|---|---|---|\n"
+            );
+            let secs = |v: Option<f64>| v.map_or("–".to_owned(), |v| format!("{v:.2}"));
+            for s in &self.states {
+                if let Some(r) = &s.recovery {
+                    t += &format!(
+                        "| {} | {}/{} | {} | {} | {} |\n",
+                        s.state,
+                        r.recovered,
+                        r.robots,
+                        secs(r.mean_seconds),
+                        secs(r.median_seconds),
+                        secs(r.max_seconds)
+                    );
+                }
+            }
+        }
+        t
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn falls_are_counted_by_what_the_robot_was_told() {
+        let fall = |command| Fall {
+            robot: 0,
+            at_s: 1.0,
+            command,
+        };
+        let falls = [
+            fall([0.5, 0.0, 0.0]),
+            fall([0.0, -0.4, 0.0]),
+            fall([0.0, 0.0, -0.6]),
+            fall([0.0, 0.0, -0.6]),
+            fall([0.0, 0.0, 0.0]),
+        ];
+        assert_eq!(falls_by_command(&falls), [2, 0, 0, 1, 0, 2]);
+    }
+}
