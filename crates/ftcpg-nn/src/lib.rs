@@ -13,6 +13,7 @@ mod encoder;
 mod encoder_nnef;
 #[cfg(feature = "onnx")]
 mod encoder_onnx;
+mod kernels;
 mod nnef;
 mod nnef_text;
 #[cfg(feature = "onnx")]

@@ -1,6 +1,8 @@
 //! Dense f32 tensors and the operations our NNEF graphs use, each computed in one fixed order
 //! with `libm` maths so that a network gives the same bits natively and in wasm.
 
+use crate::kernels::{dot, rows_times_matrix};
+
 /// Row-major values with their shape; booleans are 1.0 / 0.0.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Tensor {
@@ -124,6 +126,9 @@ impl Tensor {
     fn expand(&self, d: usize, m: usize, len: usize) -> std::borrow::Cow<'_, [f32]> {
         if d == 1 && m == len {
             return std::borrow::Cow::Borrowed(&self.data);
+        }
+        if len == 0 || d == 0 || m == 0 {
+            return std::borrow::Cow::Owned(Vec::new());
         }
         let mut out = Vec::with_capacity(len);
         while out.len() < len {
@@ -300,7 +305,13 @@ impl Tensor {
             batch_a.broadcast_offsets(&batch)?,
             batch_b.broadcast_offsets(&batch)?,
         );
-        let mut data = vec![0.0; ia.len() * m * n];
+        let size = ia
+            .len()
+            .checked_mul(m)
+            .and_then(|x| x.checked_mul(n))
+            .filter(|x| x.checked_mul(k).is_some())
+            .ok_or_else(|| format!("matmul of {:?} and {:?} is too large", a.shape, b.shape))?;
+        let mut data = vec![0.0; size];
         if m * n * k == 0 {
             // Empty products are zeros (and `chunks_exact` takes no zero sizes).
             let mut shape = batch;
@@ -317,94 +328,13 @@ impl Tensor {
                     }
                 }
             } else {
-                rows_times_matrix(am, bm, k, c);
+                rows_times_matrix(am, bm, k, n, c);
             }
         }
         let mut shape = batch;
         shape.extend([m, n]);
         Ok(Self { shape, data })
     }
-}
-
-/// Columns of [`rows_times_matrix`] kept in registers at a time.
-const COLUMN_BLOCK: usize = 16;
-
-/// `out[i][j] = Σ_kk rows[i][kk] · matrix[kk][j]` (row-major, `k` columns in `rows`), each sum
-/// taken in `kk` order. Two rows and a block of columns accumulate in registers across the
-/// whole matrix, so each loaded block of the matrix serves both rows.
-fn rows_times_matrix(rows: &[f32], matrix: &[f32], k: usize, out: &mut [f32]) {
-    let n = out.len() / (rows.len() / k).max(1);
-    let mut pairs_in = rows.chunks_exact(2 * k);
-    let mut pairs_out = out.chunks_exact_mut(2 * n);
-    for (pair, out) in (&mut pairs_in).zip(&mut pairs_out) {
-        let (a0, a1) = pair.split_at(k);
-        let (o0, o1) = out.split_at_mut(n);
-        let blocked = n - n % COLUMN_BLOCK;
-        for j0 in (0..blocked).step_by(COLUMN_BLOCK) {
-            let mut acc0 = [0.0f32; COLUMN_BLOCK];
-            let mut acc1 = [0.0f32; COLUMN_BLOCK];
-            for ((x0, x1), b) in a0.iter().zip(a1).zip(matrix.chunks_exact(n)) {
-                let b: &[f32; COLUMN_BLOCK] = b[j0..j0 + COLUMN_BLOCK].try_into().expect("a block");
-                for l in 0..COLUMN_BLOCK {
-                    acc0[l] += x0 * b[l];
-                    acc1[l] += x1 * b[l];
-                }
-            }
-            o0[j0..j0 + COLUMN_BLOCK].copy_from_slice(&acc0);
-            o1[j0..j0 + COLUMN_BLOCK].copy_from_slice(&acc1);
-        }
-        row_times_columns(a0, matrix, blocked, o0);
-        row_times_columns(a1, matrix, blocked, o1);
-    }
-    for (row, out) in pairs_in
-        .remainder()
-        .chunks_exact(k)
-        .zip(pairs_out.into_remainder().chunks_exact_mut(n))
-    {
-        let blocked = n - n % COLUMN_BLOCK;
-        for j0 in (0..blocked).step_by(COLUMN_BLOCK) {
-            let mut acc = [0.0f32; COLUMN_BLOCK];
-            for (x, b) in row.iter().zip(matrix.chunks_exact(n)) {
-                let b: &[f32; COLUMN_BLOCK] = b[j0..j0 + COLUMN_BLOCK].try_into().expect("a block");
-                for l in 0..COLUMN_BLOCK {
-                    acc[l] += x * b[l];
-                }
-            }
-            out[j0..j0 + COLUMN_BLOCK].copy_from_slice(&acc);
-        }
-        row_times_columns(row, matrix, blocked, out);
-    }
-}
-
-/// `out[j]` for the columns `from..` that do not fill a block, in the same `kk` order.
-fn row_times_columns(row: &[f32], matrix: &[f32], from: usize, out: &mut [f32]) {
-    let n = out.len();
-    let tail = &mut out[from..];
-    tail.fill(0.0);
-    for (x, b) in row.iter().zip(matrix.chunks_exact(n)) {
-        for (o, y) in tail.iter_mut().zip(&b[from..]) {
-            *o += x * y;
-        }
-    }
-}
-
-/// Σ a·b in eight interleaved partial sums, added pairwise: the same order everywhere, and
-/// one compilers vectorise.
-pub(crate) fn dot(a: &[f32], b: &[f32]) -> f32 {
-    let mut acc = [0.0f32; 8];
-    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
-    let tail: f32 = ca
-        .remainder()
-        .iter()
-        .zip(cb.remainder())
-        .map(|(x, y)| x * y)
-        .sum();
-    for (x, y) in ca.zip(cb) {
-        for l in 0..8 {
-            acc[l] += x[l] * y[l];
-        }
-    }
-    ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7])) + tail
 }
 
 #[cfg(test)]
@@ -485,8 +415,5 @@ mod tests {
             [1.0, 4.0, 2.0, 5.0, 3.0, 6.0]
         );
         assert!(a.transpose(&[0, 0]).is_err() && a.reduce(2, false).is_err());
-        let x: Vec<f32> = (0..19).map(|i| i as f32 * 0.25).collect();
-        let plain: f32 = x.iter().map(|v| v * v).sum();
-        assert!((dot(&x, &x) - plain).abs() < 1e-3);
     }
 }

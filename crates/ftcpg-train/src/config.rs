@@ -78,7 +78,7 @@ pub enum ConfigError {
     },
     #[error(
         "a resumed run keeps its config except {}; these differ: {}",
-        AMENDABLE.join(", "),
+        crate::amend::AMENDABLE.join(", "),
         .0.join(", ")
     )]
     Amendment(Vec<String>),
@@ -118,27 +118,6 @@ impl TrainConfig {
 
     pub fn to_toml(&self) -> String {
         toml::to_string(self).expect("configs always serialise")
-    }
-
-    /// `amended`, if it differs from this config only in [`AMENDABLE`] keys.
-    pub fn amend(&self, amended: &TrainConfig) -> Result<TrainConfig, ConfigError> {
-        let differ: Vec<String> = differing_keys(
-            &toml::Value::try_from(self).expect("configs always serialise"),
-            &toml::Value::try_from(amended).expect("configs always serialise"),
-            "",
-        )
-        .into_iter()
-        .filter(|key| {
-            !AMENDABLE
-                .iter()
-                .any(|a| key == a || key.starts_with(&format!("{a}.")))
-        })
-        .collect();
-        if !differ.is_empty() {
-            return Err(ConfigError::Amendment(differ));
-        }
-        amended.validate()?;
-        Ok(amended.clone())
     }
 
     pub fn validate(&self) -> Result<(), ConfigError> {
@@ -217,39 +196,6 @@ impl TrainConfig {
     }
 }
 
-/// What a resumed run may change: how long it trains and what it is shown, not the learner.
-pub const AMENDABLE: [&str; 3] = [
-    "run.iterations",
-    "curriculum",
-    "env.commands.single_axis_probability",
-];
-
-/// Dotted keys whose values differ between two TOML trees.
-fn differing_keys(a: &toml::Value, b: &toml::Value, prefix: &str) -> Vec<String> {
-    match (a, b) {
-        (toml::Value::Table(ta), toml::Value::Table(tb)) => {
-            let mut keys: Vec<&String> = ta.keys().chain(tb.keys()).collect();
-            keys.sort();
-            keys.dedup();
-            keys.into_iter()
-                .flat_map(|k| {
-                    let path = if prefix.is_empty() {
-                        k.clone()
-                    } else {
-                        format!("{prefix}.{k}")
-                    };
-                    match (ta.get(k), tb.get(k)) {
-                        (Some(x), Some(y)) => differing_keys(x, y, &path),
-                        _ => vec![path],
-                    }
-                })
-                .collect()
-        }
-        _ if a == b => Vec::new(),
-        _ => vec![prefix.to_owned()],
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -284,41 +230,6 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(err.contains("kp"), "{err}");
-    }
-
-    #[test]
-    fn a_resumed_run_takes_only_the_amendable_keys() {
-        let phase_two = "[run]\nhealthy_model = \"h.nnef.tar\"\n[env]\nfaults = { leg = \"HR\" }\n";
-        let stored = TrainConfig::from_toml(phase_two).unwrap();
-        let with = format!("{phase_two}[curriculum]\nstart_iteration = 7\n");
-        let mut amended = TrainConfig::from_toml(&with).unwrap();
-        amended.run.iterations = 9;
-        amended.env.commands.single_axis_probability = 0.3;
-        let next = stored.amend(&amended).unwrap();
-        assert_eq!(next.run.iterations, 9);
-        assert_eq!(next.env.commands.single_axis_probability, 0.3);
-        assert_eq!(next.curriculum.unwrap().start_iteration, 7);
-
-        amended.ppo.learning_rate *= 2.0;
-        amended.run.num_envs = 3;
-        let err = stored.amend(&amended).unwrap_err().to_string();
-        assert!(
-            err.contains("ppo.learning_rate") && err.contains("run.num_envs"),
-            "{err}"
-        );
-
-        let err = TrainConfig::from_toml("[curriculum]\n")
-            .unwrap_err()
-            .to_string();
-        assert!(
-            err.contains("curriculum") && err.contains("phase 2"),
-            "{err}"
-        );
-        let err =
-            TrainConfig::from_toml(&format!("{phase_two}[curriculum]\nuniform_share = 2.0\n"))
-                .unwrap_err()
-                .to_string();
-        assert!(err.contains("curriculum.uniform_share"), "{err}");
     }
 
     #[test]

@@ -60,6 +60,9 @@ impl CurriculumConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct LegStateCurriculum {
     pub config: CurriculumConfig,
+    /// The PPO iteration the counts were saved at (absent in files written before it was).
+    #[serde(default)]
+    pub iteration: Option<u64>,
     /// Indexed by [`LegState::index`].
     pub episodes: Vec<f32>,
     pub falls: Vec<f32>,
@@ -69,15 +72,47 @@ impl LegStateCurriculum {
     pub fn new(config: CurriculumConfig) -> Self {
         Self {
             config,
+            iteration: None,
             episodes: vec![0.0; LegState::COUNT],
             falls: vec![0.0; LegState::COUNT],
         }
     }
 
-    /// Whether the counts are the right size (a hand-edited or truncated file is not).
-    pub fn is_consistent(&self) -> bool {
-        let ok = |v: &[f32]| v.len() == LegState::COUNT && v.iter().all(|x| x.is_finite());
-        ok(&self.episodes) && ok(&self.falls)
+    /// The counts as saved beside a checkpoint at `iteration`.
+    pub fn to_json(&self, iteration: u64) -> String {
+        let saved = Self {
+            iteration: Some(iteration),
+            ..self.clone()
+        };
+        serde_json::to_string_pretty(&saved).expect("counts serialise")
+    }
+
+    /// Counts saved by [`Self::to_json`] for a checkpoint at `iteration`, to go on under
+    /// `config`; why not, if they cannot be used.
+    pub fn from_json(text: &str, config: CurriculumConfig, iteration: u64) -> Result<Self, String> {
+        let mut saved: Self = serde_json::from_str(text).map_err(|e| e.to_string())?;
+        let counts =
+            |v: &[f32]| v.len() == LegState::COUNT && v.iter().all(|x| x.is_finite() && *x >= 0.0);
+        let plausible = saved
+            .falls
+            .iter()
+            .zip(&saved.episodes)
+            .all(|(f, e)| *f <= *e + 1e-3);
+        if !(counts(&saved.episodes) && counts(&saved.falls) && plausible) {
+            return Err("expected 27 counts of episodes and of falls, falls ≤ episodes".into());
+        }
+        if let Some(at) = saved.iteration
+            && at != iteration
+        {
+            return Err(format!(
+                "holds the counts of iteration {at}, the checkpoint is at {iteration} (the run \
+                 stopped between the two writes); delete the file to start the counts afresh"
+            ));
+        }
+        saved.config = config;
+        // Only files carry the iteration; in memory the counts go on with the run.
+        saved.iteration = None;
+        Ok(saved)
     }
 
     /// Adds finished episodes, each after the older counts decayed by one episode.
@@ -161,6 +196,25 @@ mod tests {
         c.record(&[episode(5, true)]);
         c.record(&vec![episode(0, false); 10]);
         assert!((c.falls[5] - 0.5).abs() < 1e-4, "{}", c.falls[5]);
+    }
+
+    #[test]
+    fn saved_counts_load_only_beside_their_checkpoint() {
+        let config = CurriculumConfig::default();
+        let mut c = LegStateCurriculum::new(config);
+        c.record(&[episode(4, true), episode(4, false)]);
+        let text = c.to_json(12);
+        let loaded = LegStateCurriculum::from_json(&text, config, 12).unwrap();
+        assert_eq!(
+            (loaded.episodes, loaded.falls),
+            (c.episodes.clone(), c.falls.clone())
+        );
+        let err = LegStateCurriculum::from_json(&text, config, 13).unwrap_err();
+        assert!(err.contains("iteration 12"), "{err}");
+        let mut negative = c.clone();
+        negative.falls[4] = -1.0;
+        assert!(LegStateCurriculum::from_json(&negative.to_json(12), config, 12).is_err());
+        assert!(LegStateCurriculum::from_json("{\"episodes\": [1]}", config, 12).is_err());
     }
 
     #[test]

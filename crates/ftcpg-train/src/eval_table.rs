@@ -2,19 +2,22 @@
 
 use crate::eval::{EvalReport, Fall, RECOVERY_ERROR};
 
-/// Falls counted by the command's largest component and its sign: v_x +, v_x −, v_y +, v_y −,
-/// ω_z +, ω_z − (a standing command counts as v_x +).
-pub fn falls_by_command(falls: &[Fall]) -> [usize; 6] {
-    let mut counts = [0; 6];
+/// Falls counted by what the robot was told: standing, or the command's largest component
+/// (in its own unit) and its sign: v_x +, v_x −, v_y +, v_y −, ω_z +, ω_z −.
+pub fn falls_by_command(falls: &[Fall]) -> [usize; 7] {
+    let mut counts = [0; 7];
     for f in falls {
+        if f.command.iter().all(|c| *c == 0.0) {
+            counts[0] += 1;
+            continue;
+        }
         let mut axis = 0;
         for a in 1..3 {
             if f.command[a].abs() > f.command[axis].abs() {
                 axis = a;
             }
         }
-        let negative = f.command[axis] < 0.0;
-        counts[2 * axis + usize::from(negative)] += 1;
+        counts[1 + 2 * axis + usize::from(f.command[axis] < 0.0)] += 1;
     }
     counts
 }
@@ -59,7 +62,7 @@ impl EvalReport {
             }
         }
         if self.states.iter().any(|s| !s.falls.is_empty()) {
-            t += "\n| leg state | falls | while v_x + | v_x − | v_y + | v_y − | ω_z + | ω_z − | median s |\n|---|---|---|---|---|---|---|---|---|\n";
+            t += "\n| leg state | falls | while standing | v_x + | v_x − | v_y + | v_y − | ω_z + | ω_z − | median s |\n|---|---|---|---|---|---|---|---|---|---|\n";
             for s in self.states.iter().filter(|s| !s.falls.is_empty()) {
                 let counts = falls_by_command(&s.falls);
                 let mut times: Vec<f32> = s.falls.iter().map(|f| f.at_s).collect();
@@ -112,6 +115,6 @@ mod tests {
             fall([0.0, 0.0, -0.6]),
             fall([0.0, 0.0, 0.0]),
         ];
-        assert_eq!(falls_by_command(&falls), [2, 0, 0, 1, 0, 2]);
+        assert_eq!(falls_by_command(&falls), [1, 1, 0, 0, 1, 0, 2]);
     }
 }

@@ -1,5 +1,6 @@
 //! Training for FT-CPG: hand-written layers with analytic gradients, Adam, PPO, checkpoints.
 
+pub mod amend;
 pub mod checkpoint;
 pub mod config;
 pub mod curriculum;

@@ -137,54 +137,54 @@ impl Run {
 
     /// Continues the run saved in `dir`, with the config it was started with.
     pub fn resume(dir: &Path) -> Result<Self, TrainError> {
+        Self::resume_with(dir, None)
+    }
+
+    /// Continues the run in `dir` with `amended`, which may differ from the run's config only
+    /// in [`crate::amend::AMENDABLE`] keys; the run's `config.toml` becomes `amended`.
+    pub fn resume_amended(dir: &Path, amended: &TrainConfig) -> Result<Self, TrainError> {
+        Self::resume_with(dir, Some(amended))
+    }
+
+    fn resume_with(dir: &Path, amended: Option<&TrainConfig>) -> Result<Self, TrainError> {
         let checkpoint = Checkpoint::load(&dir.join(CHECKPOINT_FILE))?;
-        let config = TrainConfig::from_toml(&checkpoint.config_toml)?;
-        let mut run = Self {
+        let stored = TrainConfig::from_toml(&checkpoint.config_toml)?;
+        let config = match amended {
+            Some(amended) => {
+                let config = stored.amend(amended)?;
+                let path = dir.join(CONFIG_FILE);
+                crate::checkpoint::write_atomic(&path, config.to_toml().as_bytes()).map_err(
+                    |source| TrainError::Io {
+                        path: path.display().to_string(),
+                        source,
+                    },
+                )?;
+                config
+            }
+            None => stored.clone(),
+        };
+        let curriculum = match config.curriculum {
+            Some(c) => Some(load_curriculum(
+                dir,
+                c,
+                checkpoint.ppo.iteration,
+                stored.curriculum.is_some(),
+            )?),
+            None => None,
+        };
+        Ok(Self {
             config,
             dir: dir.to_path_buf(),
             ppo: checkpoint.ppo,
             prior_seconds: checkpoint.wall_seconds,
-            curriculum: None,
-        };
-        run.curriculum = run.load_curriculum()?;
-        Ok(run)
-    }
-
-    /// Continues the run in `dir` with `amended`'s iterations and curriculum (nothing else may
-    /// differ from the config it was started with).
-    pub fn resume_amended(dir: &Path, amended: &TrainConfig) -> Result<Self, TrainError> {
-        let mut run = Self::resume(dir)?;
-        run.config = run.config.amend(amended)?;
-        run.curriculum = run.load_curriculum()?;
-        Ok(run)
-    }
-
-    /// The saved curriculum counts under the current config, or fresh ones.
-    fn load_curriculum(&self) -> Result<Option<LegStateCurriculum>, TrainError> {
-        let Some(config) = self.config.curriculum else {
-            return Ok(None);
-        };
-        let path = self.dir.join(CURRICULUM_FILE);
-        let Ok(text) = std::fs::read_to_string(&path) else {
-            return Ok(Some(LegStateCurriculum::new(config)));
-        };
-        let corrupt = |reason: String| TrainError::Curriculum {
-            path: path.display().to_string(),
-            reason,
-        };
-        let mut saved: LegStateCurriculum =
-            serde_json::from_str(&text).map_err(|e| corrupt(e.to_string()))?;
-        if !saved.is_consistent() {
-            return Err(corrupt("expected 27 finite counts per list".into()));
-        }
-        saved.config = config;
-        Ok(Some(saved))
+            curriculum,
+        })
     }
 
     pub fn save(&self, wall_seconds: f64) -> Result<(), TrainError> {
         if let Some(curriculum) = &self.curriculum {
             let path = self.dir.join(CURRICULUM_FILE);
-            let text = serde_json::to_string_pretty(curriculum).expect("counts serialise");
+            let text = curriculum.to_json(self.ppo.iteration);
             crate::checkpoint::write_atomic(&path, text.as_bytes()).map_err(|source| {
                 TrainError::Io {
                     path: path.display().to_string(),
@@ -208,6 +208,8 @@ impl Run {
         let run = self.config.run.clone();
         // Each chunk draws new episodes: the env seed moves with the iteration it starts at.
         let env_seed = run.seed ^ self.ppo.iteration.wrapping_mul(0x2545_F491_4F6C_DD1D);
+        // These first episodes are drawn before the curriculum's weights reach the envs, so
+        // 1:1:1: a small bias at each chunk start, and the same on every replay.
         let envs = VecEnv::new(self.config.env, run.num_envs, env_seed)?;
         let mut envs = match Phase::of(&self.config) {
             Phase::Healthy => PhaseEnvs::Healthy(envs),
@@ -221,7 +223,7 @@ impl Run {
                 PhaseEnvs::Fault(Box::new(FaultPhaseEnv::new(
                     envs,
                     healthy,
-                    self.curriculum.take(),
+                    self.curriculum.clone(),
                 )))
             }
         };
@@ -273,5 +275,34 @@ impl Run {
         }
         self.save(self.prior_seconds + clock.elapsed().as_secs_f64())?;
         Ok(reason)
+    }
+}
+
+/// The counts saved beside the checkpoint at `iteration`; fresh ones when there are none and
+/// the checkpoint's own config had no curriculum (one is being added now).
+fn load_curriculum(
+    dir: &Path,
+    config: crate::curriculum::CurriculumConfig,
+    iteration: u64,
+    had_curriculum: bool,
+) -> Result<LegStateCurriculum, TrainError> {
+    let path = dir.join(CURRICULUM_FILE);
+    let bad = |reason: String| TrainError::Curriculum {
+        path: path.display().to_string(),
+        reason,
+    };
+    match std::fs::read_to_string(&path) {
+        Ok(text) => LegStateCurriculum::from_json(&text, config, iteration).map_err(bad),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound && !had_curriculum => {
+            Ok(LegStateCurriculum::new(config))
+        }
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Err(bad(
+            "is missing, but the run trains with a [curriculum]: restore it from the run folder"
+                .into(),
+        )),
+        Err(source) => Err(TrainError::Io {
+            path: path.display().to_string(),
+            source,
+        }),
     }
 }

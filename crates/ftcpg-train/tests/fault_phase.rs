@@ -100,6 +100,15 @@ fn a_resumed_run_takes_a_curriculum_and_keeps_its_counts() {
     assert_eq!(resumed.config.curriculum.unwrap().start_iteration, 3);
     assert_eq!(resumed.curriculum.unwrap(), counts);
 
+    let saved = std::fs::read_to_string(dir.join(CURRICULUM_FILE)).unwrap();
+    std::fs::remove_file(dir.join(CURRICULUM_FILE)).unwrap();
+    let err = Run::resume(&dir).unwrap_err().to_string();
+    assert!(err.contains("missing"), "{err}");
+    // The amended config is the run's config file now.
+    let on_disk = TrainConfig::load(&dir.join("config.toml")).unwrap();
+    assert_eq!(on_disk.curriculum.unwrap().start_iteration, 3);
+    std::fs::write(dir.join(CURRICULUM_FILE), saved).unwrap();
+    assert!(Run::resume(&dir).is_ok());
     std::fs::write(dir.join(CURRICULUM_FILE), "{\"episodes\": [1]}").unwrap();
     let err = Run::resume(&dir).unwrap_err().to_string();
     assert!(err.contains(CURRICULUM_FILE), "{err}");
