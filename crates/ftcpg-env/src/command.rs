@@ -38,6 +38,9 @@ pub struct CommandRanges {
     /// Probability that a (non-zero) command moves along one axis only, the other two zero
     /// (pure forward, sideways or turning, as the evaluation protocol commands); 0 in the paper.
     pub single_axis_probability: f32,
+    /// A single-axis command's magnitude is at least this fraction of its axis's half-width
+    /// (0: uniform over the whole range). The evaluation commands each axis at its edge.
+    pub single_axis_min_fraction: f32,
 }
 
 impl Default for CommandRanges {
@@ -49,6 +52,7 @@ impl Default for CommandRanges {
             zero_probability: 0.05,
             resample_seconds: 10.0,
             single_axis_probability: 0.0,
+            single_axis_min_fraction: 0.0,
         }
     }
 }
@@ -67,12 +71,22 @@ impl CommandRanges {
         if self.single_axis_probability > 0.0 && rng.next_f32() < self.single_axis_probability {
             let [vx, vy, wz] = cmd.to_array();
             return match rng.below(3) {
-                0 => VelocityCommand::new(vx, 0.0, 0.0),
-                1 => VelocityCommand::new(0.0, vy, 0.0),
-                _ => VelocityCommand::new(0.0, 0.0, wz),
+                0 => VelocityCommand::new(self.lift(vx, self.vx), 0.0, 0.0),
+                1 => VelocityCommand::new(0.0, self.lift(vy, self.vy), 0.0),
+                _ => VelocityCommand::new(0.0, 0.0, self.lift(wz, self.wz)),
             };
         }
         cmd
+    }
+
+    /// Maps |v| ∈ [0, half_width] onto [fraction · half_width, half_width], keeping the sign;
+    /// the identity (bit for bit) at fraction 0, so earlier runs replay unchanged.
+    fn lift(&self, v: f32, half_width: f32) -> f32 {
+        let f = self.single_axis_min_fraction;
+        if f == 0.0 {
+            return v;
+        }
+        (f * half_width + (1.0 - f) * v.abs()).copysign(v)
     }
 }
 
@@ -96,6 +110,30 @@ mod tests {
             axes[moving[0]] += 1;
         }
         assert!(axes.iter().all(|n| *n > 70), "{axes:?}");
+    }
+
+    #[test]
+    fn single_axis_commands_keep_a_minimum_magnitude() {
+        let ranges = CommandRanges {
+            zero_probability: 0.0,
+            single_axis_probability: 1.0,
+            single_axis_min_fraction: 0.5,
+            ..CommandRanges::default()
+        };
+        let half_widths = [ranges.vx, ranges.vy, ranges.wz];
+        let mut rng = SplitMix64::new(6);
+        let mut signs = [0; 2];
+        for _ in 0..300 {
+            let c = ranges.sample(&mut rng).to_array();
+            let axis = (0..3).find(|a| c[*a] != 0.0).unwrap();
+            let m = c[axis].abs();
+            assert!(
+                m >= 0.5 * half_widths[axis] && m <= half_widths[axis],
+                "{c:?}"
+            );
+            signs[usize::from(c[axis] > 0.0)] += 1;
+        }
+        assert!(signs.iter().all(|n| *n > 100), "{signs:?}");
     }
 
     #[test]

@@ -160,6 +160,13 @@ impl EnvConfig {
                 "must be a probability",
             );
         }
+        if !(0.0..1.0).contains(&c.single_axis_min_fraction) {
+            return range(
+                "commands.single_axis_min_fraction",
+                c.single_axis_min_fraction.to_string(),
+                "must be within [0, 1)",
+            );
+        }
         if !(c.resample_seconds.is_finite() && c.resample_seconds > 0.0) {
             return range(
                 "commands.resample_seconds",

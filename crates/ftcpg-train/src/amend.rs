@@ -3,10 +3,11 @@
 use crate::config::{ConfigError, TrainConfig};
 
 /// What a resumed run may change: how long it trains and what it is shown, not the learner.
-pub const AMENDABLE: [&str; 3] = [
+pub const AMENDABLE: [&str; 4] = [
     "run.iterations",
     "curriculum",
     "env.commands.single_axis_probability",
+    "env.commands.single_axis_min_fraction",
 ];
 
 /// Dotted keys whose values differ between two TOML trees.
@@ -70,9 +71,11 @@ mod tests {
         let mut amended = TrainConfig::from_toml(&with).unwrap();
         amended.run.iterations = 9;
         amended.env.commands.single_axis_probability = 0.3;
+        amended.env.commands.single_axis_min_fraction = 0.5;
         let next = stored.amend(&amended).unwrap();
         assert_eq!(next.run.iterations, 9);
         assert_eq!(next.env.commands.single_axis_probability, 0.3);
+        assert_eq!(next.env.commands.single_axis_min_fraction, 0.5);
         assert_eq!(next.curriculum.unwrap().start_iteration, 7);
 
         amended.ppo.learning_rate *= 2.0;
