@@ -5,6 +5,10 @@ use std::collections::VecDeque;
 
 use ftcpg_cpg::{CpgParams, Oscillators};
 use ftcpg_env::layout::{FAULT_ACTION_DIM, FAULT_OBS_DIM, HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM};
+use ftcpg_env::mirror::{
+    mirror_fault_action, mirror_fault_observation, mirror_healthy_action,
+    mirror_healthy_observation, mirror_phases,
+};
 use ftcpg_env::{CpgActuator, VelocityCommand};
 use ftcpg_nn::Network;
 use ftcpg_robot::{JointId, JointKind, Leg, LegState, NUM_JOINTS, RobotHealth, RobotSpec};
@@ -31,6 +35,11 @@ pub struct FtCpgOptions {
     pub residual: bool,
     /// Use π^f's CPG offsets (off: "No-Fault CPG input").
     pub fault_cpg: bool,
+    /// π^f and the discriminator were trained for the mirror-image leg (FL's serving FR, HR's
+    /// HL): the whole controller, π^h included, sees the world through [`ftcpg_env::mirror`]
+    /// and its actions come back the same way, and the CPG starts at the mirrored phases, so
+    /// the policies meet the situations they were trained in.
+    pub mirrored: bool,
 }
 
 impl Default for FtCpgOptions {
@@ -38,6 +47,7 @@ impl Default for FtCpgOptions {
         Self {
             residual: true,
             fault_cpg: true,
+            mirrored: false,
         }
     }
 }
@@ -54,6 +64,7 @@ pub struct FtCpg {
     estimate: LegState,
     /// The discriminator's probabilities per joint (healthy, locked, power loss).
     probabilities: [[f32; 3]; 3],
+    /// The last s^h, as the discriminator sees them (mirrored if the models are).
     history: VecDeque<[f32; HEALTHY_OBS_DIM]>,
 }
 
@@ -83,7 +94,7 @@ impl FtCpg {
             )?;
         }
         params.validate()?;
-        Ok(Self {
+        let mut controller = Self {
             healthy,
             fault,
             source,
@@ -94,7 +105,9 @@ impl FtCpg {
             estimate: LegState::HEALTHY,
             probabilities: [[1.0, 0.0, 0.0]; 3],
             history: VecDeque::with_capacity(DISCRIMINATOR_HISTORY),
-        })
+        };
+        controller.reset();
+        Ok(controller)
     }
 
     /// The leg state the controller acts on (ẑ), and the discriminator's probabilities.
@@ -172,7 +185,12 @@ impl Controller for FtCpg {
     }
 
     fn reset(&mut self) {
-        self.actuator.reset();
+        if self.options.mirrored {
+            let phases = mirror_phases(self.actuator.params().gait.phase_offsets());
+            self.actuator.reset_at_phases(phases);
+        } else {
+            self.actuator.reset();
+        }
         self.history.clear();
         self.estimate = LegState::HEALTHY;
         self.probabilities = [[1.0, 0.0, 0.0]; 3];
@@ -183,18 +201,34 @@ impl Controller for FtCpg {
     }
 
     fn update(&mut self, sensors: &Sensors, command: VelocityCommand) -> Result<(), ControlError> {
+        let mirrored = self.options.mirrored;
         let s_h = self.actuator.healthy_observation(sensors, command);
+        let seen = if mirrored {
+            mirror_healthy_observation(&s_h, self.actuator.params())
+        } else {
+            s_h
+        };
         if self.history.len() == DISCRIMINATOR_HISTORY {
             self.history.pop_front();
         }
-        self.history.push_back(s_h);
+        self.history.push_back(seen);
         let healthy: [f32; HEALTHY_ACTION_DIM] =
-            to_array(self.healthy.run(&s_h)?, "healthy policy")?;
+            to_array(self.healthy.run(&seen)?, "healthy policy")?;
+        let healthy = if mirrored {
+            mirror_healthy_action(&healthy)
+        } else {
+            healthy
+        };
         self.estimate = self.estimate_leg_state()?;
         let s_f = self
             .actuator
             .fault_observation(sensors, command, self.estimate);
-        let fault: [f32; FAULT_ACTION_DIM] = to_array(self.fault.run(&s_f)?, "fault policy")?;
+        let fault: [f32; FAULT_ACTION_DIM] = if mirrored {
+            let seen = mirror_fault_observation(&s_f, self.actuator.params());
+            mirror_fault_action(&to_array(self.fault.run(&seen)?, "fault policy")?)
+        } else {
+            to_array(self.fault.run(&s_f)?, "fault policy")?
+        };
         let fault = masked_fault_action(&fault, self.estimate, self.options);
         self.actuator.set_actions(&healthy, Some(&fault));
         Ok(())

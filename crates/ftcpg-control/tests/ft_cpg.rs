@@ -6,8 +6,9 @@ use ftcpg_control::{
 };
 use ftcpg_cpg::CpgParams;
 use ftcpg_env::VelocityCommand;
+use ftcpg_env::mirror::mirror_joints;
 use ftcpg_nn::{MlpWeights, Network, write_nnef};
-use ftcpg_robot::{JointHealth, JointId, Leg, LegState, RobotSpec};
+use ftcpg_robot::{JointHealth, JointId, JointKind, Leg, LegState, RobotSpec};
 use ftcpg_sim::{SimConfig, Simulation};
 
 /// A one-layer network with a small deterministic weight pattern and the given bias.
@@ -56,7 +57,7 @@ fn a_healthy_estimate_masks_the_fault_policy_out() {
     assert_eq!(run(&mut healthy, &mut a, 40), run(&mut ft, &mut b, 40));
 
     // With a fault, π^f acts and the gait changes.
-    let calf = JointId::new(Leg::FrontLeft, ftcpg_robot::JointKind::Calf);
+    let calf = JointId::new(Leg::FrontLeft, JointKind::Calf);
     let mut c = Simulation::new(spec.clone(), SimConfig::default(), 3).unwrap();
     let mut d = Simulation::new(spec.clone(), SimConfig::default(), 3).unwrap();
     c.set_joint_health(calf, JointHealth::Locked);
@@ -67,6 +68,72 @@ fn a_healthy_estimate_masks_the_fault_policy_out() {
     let (estimate, probabilities) = ft.estimate();
     assert_eq!(estimate.to_string(), "(0, 0, 1)");
     assert_eq!(probabilities[2], [0.0, 1.0, 0.0]);
+}
+
+#[test]
+fn a_mirrored_controller_on_the_mirror_leg_walks_the_mirror_image() {
+    let spec = RobotSpec::go1();
+    let controller = |leg, mirrored| {
+        FtCpg::new(
+            net(73, vec![0.1; 12]),
+            net(
+                106,
+                (0..24)
+                    .map(|i| 0.3 * ((i % 7) as f32 - 3.0) / 3.0)
+                    .collect(),
+            ),
+            LegStateSource::Oracle,
+            leg,
+            FtCpgOptions {
+                mirrored,
+                ..FtCpgOptions::default()
+            },
+            CpgParams::default(),
+            &spec,
+        )
+        .unwrap()
+    };
+    let walk = |leg: Leg, mirrored, command| {
+        let mut sim = Simulation::new(spec.clone(), SimConfig::default(), 3).unwrap();
+        sim.set_joint_health(JointId::new(leg, JointKind::Thigh), JointHealth::PowerLoss);
+        let mut c = controller(leg, mirrored);
+        let mut targets = Vec::new();
+        for _ in 0..25 {
+            c.observe_faults(sim.health());
+            c.update(sim.sensors(), command).unwrap();
+            for _ in 0..4 {
+                let t = c.joint_targets(0.005);
+                sim.step(&t);
+                targets.push(t);
+            }
+        }
+        targets
+    };
+    let direct = walk(Leg::FrontLeft, false, VelocityCommand::new(0.3, 0.2, 0.3));
+    let mirrored = walk(Leg::FrontRight, true, VelocityCommand::new(0.3, -0.2, -0.3));
+    let mut worst = 0.0f32;
+    for (a, b) in direct.iter().zip(&mirrored) {
+        for (x, y) in mirror_joints(a).iter().zip(b) {
+            worst = worst.max((x - y).abs());
+        }
+    }
+    // Not bit for bit: the physics is mirror-symmetric only up to rounding (a foot lands a
+    // step apart now and then), and eq. (3)'s coupling weighs phases by r_x + r_y, which the
+    // mirror does not keep.
+    assert!(worst < 0.05, "targets differ by up to {worst} rad");
+    // The same controller unmirrored on FR does something else.
+    let unmirrored = walk(
+        Leg::FrontRight,
+        false,
+        VelocityCommand::new(0.3, -0.2, -0.3),
+    );
+    let apart = direct
+        .iter()
+        .zip(&unmirrored)
+        .flat_map(|(a, b)| mirror_joints(a).into_iter().zip(*b))
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0f32, f32::max);
+    assert!(apart > 0.2, "{apart}");
 }
 
 #[test]
@@ -87,7 +154,7 @@ fn ablations_zero_their_half_of_the_fault_action() {
         faulty,
         FtCpgOptions {
             residual: false,
-            fault_cpg: true,
+            ..FtCpgOptions::default()
         },
     );
     assert!(
@@ -97,8 +164,8 @@ fn ablations_zero_their_half_of_the_fault_action() {
         &a,
         faulty,
         FtCpgOptions {
-            residual: true,
             fault_cpg: false,
+            ..FtCpgOptions::default()
         },
     );
     assert!(no_cpg[..12].iter().all(|v| *v == 0.0) && no_cpg[12..].iter().all(|v| *v == 0.7));

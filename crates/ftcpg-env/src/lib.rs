@@ -7,6 +7,7 @@ mod command;
 mod config;
 mod env;
 pub mod layout;
+pub mod mirror;
 mod reward;
 mod vec_env;
 

@@ -57,6 +57,16 @@ impl Leg {
         }
     }
 
+    /// The same leg on the other side: FL ↔ FR, HL ↔ HR.
+    pub fn mirror(self) -> Leg {
+        match self {
+            Leg::FrontLeft => Leg::FrontRight,
+            Leg::FrontRight => Leg::FrontLeft,
+            Leg::HindLeft => Leg::HindRight,
+            Leg::HindRight => Leg::HindLeft,
+        }
+    }
+
     pub fn is_front(self) -> bool {
         matches!(self, Leg::FrontLeft | Leg::FrontRight)
     }

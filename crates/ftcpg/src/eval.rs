@@ -7,13 +7,13 @@ use clap::{Args, ValueEnum};
 use ftcpg_control::{Controller, FtCpg, FtCpgOptions, HealthyCpg, LegStateSource, OpenLoopCpg};
 use ftcpg_cpg::{CpgParams, Modulation};
 use ftcpg_env::VelocityCommand;
-use ftcpg_nn::Network;
 use ftcpg_robot::{Leg, LegState, RobotSpec};
 use ftcpg_sim::TerrainKind;
 use ftcpg_train::checkpoint::write_atomic;
 use ftcpg_train::eval::{EvalSpec, evaluate, trace};
 
-use crate::export::{CARD_FILE, NNEF_FILE};
+use crate::export::CARD_FILE;
+use crate::model_dir::{load_network, serves_mirrored};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum ControllerKind {
@@ -90,12 +90,6 @@ fn parse_command(s: &str) -> Result<VelocityCommand, String> {
     }
 }
 
-fn load_network(dir: &std::path::Path) -> Result<Network> {
-    let path = dir.join(NNEF_FILE);
-    let bytes = std::fs::read(&path).with_context(|| format!("cannot read {}", path.display()))?;
-    Network::from_nnef(&bytes).with_context(|| format!("bad model {}", path.display()))
-}
-
 fn parse_states(s: &str) -> Result<Vec<LegState>> {
     match s {
         "all" => Ok(LegState::all().collect()),
@@ -153,6 +147,7 @@ pub fn eval(args: &EvalArgs) -> Result<()> {
             let options = FtCpgOptions {
                 residual: !args.no_residual,
                 fault_cpg: !args.no_fault_cpg,
+                mirrored: serves_mirrored(fault_dir, args.discriminator.as_deref(), args.leg)?,
             };
             let build = {
                 let spec = spec.clone();
@@ -171,7 +166,7 @@ pub fn eval(args: &EvalArgs) -> Result<()> {
             };
             let first = build()?;
             let name = format!(
-                "{}{}{} ({}, {})",
+                "{}{}{}{} ({}, {})",
                 first.name(),
                 if options.residual {
                     ""
@@ -183,6 +178,7 @@ pub fn eval(args: &EvalArgs) -> Result<()> {
                 } else {
                     ", no fault CPG input"
                 },
+                if options.mirrored { ", mirrored" } else { "" },
                 healthy_dir.display(),
                 fault_dir.display()
             );

@@ -4,6 +4,7 @@ pub mod bench;
 pub mod bench_train;
 pub mod eval;
 pub mod export;
+pub mod model_dir;
 pub mod plot;
 pub mod serve;
 pub mod train;
