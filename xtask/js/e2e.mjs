@@ -90,6 +90,14 @@ try {
   await page.keyboard.press("p");
   await page.waitForFunction(() => !window.ftcpg.state().paused, null, { timeout: 10_000 });
 
+  // The same FT-CPG models guard FR through the left-right mirror; then back to FL.
+  for (const leg of ["FR", "FL"]) {
+    await page.evaluate((l) => window.ftcpg.setGuardedLeg(l), leg);
+    await page.waitForFunction((l) => window.ftcpg.state().guarded_leg === l, leg,
+      { timeout: 10_000 }).catch(async () => fail(`FT-CPG does not guard ${leg}: ${(await state()).guarded_leg}`));
+  }
+  console.log("e2e: FT-CPG guarded FR through the mirror, then FL again");
+
   // The page is a client of the server that serves it: it lists the registered models and
   // loads one into the simulation.
   await page.waitForFunction(() => window.ftcpg.state().server_models >= 3, null, { timeout: 30_000 });

@@ -152,6 +152,11 @@ impl PlaygroundApp {
                         self.playground.message = Some(e);
                     }
                 }
+                HookRequest::SetGuardedLeg(leg) => {
+                    if let Err(e) = self.playground.set_guarded_leg(leg) {
+                        self.playground.message = Some(e);
+                    }
+                }
                 HookRequest::MeasureTicks(ticks) => {
                     self.tick_cost = Some(self.playground.measure_ticks(ticks));
                 }

@@ -1,7 +1,7 @@
 //! A small read-only window onto the app for tests and scripts (`window.ftcpg` on the web):
 //! base pose, command, joint states and where each joint is on screen; plus a few requests.
 
-use ftcpg_robot::{JointHealth, JointId};
+use ftcpg_robot::{JointHealth, JointId, Leg};
 use serde::Serialize;
 
 use crate::app::{PlaygroundApp, health_name};
@@ -154,6 +154,8 @@ pub enum HookRequest {
     CycleJoint(JointId),
     Reset,
     SetController(ControllerChoice),
+    /// The leg FT-CPG guards (its models' leg or, mirrored, the other side's).
+    SetGuardedLeg(Leg),
     /// Time this many physics ticks run back to back (see `TickCost`).
     MeasureTicks(u32),
     /// Download the server's model of this name and drive with it.

@@ -172,6 +172,26 @@ pub fn left_panel(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
                     (p.leg_estimate(), p.guarded_leg())
                 {
                     ui.separator();
+                    if let Some(legs) = p.guardable_legs() {
+                        ui.horizontal(|ui| {
+                            ui.label("FT-CPG guards");
+                            for l in legs {
+                                let hint = if l == legs[0] {
+                                    "the leg its models were trained for"
+                                } else {
+                                    "the same models through a left-right mirror"
+                                };
+                                if ui
+                                    .selectable_label(l == leg, l.code())
+                                    .on_hover_text(hint)
+                                    .clicked()
+                                    && let Err(e) = p.set_guarded_leg(l)
+                                {
+                                    p.message = Some(e);
+                                }
+                            }
+                        });
+                    }
                     let truth = p.sim().health().leg(leg);
                     crate::estimate_panel::estimate_section(
                         ui,

@@ -63,6 +63,8 @@ pub struct Playground {
     seed: u64,
     rng: SplitMix64,
     pub history: History,
+    /// FT-CPG guards the mirror image of its models' leg (FR with FL's models).
+    guard_mirrored: bool,
     /// The last problem worth telling the user (a model that failed to run, say).
     pub message: Option<String>,
 }
@@ -109,6 +111,7 @@ impl Playground {
             seed: 0,
             rng: SplitMix64::new(0x5eed),
             history: History::default(),
+            guard_mirrored: false,
             message: None,
         };
         // The bundled models were checked when they were loaded.
@@ -146,6 +149,30 @@ impl Playground {
         }
     }
 
+    /// The legs FT-CPG can guard with the loaded models: theirs, and through the sagittal
+    /// mirror the same leg on the other side.
+    pub fn guardable_legs(&self) -> Option<[Leg; 2]> {
+        self.models.ft_cpg_leg().map(|l| [l, l.mirror()])
+    }
+
+    /// Which leg FT-CPG guards; a running FT-CPG restarts its CPG, the robot walks on.
+    pub fn set_guarded_leg(&mut self, leg: Leg) -> Result<(), String> {
+        let [trained, mirror] = self
+            .guardable_legs()
+            .ok_or("FT-CPG's models are not loaded")?;
+        if leg != trained && leg != mirror {
+            return Err(format!(
+                "the FT-CPG models are for {trained}: they guard {trained} and, mirrored, \
+                 {mirror} — not {leg}"
+            ));
+        }
+        self.guard_mirrored = leg == mirror;
+        if self.choice == ControllerChoice::FtCpg {
+            self.set_controller(ControllerChoice::FtCpg)?;
+        }
+        Ok(())
+    }
+
     pub fn leg_estimate(&self) -> Option<(LegState, [[f32; 3]; 3])> {
         match &self.controller {
             Active::FtCpg(c) => Some(c.estimate()),
@@ -171,7 +198,12 @@ impl Playground {
             ControllerChoice::FtCpg => {
                 let missing = "FT-CPG needs a healthy policy, and a fault policy and a discriminator of the same leg (see the README)";
                 let m = &self.models;
-                let leg = m.ft_cpg_leg().ok_or(missing)?;
+                let trained = m.ft_cpg_leg().ok_or(missing)?;
+                let leg = if self.guard_mirrored {
+                    trained.mirror()
+                } else {
+                    trained
+                };
                 let (healthy, fault, discriminator) = match (&m.healthy, &m.fault, &m.discriminator)
                 {
                     (Some(h), Some((_, f)), Some((_, d))) => (h.clone(), f.clone(), d.clone()),
@@ -182,7 +214,10 @@ impl Playground {
                     fault,
                     LegStateSource::Discriminator(discriminator),
                     leg,
-                    FtCpgOptions::default(),
+                    FtCpgOptions {
+                        mirrored: self.guard_mirrored,
+                        ..FtCpgOptions::default()
+                    },
                     CpgParams::default(),
                     &self.spec,
                 )

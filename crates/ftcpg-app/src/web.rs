@@ -65,6 +65,15 @@ impl WebHandle {
         self.request(crate::hook::HookRequest::SetController(choice))
     }
 
+    /// Guards "FL", "FR", … with FT-CPG from the next frame (the models' leg or its mirror).
+    #[wasm_bindgen(js_name = setGuardedLeg)]
+    pub fn set_guarded_leg(&self, leg: &str) -> Result<(), JsValue> {
+        let leg: ftcpg_robot::Leg = leg
+            .parse()
+            .map_err(|e: ftcpg_robot::ParseJointError| JsValue::from_str(&e.to_string()))?;
+        self.request(crate::hook::HookRequest::SetGuardedLeg(leg))
+    }
+
     /// Next frame, runs `ticks` physics ticks back to back and times them: `state().tick_cost`.
     #[wasm_bindgen(js_name = measureTicks)]
     pub fn measure_ticks(&self, ticks: u32) -> Result<(), JsValue> {

@@ -1,5 +1,5 @@
 //! The playground's logic without a window: the bundled π^h walks where the keyboard says,
-//! FT-CPG names a faulty FL leg and walks on,
+//! FT-CPG names a faulty FL leg and walks on (and FR with the same models mirrored),
 //! faults take effect at once, the accumulator keeps physics on its fixed step, and the CPG
 //! lab retunes the open-loop gait.
 #![cfg(not(target_arch = "wasm32"))]
@@ -7,7 +7,7 @@
 use ftcpg_app::{ControllerChoice, Models, Playground};
 use ftcpg_cpg::Gait;
 use ftcpg_env::VelocityCommand;
-use ftcpg_robot::{JointHealth, JointId};
+use ftcpg_robot::{JointHealth, JointId, Leg};
 
 fn run_seconds(p: &mut Playground, seconds: f64) {
     // 60 frames per second of wall clock, as a browser would call it.
@@ -77,6 +77,41 @@ fn ft_cpg_names_a_locked_fl_leg_and_keeps_walking() {
         "walked {:.2} m on three legs",
         end[0] - start[0]
     );
+}
+
+#[test]
+fn ft_cpg_guards_fr_with_the_fl_models_mirrored() {
+    let mut p = Playground::new(Models::bundled());
+    assert_eq!(p.guardable_legs(), Some([Leg::FrontLeft, Leg::FrontRight]));
+    let err = p.set_guarded_leg(Leg::HindLeft).unwrap_err();
+    assert!(err.contains("not HL"), "{err}");
+    assert_eq!(
+        p.guarded_leg(),
+        Some(Leg::FrontLeft),
+        "a refused leg changes nothing"
+    );
+    p.set_guarded_leg(Leg::FrontRight).unwrap();
+    assert_eq!(p.guarded_leg(), Some(Leg::FrontRight));
+    run_seconds(&mut p, 1.0);
+    for joint in ["FR_hip", "FR_thigh", "FR_calf"] {
+        p.set_joint_health(joint.parse().unwrap(), JointHealth::Locked);
+    }
+    p.target_command = VelocityCommand::new(0.4, 0.0, 0.0);
+    let start = p.sim().sensors().base_position;
+    run_seconds(&mut p, 4.0);
+    let (estimate, probabilities) = p.leg_estimate().unwrap();
+    assert_eq!(
+        estimate.to_string(),
+        "(1, 1, 1)",
+        "probabilities {probabilities:?}"
+    );
+    assert!(!p.sim().sensors().fallen());
+    let end = p.sim().sensors().base_position;
+    assert!(end[0] - start[0] > 0.5, "walked {:.2} m", end[0] - start[0]);
+    // Switching controllers and back keeps the guarded leg.
+    p.set_controller(ControllerChoice::Healthy).unwrap();
+    p.set_controller(ControllerChoice::FtCpg).unwrap();
+    assert_eq!(p.guarded_leg(), Some(Leg::FrontRight));
 }
 
 #[test]
