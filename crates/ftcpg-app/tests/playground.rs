@@ -45,25 +45,15 @@ fn the_bundled_policy_walks_where_the_command_says() {
     );
 }
 
-#[test]
-fn ft_cpg_names_a_locked_fl_leg_and_keeps_walking() {
-    let mut p = Playground::new(Models::bundled());
-    run_seconds(&mut p, 1.0);
-    let (estimate, _) = p.leg_estimate().expect("FT-CPG reports its estimate");
-    assert_eq!(
-        p.guarded_leg().map(|l| l.to_string()).as_deref(),
-        Some("FL")
-    );
-    assert!(
-        estimate.is_healthy(),
-        "a healthy leg reads healthy, got {estimate}"
-    );
-    for joint in ["FL_hip", "FL_thigh", "FL_calf"] {
+/// Locks the whole `leg`, walks 4 s at 0.4 m/s: FT-CPG must name it and walk on.
+fn walks_on_three_legs(p: &mut Playground, leg: &str) {
+    for kind in ["hip", "thigh", "calf"] {
+        let joint = format!("{leg}_{kind}");
         p.set_joint_health(joint.parse().unwrap(), JointHealth::Locked);
     }
     p.target_command = VelocityCommand::new(0.4, 0.0, 0.0);
     let start = p.sim().sensors().base_position;
-    run_seconds(&mut p, 4.0);
+    run_seconds(p, 4.0);
     let (estimate, probabilities) = p.leg_estimate().unwrap();
     assert_eq!(
         estimate.to_string(),
@@ -80,6 +70,22 @@ fn ft_cpg_names_a_locked_fl_leg_and_keeps_walking() {
 }
 
 #[test]
+fn ft_cpg_names_a_locked_fl_leg_and_keeps_walking() {
+    let mut p = Playground::new(Models::bundled());
+    run_seconds(&mut p, 1.0);
+    let (estimate, _) = p.leg_estimate().expect("FT-CPG reports its estimate");
+    assert_eq!(
+        p.guarded_leg().map(|l| l.to_string()).as_deref(),
+        Some("FL")
+    );
+    assert!(
+        estimate.is_healthy(),
+        "a healthy leg reads healthy, got {estimate}"
+    );
+    walks_on_three_legs(&mut p, "FL");
+}
+
+#[test]
 fn ft_cpg_guards_fr_with_the_fl_models_mirrored() {
     let mut p = Playground::new(Models::bundled());
     assert_eq!(p.guardable_legs(), Some([Leg::FrontLeft, Leg::FrontRight]));
@@ -93,21 +99,7 @@ fn ft_cpg_guards_fr_with_the_fl_models_mirrored() {
     p.set_guarded_leg(Leg::FrontRight).unwrap();
     assert_eq!(p.guarded_leg(), Some(Leg::FrontRight));
     run_seconds(&mut p, 1.0);
-    for joint in ["FR_hip", "FR_thigh", "FR_calf"] {
-        p.set_joint_health(joint.parse().unwrap(), JointHealth::Locked);
-    }
-    p.target_command = VelocityCommand::new(0.4, 0.0, 0.0);
-    let start = p.sim().sensors().base_position;
-    run_seconds(&mut p, 4.0);
-    let (estimate, probabilities) = p.leg_estimate().unwrap();
-    assert_eq!(
-        estimate.to_string(),
-        "(1, 1, 1)",
-        "probabilities {probabilities:?}"
-    );
-    assert!(!p.sim().sensors().fallen());
-    let end = p.sim().sensors().base_position;
-    assert!(end[0] - start[0] > 0.5, "walked {:.2} m", end[0] - start[0]);
+    walks_on_three_legs(&mut p, "FR");
     // Switching controllers and back keeps the guarded leg.
     p.set_controller(ControllerChoice::Healthy).unwrap();
     p.set_controller(ControllerChoice::FtCpg).unwrap();
