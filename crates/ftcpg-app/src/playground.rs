@@ -139,9 +139,7 @@ impl Playground {
         self.choice
     }
 
-    /// FT-CPG's ẑ and the discriminator's probabilities per joint (hip, thigh, calf ×
-    /// healthy / locked / power loss), when FT-CPG drives.
-    /// The leg the running FT-CPG guards (its fault policy's and discriminator's leg).
+    /// The leg the running FT-CPG guards: its models' leg, or mirrored the other side's.
     pub fn guarded_leg(&self) -> Option<Leg> {
         match &self.controller {
             Active::FtCpg(c) => Some(c.leg()),
@@ -166,13 +164,21 @@ impl Playground {
                  {mirror} — not {leg}"
             ));
         }
+        let before = self.guard_mirrored;
         self.guard_mirrored = leg == mirror;
-        if self.choice == ControllerChoice::FtCpg {
-            self.set_controller(ControllerChoice::FtCpg)?;
+        // Rebuilding would restart the CPG and forget the discriminator's history.
+        if self.choice == ControllerChoice::FtCpg
+            && self.guard_mirrored != before
+            && let Err(e) = self.set_controller(ControllerChoice::FtCpg)
+        {
+            self.guard_mirrored = before;
+            return Err(e);
         }
         Ok(())
     }
 
+    /// FT-CPG's ẑ and the discriminator's probabilities per joint (hip, thigh, calf ×
+    /// healthy / locked / power loss), when FT-CPG drives.
     pub fn leg_estimate(&self) -> Option<(LegState, [[f32; 3]; 3])> {
         match &self.controller {
             Active::FtCpg(c) => Some(c.estimate()),
@@ -265,7 +271,12 @@ impl Playground {
         bytes: &[u8],
         name: &str,
     ) -> Result<String, String> {
+        let guardable = self.guardable_legs();
         self.models.install(role, bytes, name)?;
+        if self.guardable_legs() != guardable {
+            // Models of another leg guard their own leg first.
+            self.guard_mirrored = false;
+        }
         let ft_cpg = self.models.has_ft_cpg();
         let choice = match role {
             ModelRole::Healthy if self.choice == ControllerChoice::FtCpg && ft_cpg => {

@@ -100,6 +100,9 @@ fn ft_cpg_guards_fr_with_the_fl_models_mirrored() {
     assert_eq!(p.guarded_leg(), Some(Leg::FrontRight));
     run_seconds(&mut p, 1.0);
     walks_on_three_legs(&mut p, "FR");
+    // Asking for the leg it already guards keeps the controller and what it has seen.
+    p.set_guarded_leg(Leg::FrontRight).unwrap();
+    assert_eq!(p.leg_estimate().unwrap().0.to_string(), "(1, 1, 1)");
     // Switching controllers and back keeps the guarded leg.
     p.set_controller(ControllerChoice::Healthy).unwrap();
     p.set_controller(ControllerChoice::FtCpg).unwrap();

@@ -5,10 +5,7 @@ use std::collections::VecDeque;
 
 use ftcpg_cpg::{CpgParams, Oscillators};
 use ftcpg_env::layout::{FAULT_ACTION_DIM, FAULT_OBS_DIM, HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM};
-use ftcpg_env::mirror::{
-    mirror_fault_action, mirror_fault_observation, mirror_healthy_action,
-    mirror_healthy_observation, mirror_phases,
-};
+use ftcpg_env::mirror::{mirror_command, mirror_joints, mirror_oscillators, mirror_sensors};
 use ftcpg_env::{CpgActuator, VelocityCommand};
 use ftcpg_nn::Network;
 use ftcpg_robot::{JointId, JointKind, Leg, LegState, NUM_JOINTS, RobotHealth, RobotSpec};
@@ -28,7 +25,7 @@ pub enum LegStateSource {
     Discriminator(Network),
 }
 
-/// The paper's ablations (Tables I and II) as switches.
+/// The paper's ablations (Tables I and II) as switches, and the mirror.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct FtCpgOptions {
     /// Use π^f's residual joint positions Δq (off: "No-Residual joint position").
@@ -36,9 +33,8 @@ pub struct FtCpgOptions {
     /// Use π^f's CPG offsets (off: "No-Fault CPG input").
     pub fault_cpg: bool,
     /// π^f and the discriminator were trained for the mirror-image leg (FL's serving FR, HR's
-    /// HL): the whole controller, π^h included, sees the world through [`ftcpg_env::mirror`]
-    /// and its actions come back the same way, and the CPG starts at the mirrored phases, so
-    /// the policies meet the situations they were trained in.
+    /// HL): the whole controller, CPG included, runs for the robot's mirror image
+    /// ([`ftcpg_env::mirror`]), so the policies meet the situations they were trained in.
     pub mirrored: bool,
 }
 
@@ -64,8 +60,9 @@ pub struct FtCpg {
     estimate: LegState,
     /// The discriminator's probabilities per joint (healthy, locked, power loss).
     probabilities: [[f32; 3]; 3],
-    /// The last s^h, as the discriminator sees them (mirrored if the models are).
     history: VecDeque<[f32; HEALTHY_OBS_DIM]>,
+    /// Mirrored: the CPG as the robot's own, for display (the actuator's is the mirror image's).
+    shown: Option<Oscillators>,
 }
 
 impl FtCpg {
@@ -105,9 +102,20 @@ impl FtCpg {
             estimate: LegState::HEALTHY,
             probabilities: [[1.0, 0.0, 0.0]; 3],
             history: VecDeque::with_capacity(DISCRIMINATOR_HISTORY),
+            shown: None,
         };
         controller.reset();
         Ok(controller)
+    }
+
+    /// Refreshes the displayed CPG of a mirrored controller.
+    fn show_cpg(&mut self) {
+        if self.options.mirrored {
+            self.shown = Some(mirror_oscillators(
+                self.actuator.oscillators(),
+                self.actuator.params(),
+            ));
+        }
     }
 
     /// The leg state the controller acts on (ẑ), and the discriminator's probabilities.
@@ -185,12 +193,8 @@ impl Controller for FtCpg {
     }
 
     fn reset(&mut self) {
-        if self.options.mirrored {
-            let phases = mirror_phases(self.actuator.params().gait.phase_offsets());
-            self.actuator.reset_at_phases(phases);
-        } else {
-            self.actuator.reset();
-        }
+        self.actuator.reset();
+        self.show_cpg();
         self.history.clear();
         self.estimate = LegState::HEALTHY;
         self.probabilities = [[1.0, 0.0, 0.0]; 3];
@@ -201,45 +205,46 @@ impl Controller for FtCpg {
     }
 
     fn update(&mut self, sensors: &Sensors, command: VelocityCommand) -> Result<(), ControlError> {
-        let mirrored = self.options.mirrored;
-        let s_h = self.actuator.healthy_observation(sensors, command);
-        let seen = if mirrored {
-            mirror_healthy_observation(&s_h, self.actuator.params())
+        let mirrored_sensors;
+        let (sensors, command) = if self.options.mirrored {
+            mirrored_sensors = mirror_sensors(sensors);
+            (&mirrored_sensors, mirror_command(command))
         } else {
-            s_h
+            (sensors, command)
         };
+        let s_h = self.actuator.healthy_observation(sensors, command);
         if self.history.len() == DISCRIMINATOR_HISTORY {
             self.history.pop_front();
         }
-        self.history.push_back(seen);
+        self.history.push_back(s_h);
         let healthy: [f32; HEALTHY_ACTION_DIM] =
-            to_array(self.healthy.run(&seen)?, "healthy policy")?;
-        let healthy = if mirrored {
-            mirror_healthy_action(&healthy)
-        } else {
-            healthy
-        };
+            to_array(self.healthy.run(&s_h)?, "healthy policy")?;
         self.estimate = self.estimate_leg_state()?;
         let s_f = self
             .actuator
             .fault_observation(sensors, command, self.estimate);
-        let fault: [f32; FAULT_ACTION_DIM] = if mirrored {
-            let seen = mirror_fault_observation(&s_f, self.actuator.params());
-            mirror_fault_action(&to_array(self.fault.run(&seen)?, "fault policy")?)
-        } else {
-            to_array(self.fault.run(&s_f)?, "fault policy")?
-        };
+        let fault: [f32; FAULT_ACTION_DIM] = to_array(self.fault.run(&s_f)?, "fault policy")?;
         let fault = masked_fault_action(&fault, self.estimate, self.options);
         self.actuator.set_actions(&healthy, Some(&fault));
         Ok(())
     }
 
     fn joint_targets(&mut self, dt: f32) -> [f32; NUM_JOINTS] {
-        self.actuator.joint_targets(dt)
+        let q = self.actuator.joint_targets(dt);
+        if self.options.mirrored {
+            self.show_cpg();
+            mirror_joints(&q)
+        } else {
+            q
+        }
     }
 
     fn cpg(&self) -> (&CpgParams, &Oscillators) {
-        (self.actuator.params(), self.actuator.oscillators())
+        let shown = self.shown.as_ref();
+        (
+            self.actuator.params(),
+            shown.unwrap_or(self.actuator.oscillators()),
+        )
     }
 }
 

@@ -70,19 +70,25 @@ fn a_healthy_estimate_masks_the_fault_policy_out() {
     assert_eq!(probabilities[2], [0.0, 1.0, 0.0]);
 }
 
+/// A one-layer network whose outputs move with its inputs.
+fn sensitive_net(inputs: usize, outputs: usize) -> Network {
+    let w = MlpWeights::single_layer(inputs, 0.02, vec![0.0; outputs]);
+    Network::from_nnef(&write_nnef(&w).unwrap()).unwrap()
+}
+
 #[test]
 fn a_mirrored_controller_on_the_mirror_leg_walks_the_mirror_image() {
     let spec = RobotSpec::go1();
-    let controller = |leg, mirrored| {
+    let controller = |leg, mirrored, oracle: bool| {
+        let source = if oracle {
+            LegStateSource::Oracle
+        } else {
+            LegStateSource::Discriminator(sensitive_net(730, 9))
+        };
         FtCpg::new(
-            net(73, vec![0.1; 12]),
-            net(
-                106,
-                (0..24)
-                    .map(|i| 0.3 * ((i % 7) as f32 - 3.0) / 3.0)
-                    .collect(),
-            ),
-            LegStateSource::Oracle,
+            sensitive_net(73, 12),
+            sensitive_net(106, 24),
+            source,
             leg,
             FtCpgOptions {
                 mirrored,
@@ -93,12 +99,14 @@ fn a_mirrored_controller_on_the_mirror_leg_walks_the_mirror_image() {
         )
         .unwrap()
     };
-    let walk = |leg: Leg, mirrored, command| {
+    let walk = |leg: Leg, mirrored, oracle, command| {
         let mut sim = Simulation::new(spec.clone(), SimConfig::default(), 3).unwrap();
         sim.set_joint_health(JointId::new(leg, JointKind::Thigh), JointHealth::PowerLoss);
-        let mut c = controller(leg, mirrored);
+        let mut c = controller(leg, mirrored, oracle);
         let mut targets = Vec::new();
-        for _ in 0..25 {
+        // 8 updates: these networks feed back hard, and once a foot lands a step apart the
+        // two walks part ways as any chaotic pair would.
+        for _ in 0..8 {
             c.observe_faults(sim.health());
             c.update(sim.sensors(), command).unwrap();
             for _ in 0..4 {
@@ -107,33 +115,34 @@ fn a_mirrored_controller_on_the_mirror_leg_walks_the_mirror_image() {
                 targets.push(t);
             }
         }
-        targets
+        (targets, c.estimate().0)
     };
-    let direct = walk(Leg::FrontLeft, false, VelocityCommand::new(0.3, 0.2, 0.3));
-    let mirrored = walk(Leg::FrontRight, true, VelocityCommand::new(0.3, -0.2, -0.3));
-    let mut worst = 0.0f32;
-    for (a, b) in direct.iter().zip(&mirrored) {
-        for (x, y) in mirror_joints(a).iter().zip(b) {
-            worst = worst.max((x - y).abs());
-        }
-    }
-    // Not bit for bit: the physics is mirror-symmetric only up to rounding (a foot lands a
-    // step apart now and then), and eq. (3)'s coupling weighs phases by r_x + r_y, which the
-    // mirror does not keep.
-    assert!(worst < 0.05, "targets differ by up to {worst} rad");
-    // The same controller unmirrored on FR does something else.
-    let unmirrored = walk(
-        Leg::FrontRight,
-        false,
+    let worst = |a: &[[f32; 12]], b: &[[f32; 12]]| {
+        a.iter()
+            .zip(b)
+            .flat_map(|(x, y)| mirror_joints(x).into_iter().zip(*y))
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0f32, f32::max)
+    };
+    let (ahead, mirrored_command) = (
+        VelocityCommand::new(0.3, 0.2, 0.3),
         VelocityCommand::new(0.3, -0.2, -0.3),
     );
-    let apart = direct
-        .iter()
-        .zip(&unmirrored)
-        .flat_map(|(a, b)| mirror_joints(a).into_iter().zip(*b))
-        .map(|(x, y)| (x - y).abs())
-        .fold(0.0f32, f32::max);
-    assert!(apart > 0.2, "{apart}");
+    for oracle in [true, false] {
+        let (direct, direct_estimate) = walk(Leg::FrontLeft, false, oracle, ahead);
+        let (mirrored, estimate) = walk(Leg::FrontRight, true, oracle, mirrored_command);
+        // Up to rounding in the physics.
+        let apart = worst(&direct, &mirrored);
+        assert!(
+            apart < 1e-4,
+            "oracle {oracle}: targets differ by up to {apart} rad"
+        );
+        assert_eq!(direct_estimate, estimate, "oracle {oracle}");
+        // The same controller unmirrored on FR does something else.
+        let (unmirrored, _) = walk(Leg::FrontRight, false, oracle, mirrored_command);
+        let apart = worst(&direct, &unmirrored);
+        assert!(apart > 0.2, "oracle {oracle}: {apart}");
+    }
 }
 
 #[test]

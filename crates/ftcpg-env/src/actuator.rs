@@ -56,12 +56,7 @@ impl CpgActuator {
 
     /// Back to rest at the gait's phases, with zero last actions.
     pub fn reset(&mut self) {
-        self.reset_at_phases(self.params.gait.phase_offsets());
-    }
-
-    /// Back to rest at the given phases (FL, FR, HL, HR), with zero last actions.
-    pub fn reset_at_phases(&mut self, theta: [f32; 4]) {
-        self.oscillators = Oscillators::new(&self.params, theta);
+        self.oscillators = Oscillators::at_gait(&self.params);
         self.last_action = [0.0; HEALTHY_ACTION_DIM];
         self.last_fault_action = [0.0; FAULT_ACTION_DIM];
         self.set_actions(&[0.0; HEALTHY_ACTION_DIM], None);

@@ -160,11 +160,11 @@ impl EnvConfig {
                 "must be a probability",
             );
         }
-        if !(0.0..1.0).contains(&c.single_axis_min_fraction) {
+        if !(0.0..=1.0).contains(&c.single_axis_min_fraction) {
             return range(
                 "commands.single_axis_min_fraction",
                 c.single_axis_min_fraction.to_string(),
-                "must be within [0, 1)",
+                "must be a fraction within [0, 1]",
             );
         }
         if !(c.resample_seconds.is_finite() && c.resample_seconds > 0.0) {

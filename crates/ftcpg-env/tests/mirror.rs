@@ -1,13 +1,9 @@
-//! The sagittal mirror agrees with the physics and with the CPG: a robot driven with the
-//! mirrored targets moves as the mirror image, and mirrored oscillators step to mirrored feet.
+//! The sagittal mirror agrees with the physics: a robot driven with mirrored joint targets
+//! reads the mirrored sensors; and mirrored oscillators place mirrored feet.
 
-use ftcpg_cpg::{CpgParams, Drive, Oscillators, foot_targets, joint_targets};
-use ftcpg_env::layout::{self, FAULT_OBS_DIM, HEALTHY_OBS_DIM};
-use ftcpg_env::mirror::{
-    mirror_fault_action, mirror_fault_observation, mirror_healthy_action,
-    mirror_healthy_observation, mirror_joints,
-};
-use ftcpg_env::{CpgActuator, VelocityCommand, healthy_modulation};
+use ftcpg_cpg::{CpgParams, Oscillators, foot_targets, joint_targets};
+use ftcpg_env::VelocityCommand;
+use ftcpg_env::mirror::{mirror_command, mirror_joints, mirror_oscillators, mirror_sensors};
 use ftcpg_robot::{Leg, RobotSpec};
 use ftcpg_sim::reference::reference_trot;
 use ftcpg_sim::{SimConfig, Simulation, SplitMix64};
@@ -20,117 +16,85 @@ fn close(a: &[f32], b: &[f32], tol: f32, what: &str) {
 
 #[test]
 fn every_mirror_is_its_own_inverse() {
-    let params = CpgParams::default();
-    let mut rng = SplitMix64::new(4);
-    let o: [f32; FAULT_OBS_DIM] = core::array::from_fn(|_| rng.range(-2.0, 2.0));
-    let twice = mirror_fault_observation(&mirror_fault_observation(&o, &params), &params);
-    close(&twice, &o, 1e-6, "s^f");
-    let h: [f32; HEALTHY_OBS_DIM] = core::array::from_fn(|i| o[i]);
-    let twice = mirror_healthy_observation(&mirror_healthy_observation(&h, &params), &params);
-    close(&twice, &h, 1e-6, "s^h");
-    let a: [f32; 24] = core::array::from_fn(|i| o[i]);
-    assert_eq!(mirror_fault_action(&mirror_fault_action(&a)), a);
-    let a: [f32; 12] = core::array::from_fn(|i| o[i]);
-    assert_eq!(mirror_healthy_action(&mirror_healthy_action(&a)), a);
-    // Z names the faulty leg's own joints and is left alone.
-    let m = mirror_fault_observation(&o, &params);
-    assert_eq!(m[layout::LEG_STATE], o[layout::LEG_STATE]);
+    let spec = RobotSpec::go1();
+    let mut sim = Simulation::new(spec, SimConfig::default(), 2).unwrap();
+    for step in 0..50 {
+        sim.step(&reference_trot(step as f32 * 0.005));
+    }
+    let s = *sim.sensors();
+    assert_eq!(mirror_sensors(&mirror_sensors(&s)), s);
+    assert_ne!(mirror_sensors(&s), s);
+    let c = VelocityCommand::new(0.1, 0.2, 0.3);
+    assert_eq!(mirror_command(mirror_command(c)), c);
+    assert_eq!(mirror_command(c), VelocityCommand::new(0.1, -0.2, -0.3));
+    let q: [f32; 12] = core::array::from_fn(|i| i as f32);
+    assert_eq!(mirror_joints(&q)[..6], [-3.0, 4.0, 5.0, -0.0, 1.0, 2.0]);
+    assert_eq!(mirror_joints(&mirror_joints(&q)), q);
+}
+
+/// Σ|a − b| against Σ|b| over a run, per component.
+#[derive(Default)]
+struct Budget {
+    error: Vec<f32>,
+    size: Vec<f32>,
+}
+
+impl Budget {
+    fn add(&mut self, a: &[f32], b: &[f32]) {
+        self.error.resize(a.len(), 0.0);
+        self.size.resize(a.len(), 0.0);
+        for (i, (x, y)) in a.iter().zip(b).enumerate() {
+            self.error[i] += (x - y).abs();
+            self.size[i] += y.abs();
+        }
+    }
+
+    fn check(&self, share: f32, what: &str) {
+        for (i, (e, s)) in self.error.iter().zip(&self.size).enumerate() {
+            assert!(*e <= share * s, "{what}[{i}]: {e} of {s}");
+        }
+    }
 }
 
 #[test]
-fn a_robot_driven_with_mirrored_targets_moves_as_the_mirror_image() {
+fn a_robot_driven_with_mirrored_targets_reads_the_mirrored_sensors() {
     let spec = RobotSpec::go1();
     let mut a = Simulation::new(spec.clone(), SimConfig::default(), 1).unwrap();
-    let mut b = Simulation::new(spec.clone(), SimConfig::default(), 1).unwrap();
-    let params = CpgParams::default();
-    let actuator = CpgActuator::new(params, &spec);
-    let command = VelocityCommand::new(0.3, 0.2, 0.4);
-    let mirrored = VelocityCommand::new(0.3, -0.2, -0.4);
-    // Σ|mirrored A − B| and Σ|B| per quantity: contacts land a step apart now and then, which
-    // shows as velocity spikes, so velocities are compared on the whole run.
-    let rates = [layout::BASE_ANGULAR_VELOCITY, layout::JOINT_VELOCITIES];
-    let mut error = [0.0f32; 2];
-    let mut size = [0.0f32; 2];
+    let mut b = Simulation::new(spec, SimConfig::default(), 1).unwrap();
+    // Contacts land a step apart now and then, which shows as spikes in the rates: those are
+    // compared over the whole run, component by component.
+    let (mut angular, mut linear, mut joint_rates) =
+        (Budget::default(), Budget::default(), Budget::default());
     let mut contact_mismatches = 0;
     for step in 0..300 {
-        // A trot with an asymmetric sideways lean, so every mirrored quantity moves.
+        // A trot with an asymmetric sideways lean, so that every mirrored quantity moves.
         let mut q = reference_trot(step as f32 * 0.005);
         q[0] += 0.15;
         q[6] += 0.1;
         a.step(&q);
         b.step(&mirror_joints(&q));
-        let oa = actuator.healthy_observation(a.sensors(), command);
-        let ob = actuator.healthy_observation(b.sensors(), mirrored);
-        let seen = mirror_healthy_observation(&oa, &params);
-        for range in [
-            layout::PROJECTED_GRAVITY,
-            layout::COMMAND,
-            layout::JOINT_POSITIONS,
-        ] {
-            close(
-                &seen[range.clone()],
-                &ob[range],
-                5e-3,
-                &format!("step {step}"),
-            );
-        }
-        for (k, range) in rates.iter().enumerate() {
-            for (x, y) in seen[range.clone()].iter().zip(&ob[range.clone()]) {
-                error[k] += (x - y).abs();
-                size[k] += y.abs();
-            }
-        }
-        contact_mismatches += usize::from(seen[layout::FOOT_CONTACTS] != ob[layout::FOOT_CONTACTS]);
+        let (seen, sb) = (mirror_sensors(a.sensors()), *b.sensors());
+        let at = format!("step {step}");
+        close(&seen.q, &sb.q, 5e-3, &at);
+        close(&seen.projected_gravity, &sb.projected_gravity, 5e-3, &at);
+        close(&seen.base_orientation, &sb.base_orientation, 5e-3, &at);
+        close(&seen.base_position, &sb.base_position, 5e-3, &at);
+        angular.add(&seen.base_angular_velocity, &sb.base_angular_velocity);
+        linear.add(&seen.base_linear_velocity, &sb.base_linear_velocity);
+        joint_rates.add(&seen.qd, &sb.qd);
+        contact_mismatches += usize::from(seen.foot_contacts != sb.foot_contacts);
     }
-    for k in 0..2 {
-        assert!(
-            error[k] < 0.05 * size[k],
-            "{:?}: {} of {}",
-            rates[k],
-            error[k],
-            size[k]
-        );
-    }
+    angular.check(0.05, "angular velocity");
+    linear.check(0.05, "linear velocity");
+    joint_rates.check(0.1, "joint velocities");
     assert!(contact_mismatches < 15, "{contact_mismatches} of 300 steps");
-    let moved = a.sensors().base_angular_velocity;
-    assert!(moved[0].abs() > 0.05 && moved[2].abs() > 0.01, "{moved:?}");
-}
-
-#[test]
-fn mirrored_oscillators_step_alike() {
-    let params = CpgParams::default();
-    let mut rng = SplitMix64::new(8);
-    let mut action: [f32; 12] = core::array::from_fn(|_| rng.range(-1.0, 1.0));
-    // μ_y at the middle of its range: the coupling's amplitude r_x + r_y (eq. 3) is the one
-    // term the mirror does not keep, since it reflects r_y.
-    action[4..8].fill(0.0);
-    let mut osc = Oscillators::at_gait(&params);
-    // The mirror image: legs swapped, which for trot means each starts at the other's phase.
-    let mut mirrored_osc =
-        Oscillators::new(&params, Leg::ALL.map(|l| osc.theta[l.mirror().index()]));
-    let drive = Drive::new(&params, &healthy_modulation(&params, &action), None);
-    let mirrored_drive = Drive::new(
-        &params,
-        &healthy_modulation(&params, &mirror_healthy_action(&action)),
-        None,
+    // Every angular component and the sideways drift moved, so a wrong sign would show.
+    assert!(angular.size.iter().all(|s| *s > 3.0), "{:?}", angular.size);
+    assert!(
+        a.sensors().base_position[1].abs() > 0.005,
+        "{:?}",
+        a.sensors().base_position
     );
-    for _ in 0..200 {
-        osc.step(&params, &drive, 0.005);
-        mirrored_osc.step(&params, &mirrored_drive, 0.005);
-    }
-    close(
-        &seen_cpg(&osc, &params),
-        &mirrored_osc.observation(),
-        1e-4,
-        "CPG state",
-    );
-}
-
-/// The CPG part of s^h, mirrored.
-fn seen_cpg(osc: &Oscillators, params: &CpgParams) -> Vec<f32> {
-    let mut state = [0.0; HEALTHY_OBS_DIM];
-    state[layout::CPG_STATE].copy_from_slice(&osc.observation());
-    mirror_healthy_observation(&state, params)[layout::CPG_STATE].to_vec()
 }
 
 #[test]
@@ -144,20 +108,12 @@ fn mirrored_oscillators_place_mirrored_feet() {
     for i in 0..4 {
         osc.r_x[i] = rng.range(lo, hi);
         osc.r_y[i] = rng.range(lo, hi);
+        osc.r_y_dot[i] = rng.range(-1.0, 1.0);
         osc.theta[i] = rng.range(0.0, core::f32::consts::TAU);
     }
-    let o = seen_cpg(&osc, &params);
-    let part = |k: usize| core::array::from_fn(|i| o[4 * k + i]);
-    let mirrored_osc = Oscillators {
-        r_x: part(0),
-        r_x_dot: part(1),
-        r_y: part(2),
-        r_y_dot: part(3),
-        theta: part(4),
-        theta_dot: part(5),
-    };
+    let mirrored = mirror_oscillators(&osc, &params);
     let feet = foot_targets(&params, &osc);
-    let mirrored_feet = foot_targets(&params, &mirrored_osc);
+    let mirrored_feet = foot_targets(&params, &mirrored);
     for l in Leg::ALL {
         let [x, y, z] = feet[l.index()];
         close(
@@ -165,6 +121,10 @@ fn mirrored_oscillators_place_mirrored_feet() {
             &[x, -y, z],
             1e-5,
             "foot",
+        );
+        assert_eq!(
+            mirrored.r_y_dot[l.mirror().index()],
+            -osc.r_y_dot[l.index()]
         );
     }
     let q = joint_targets(&feet, &legs, None);

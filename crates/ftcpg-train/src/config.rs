@@ -230,7 +230,7 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(err.contains("kp"), "{err}");
-        let err = TrainConfig::from_toml("[env.commands]\nsingle_axis_min_fraction = 1.0\n")
+        let err = TrainConfig::from_toml("[env.commands]\nsingle_axis_min_fraction = 1.5\n")
             .unwrap_err()
             .to_string();
         assert!(err.contains("single_axis_min_fraction"), "{err}");

@@ -14,52 +14,52 @@ pub fn load_network(dir: &Path) -> Result<Network> {
     Network::from_nnef(&bytes).with_context(|| format!("bad model {}", path.display()))
 }
 
-/// The leg a model folder's card says it was trained for (none for a card without one).
+/// The leg a model folder's card says it was trained for (none without a card or a leg).
 fn trained_leg(dir: &Path) -> Result<Option<Leg>> {
     let path = dir.join(CARD_FILE);
-    let Ok(text) = std::fs::read_to_string(&path) else {
-        return Ok(None);
+    let text = match std::fs::read_to_string(&path) {
+        Ok(text) => text,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(e).with_context(|| format!("cannot read {}", path.display())),
     };
     let card: serde_json::Value =
         serde_json::from_str(&text).with_context(|| format!("bad card {}", path.display()))?;
-    match card.get("leg").and_then(|l| l.as_str()) {
-        None => Ok(None),
-        Some(code) => code
-            .parse::<Leg>()
-            .map(Some)
-            .map_err(|e| anyhow::anyhow!("bad leg in {}: {e}", path.display())),
-    }
+    card.get("leg")
+        .and_then(|l| l.as_str())
+        .map(|code| code.parse::<Leg>())
+        .transpose()
+        .with_context(|| format!("bad leg in {}", path.display()))
 }
 
-/// Whether π^f (and the discriminator) serve `leg` through the sagittal mirror: a model
-/// trained for FL serves FL directly and FR mirrored, and no other leg.
+/// Whether π^f and the discriminator serve `leg` through the sagittal mirror: models trained
+/// for FL serve FL directly and FR mirrored, and no other leg. The leg comes from whichever
+/// card names one; two that disagree are refused.
 pub fn serves_mirrored(
     fault_dir: &Path,
     discriminator_dir: Option<&Path>,
     leg: Leg,
 ) -> Result<bool> {
-    let Some(trained) = trained_leg(fault_dir)? else {
-        return Ok(false);
-    };
-    if let Some(d) = discriminator_dir
-        && let Some(other) = trained_leg(d)?
-        && other != trained
-    {
-        bail!(
-            "{} is trained for {trained} but {} for {other}",
+    let fault = trained_leg(fault_dir)?;
+    let discriminator = discriminator_dir.map(trained_leg).transpose()?.flatten();
+    let trained = match (fault, discriminator) {
+        (Some(f), Some(d)) if f != d => bail!(
+            "the fault policy is trained for {f} and the discriminator for {d} ({}, {})",
             fault_dir.display(),
-            d.display()
-        );
-    }
+            discriminator_dir.map_or_else(String::new, |d| d.display().to_string())
+        ),
+        (Some(l), _) | (None, Some(l)) => l,
+        (None, None) => return Ok(false),
+    };
     if leg == trained {
         Ok(false)
     } else if leg == trained.mirror() {
         Ok(true)
     } else {
         bail!(
-            "{} is trained for {trained}: it serves {trained} and, mirrored, {} — not {leg}",
-            fault_dir.display(),
-            trained.mirror()
+            "the models are trained for {trained}: they serve {trained} and, mirrored, {} — \
+             not {leg} ({})",
+            trained.mirror(),
+            fault_dir.display()
         )
     }
 }
@@ -94,9 +94,13 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(err.contains("HR"), "{err}");
-        // A folder without a card (or a card without a leg) is taken as it is asked.
+        // The leg comes from whichever card names one; with none, the models serve as asked.
         let bare = folder(None);
-        assert!(!serves_mirrored(bare.path(), Some(fl.path()), Leg::HindLeft).unwrap());
+        assert!(serves_mirrored(bare.path(), Some(fl.path()), Leg::FrontRight).unwrap());
+        assert!(serves_mirrored(bare.path(), Some(fl.path()), Leg::HindLeft).is_err());
+        assert!(!serves_mirrored(bare.path(), None, Leg::HindLeft).unwrap());
+        let legless = folder(Some("{}"));
+        assert!(!serves_mirrored(legless.path(), Some(bare.path()), Leg::HindLeft).unwrap());
         let bad = folder(Some(r#"{"leg": "XX"}"#));
         assert!(serves_mirrored(bad.path(), None, Leg::FrontLeft).is_err());
         let corrupt = folder(Some("{"));
