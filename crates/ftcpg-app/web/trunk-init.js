@@ -24,6 +24,7 @@ export default function initializer() {
             startJob: (token, preset, iterations) => handle.startJob(token, preset, iterations),
             loadJobModel: () => handle.loadJobModel(),
             setController: (name) => handle.setController(name),
+            setGuardedLeg: (leg) => handle.setGuardedLeg(leg),
             measureTicks: (ticks) => handle.measureTicks(ticks),
             panicMessage: () => handle.panicMessage(),
           };
