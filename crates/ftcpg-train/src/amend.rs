@@ -2,12 +2,16 @@
 
 use crate::config::{ConfigError, TrainConfig};
 
-/// What a resumed run may change: how long it trains and what it is shown, not the learner.
-pub const AMENDABLE: [&str; 4] = [
+/// What a resumed run may change: how long it trains, what it is shown, and its step size
+/// (to fine-tune with smaller steps); not its networks, rollouts or rewards.
+pub const AMENDABLE: [&str; 7] = [
     "run.iterations",
     "curriculum",
     "env.commands.single_axis_probability",
     "env.commands.single_axis_min_fraction",
+    "ppo.learning_rate",
+    "ppo.schedule",
+    "ppo.desired_kl",
 ];
 
 /// Dotted keys whose values differ between two TOML trees.
@@ -78,11 +82,20 @@ mod tests {
         assert_eq!(next.env.commands.single_axis_min_fraction, 0.5);
         assert_eq!(next.curriculum.unwrap().start_iteration, 7);
 
-        amended.ppo.learning_rate *= 2.0;
+        amended.ppo.learning_rate = 5e-6;
+        amended.ppo.schedule = crate::ppo::Schedule::Fixed;
+        amended.ppo.desired_kl = 0.002;
+        assert_eq!(stored.amend(&amended).unwrap().ppo, amended.ppo);
+
+        amended.ppo.epochs = 2;
         amended.run.num_envs = 3;
         let err = stored.amend(&amended).unwrap_err().to_string();
         assert!(
-            err.contains("ppo.learning_rate") && err.contains("run.num_envs"),
+            err.contains("ppo.epochs") && err.contains("run.num_envs"),
+            "{err}"
+        );
+        assert!(
+            err.ends_with("these differ: ppo.epochs, run.num_envs"),
             "{err}"
         );
 

@@ -172,10 +172,17 @@ impl Run {
             )?),
             None => None,
         };
+        let mut ppo = checkpoint.ppo;
+        if config.ppo.learning_rate != stored.ppo.learning_rate {
+            // An amended learning rate is where the step size restarts; otherwise the adaptive
+            // schedule goes on from the one it reached.
+            ppo.learning_rate = config.ppo.learning_rate;
+        }
+        ppo.config = config.ppo.clone();
         Ok(Self {
             config,
             dir: dir.to_path_buf(),
-            ppo: checkpoint.ppo,
+            ppo,
             prior_seconds: checkpoint.wall_seconds,
             curriculum,
         })

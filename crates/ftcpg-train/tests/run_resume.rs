@@ -4,6 +4,7 @@ use std::sync::atomic::AtomicBool;
 
 use ftcpg_train::checkpoint::Checkpoint;
 use ftcpg_train::config::TrainConfig;
+use ftcpg_train::ppo::Schedule;
 use ftcpg_train::runner::{CHECKPOINT_FILE, METRICS_FILE, Run, StopReason};
 
 fn tiny_config() -> TrainConfig {
@@ -52,5 +53,41 @@ fn a_run_saves_resumes_and_refuses_corrupt_checkpoints() {
     std::fs::write(&path, &bytes[..bytes.len() / 2]).unwrap();
     let err = Checkpoint::load(&path).unwrap_err().to_string();
     assert!(err.contains("corrupt"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_resumed_run_fine_tunes_with_an_amended_step_size() {
+    let dir = std::env::temp_dir().join(format!("ftcpg-fine-tune-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let stop = AtomicBool::new(false);
+    let mut run = Run::start(tiny_config(), &dir).unwrap();
+    run.train(None, &stop, |_, _| {}).unwrap();
+    let adapted = run.ppo.learning_rate;
+    assert_ne!(
+        adapted,
+        tiny_config().ppo.learning_rate,
+        "the schedule adapted"
+    );
+
+    // Unamended, the adaptive schedule goes on from the rate it reached.
+    let mut same = tiny_config();
+    same.run.iterations = 3;
+    assert_eq!(
+        Run::resume_amended(&dir, &same).unwrap().ppo.learning_rate,
+        adapted
+    );
+
+    let mut fine = same.clone();
+    fine.ppo.learning_rate = 5e-6;
+    fine.ppo.schedule = Schedule::Fixed;
+    let mut resumed = Run::resume_amended(&dir, &fine).unwrap();
+    assert_eq!(resumed.ppo.config, fine.ppo);
+    resumed.train(None, &stop, |_, _| {}).unwrap();
+    assert_eq!(resumed.ppo.iteration, 3);
+    assert_eq!(resumed.ppo.learning_rate, 5e-6, "a fixed schedule keeps it");
+    let again = Run::resume(&dir).unwrap();
+    assert_eq!(again.ppo.config.schedule, Schedule::Fixed);
+    assert_eq!(again.ppo.learning_rate, 5e-6);
     std::fs::remove_dir_all(&dir).unwrap();
 }
