@@ -12,7 +12,6 @@ use ftcpg_sim::TerrainKind;
 use ftcpg_train::checkpoint::write_atomic;
 use ftcpg_train::eval::{EvalSpec, evaluate, trace};
 
-use crate::export::CARD_FILE;
 use crate::model_dir::{load_network, serves_mirrored};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -227,26 +226,13 @@ pub fn eval(args: &EvalArgs) -> Result<()> {
             _ => args.model.as_ref(),
         }
         .context("--update-card needs a model folder")?;
-        let path = dir.join(CARD_FILE);
-        let text = std::fs::read_to_string(&path)
-            .with_context(|| format!("cannot read {}", path.display()))?;
-        let mut card: serde_json::Value =
-            serde_json::from_str(&text).with_context(|| format!("bad card {}", path.display()))?;
         let command = std::env::args()
             .enumerate()
             .map(|(i, a)| if i == 0 { "ftcpg".to_owned() } else { a })
             .collect::<Vec<_>>()
             .join(" ");
         let entry = serde_json::json!({ "command": command, "report": report, "seconds": seconds });
-        let mut list: Vec<serde_json::Value> = card
-            .get("evaluations")
-            .and_then(|v| v.as_array().cloned())
-            .unwrap_or_default();
-        list.retain(|e| e["command"] != entry["command"]);
-        list.push(entry);
-        card["evaluations"] = serde_json::Value::Array(list);
-        write_atomic(&path, serde_json::to_string_pretty(&card)?.as_bytes())
-            .with_context(|| format!("cannot write {}", path.display()))?;
+        let path = crate::model_dir::record_evaluation(dir, entry)?;
         eprintln!("recorded in {}", path.display());
     }
     if let Some(path) = &args.plot {

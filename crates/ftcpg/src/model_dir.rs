@@ -1,10 +1,12 @@
-//! Model folders as the command line reads them: the network, and the leg its card names.
+//! Model folders as the command line reads them: the network, the leg its card names, and
+//! the evaluations recorded on it.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use ftcpg_nn::Network;
 use ftcpg_robot::Leg;
+use ftcpg_train::checkpoint::write_atomic;
 
 use crate::export::{CARD_FILE, NNEF_FILE};
 
@@ -14,21 +16,46 @@ pub fn load_network(dir: &Path) -> Result<Network> {
     Network::from_nnef(&bytes).with_context(|| format!("bad model {}", path.display()))
 }
 
-/// The leg a model folder's card says it was trained for (none without a card or a leg).
-fn trained_leg(dir: &Path) -> Result<Option<Leg>> {
+/// A model folder's card, or none if it has no card.
+fn read_card(dir: &Path) -> Result<Option<serde_json::Value>> {
     let path = dir.join(CARD_FILE);
     let text = match std::fs::read_to_string(&path) {
         Ok(text) => text,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
         Err(e) => return Err(e).with_context(|| format!("cannot read {}", path.display())),
     };
-    let card: serde_json::Value =
+    let card =
         serde_json::from_str(&text).with_context(|| format!("bad card {}", path.display()))?;
+    Ok(Some(card))
+}
+
+/// The leg a model folder's card says it was trained for (none without a card or a leg).
+fn trained_leg(dir: &Path) -> Result<Option<Leg>> {
+    let Some(card) = read_card(dir)? else {
+        return Ok(None);
+    };
     card.get("leg")
         .and_then(|l| l.as_str())
         .map(|code| code.parse::<Leg>())
         .transpose()
-        .with_context(|| format!("bad leg in {}", path.display()))
+        .with_context(|| format!("bad leg in {}", dir.join(CARD_FILE).display()))
+}
+
+/// Adds `entry` (with a `command`) to the card's `evaluations`, replacing one of the same
+/// command; returns the card's path.
+pub fn record_evaluation(dir: &Path, entry: serde_json::Value) -> Result<PathBuf> {
+    let path = dir.join(CARD_FILE);
+    let mut card = read_card(dir)?.with_context(|| format!("{} is missing", path.display()))?;
+    let mut list: Vec<serde_json::Value> = card
+        .get("evaluations")
+        .and_then(|v| v.as_array().cloned())
+        .unwrap_or_default();
+    list.retain(|e| e["command"] != entry["command"]);
+    list.push(entry);
+    card["evaluations"] = serde_json::Value::Array(list);
+    write_atomic(&path, serde_json::to_string_pretty(&card)?.as_bytes())
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(path)
 }
 
 /// Whether π^f and the discriminator serve `leg` through the sagittal mirror: models trained
@@ -105,5 +132,29 @@ mod tests {
         assert!(serves_mirrored(bad.path(), None, Leg::FrontLeft).is_err());
         let corrupt = folder(Some("{"));
         assert!(serves_mirrored(corrupt.path(), None, Leg::FrontLeft).is_err());
+    }
+
+    #[test]
+    fn an_evaluation_replaces_the_one_with_its_command_and_keeps_the_rest() {
+        let dir = folder(Some(
+            r#"{"leg": "HR", "evaluations": [{"command": "a", "n": 1}]}"#,
+        ));
+        let entry = |command: &str, n: u32| serde_json::json!({ "command": command, "n": n });
+        record_evaluation(dir.path(), entry("b", 2)).unwrap();
+        record_evaluation(dir.path(), entry("a", 3)).unwrap();
+        let card = read_card(dir.path()).unwrap().unwrap();
+        assert_eq!(card["leg"], "HR");
+        assert_eq!(
+            card["evaluations"],
+            serde_json::json!([{ "command": "b", "n": 2 }, { "command": "a", "n": 3 }])
+        );
+
+        let bare = folder(None);
+        let err = record_evaluation(bare.path(), entry("a", 1)).unwrap_err();
+        assert!(err.to_string().contains("missing"), "{err}");
+        let corrupt = folder(Some("{"));
+        assert!(record_evaluation(corrupt.path(), entry("a", 1)).is_err());
+        let text = std::fs::read_to_string(corrupt.path().join(CARD_FILE)).unwrap();
+        assert_eq!(text, "{", "a corrupt card is left as it was");
     }
 }
