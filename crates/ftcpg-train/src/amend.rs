@@ -2,10 +2,15 @@
 
 use crate::config::{ConfigError, TrainConfig};
 
-/// What a resumed run may change: how long it trains, what it is shown, and its step size
-/// (to fine-tune with smaller steps); not its networks, rollouts or rewards.
-pub const AMENDABLE: [&str; 7] = [
+/// What a resumed run may change: how long it trains, what it is shown, its step size (to
+/// fine-tune with smaller steps) and how many samples an iteration collects and learns from
+/// in how many minibatches (to fine-tune with less noisy gradients); not its networks, its
+/// discounting (γ, λ), its epochs or its rewards.
+pub const AMENDABLE: [&str; 10] = [
     "run.iterations",
+    "run.num_envs",
+    "ppo.steps_per_env",
+    "ppo.minibatches",
     "curriculum",
     "env.commands.single_axis_probability",
     "env.commands.single_axis_min_fraction",
@@ -87,15 +92,24 @@ mod tests {
         amended.ppo.desired_kl = 0.002;
         assert_eq!(stored.amend(&amended).unwrap().ppo, amended.ppo);
 
+        amended.run.num_envs = 512;
+        amended.ppo.steps_per_env = 48;
+        amended.ppo.minibatches = 8;
+        let next = stored.amend(&amended).unwrap();
+        assert_eq!(
+            (
+                next.run.num_envs,
+                next.ppo.steps_per_env,
+                next.ppo.minibatches
+            ),
+            (512, 48, 8)
+        );
+
         amended.ppo.epochs = 2;
-        amended.run.num_envs = 3;
+        amended.env.decimation = 2;
         let err = stored.amend(&amended).unwrap_err().to_string();
         assert!(
-            err.contains("ppo.epochs") && err.contains("run.num_envs"),
-            "{err}"
-        );
-        assert!(
-            err.ends_with("these differ: ppo.epochs, run.num_envs"),
+            err.ends_with("these differ: env.decimation, ppo.epochs"),
             "{err}"
         );
 

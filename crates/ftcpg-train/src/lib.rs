@@ -1,6 +1,7 @@
 //! Training for FT-CPG: hand-written layers with analytic gradients, Adam, PPO, checkpoints.
 
 pub mod amend;
+pub mod average;
 pub mod checkpoint;
 pub mod config;
 pub mod curriculum;

@@ -91,3 +91,29 @@ fn a_resumed_run_fine_tunes_with_an_amended_step_size() {
     assert_eq!(again.ppo.learning_rate, 5e-6);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_resumed_run_may_collect_more_samples_per_iteration() {
+    let dir = std::env::temp_dir().join(format!("ftcpg-bigger-batch-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let stop = AtomicBool::new(false);
+    let mut run = Run::start(tiny_config(), &dir).unwrap();
+    run.train(None, &stop, |_, _| {}).unwrap();
+    let (before, model) = (run.ppo.samples, run.ppo.model.clone());
+    assert_eq!(before, 2 * 4 * 8);
+
+    let mut bigger = tiny_config();
+    bigger.run.iterations = 3;
+    bigger.run.num_envs = 8;
+    bigger.ppo.steps_per_env = 16;
+    bigger.ppo.minibatches = 4;
+    let mut resumed = Run::resume_amended(&dir, &bigger).unwrap();
+    assert_eq!(resumed.ppo.model, model, "the networks go on as saved");
+    resumed.train(None, &stop, |_, _| {}).unwrap();
+    assert_eq!(resumed.ppo.samples, before + 8 * 16);
+    assert_ne!(resumed.ppo.model, model, "it learned from the bigger batch");
+    let again = Run::resume(&dir).unwrap();
+    assert_eq!(again.config.run.num_envs, 8);
+    assert_eq!(again.ppo.config.steps_per_env, 16);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -3,10 +3,11 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use clap::Args;
 use ftcpg_env::FaultSampling;
 use ftcpg_robot::Leg;
+use ftcpg_train::average::average_snapshots;
 use ftcpg_train::checkpoint::{Checkpoint, write_atomic};
 use ftcpg_train::config::TrainConfig;
 use ftcpg_train::discriminator::{
@@ -29,6 +30,17 @@ pub struct ExportArgs {
     /// Model folder to write (e.g. models/healthy).
     #[arg(long)]
     pub out: PathBuf,
+    /// Earlier snapshots of the same run (checkpoint files) to average with the run's
+    /// checkpoint: a policy less tied to the noise of the iteration the run stopped at.
+    #[arg(long = "average", value_name = "CHECKPOINT")]
+    pub average: Vec<PathBuf>,
+}
+
+/// A snapshot that went into an averaged policy.
+#[derive(Serialize)]
+struct AveragedSnapshot {
+    checkpoint: String,
+    iteration: u64,
 }
 
 #[derive(Serialize)]
@@ -55,6 +67,10 @@ struct Card {
     git_revision: String,
     training: Training,
     config: toml::Value,
+    /// The snapshots whose uniform average this policy is (`ftcpg export --average`), the
+    /// run's checkpoint last; empty for a policy exported as trained.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    averaged: Vec<AveragedSnapshot>,
     /// `ftcpg eval --update-card` adds one entry per distinct command.
     evaluations: Vec<serde_json::Value>,
 }
@@ -201,9 +217,29 @@ fn export_discriminator(args: &ExportArgs) -> Result<()> {
 
 pub fn export(args: &ExportArgs) -> Result<()> {
     if args.run.join(DISCRIMINATOR_CHECKPOINT_FILE).exists() {
+        if !args.average.is_empty() {
+            bail!(
+                "{} is a discriminator run: --average averages policy snapshots only",
+                display(&args.run)
+            );
+        }
         return export_discriminator(args);
     }
-    let checkpoint = Checkpoint::load(&args.run.join(CHECKPOINT_FILE))?;
+    let checkpoint_path = args.run.join(CHECKPOINT_FILE);
+    let mut checkpoint = Checkpoint::load(&checkpoint_path)?;
+    let mut averaged = Vec::new();
+    if !args.average.is_empty() {
+        let mut snapshots = Vec::new();
+        for path in args.average.iter().chain([&checkpoint_path]) {
+            let snapshot = Checkpoint::load(path)?;
+            averaged.push(AveragedSnapshot {
+                checkpoint: display(path),
+                iteration: snapshot.ppo.iteration,
+            });
+            snapshots.push(snapshot.ppo);
+        }
+        checkpoint.ppo = average_snapshots(&snapshots)?;
+    }
     let weights = policy_weights(&checkpoint.ppo);
     let nnef = ftcpg_nn::write_nnef(&weights)?;
     // Refuse to write what tract cannot load.
@@ -235,6 +271,7 @@ pub fn export(args: &ExportArgs) -> Result<()> {
             machine: machine(),
         },
         config,
+        averaged,
         evaluations: Vec::new(),
     };
     let card_json = serde_json::to_string_pretty(&card)?;
@@ -247,11 +284,16 @@ pub fn export(args: &ExportArgs) -> Result<()> {
         ],
     )?;
     eprintln!(
-        "wrote {} ({} → {}, iteration {})",
+        "wrote {} ({} → {}, iteration {}{})",
         display(&args.out),
         card.input_dim,
         card.output_dim,
-        card.training.iterations
+        card.training.iterations,
+        if card.averaged.is_empty() {
+            String::new()
+        } else {
+            format!(", the average of {} snapshots", card.averaged.len())
+        }
     );
     Ok(())
 }

@@ -95,3 +95,68 @@ fn bad_configs_models_and_states_are_named() {
     assert_eq!(v["robots_per_state"], 2);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn an_export_averages_snapshots_of_its_run_and_names_a_bad_one() {
+    let dir = std::env::temp_dir().join(format!("ftcpg-cli-average-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let config = dir.join("tiny.toml");
+    std::fs::write(
+        &config,
+        "[run]\nname = \"tiny\"\nnum_envs = 2\niterations = 1\n[ppo]\nhidden = [8]\nsteps_per_env = 4\nepochs = 1\nminibatches = 1\n[env]\nepisode_seconds = 0.1\n",
+    )
+    .unwrap();
+    let run = dir.join("run");
+    let (run_s, config_s) = (run.to_str().unwrap(), config.to_str().unwrap());
+    assert_eq!(ftcpg(&["train", "--config", config_s, "--out", run_s]).0, 0);
+    let first = dir.join("first.bin");
+    std::fs::copy(run.join("checkpoint.bin"), &first).unwrap();
+    assert_eq!(
+        ftcpg(&["train", "--resume", run_s, "--iterations", "2"]).0,
+        0
+    );
+
+    let out = dir.join("model");
+    let (code, err) = ftcpg(&[
+        "export",
+        "--run",
+        run_s,
+        "--average",
+        first.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("the average of 2 snapshots"), "{err}");
+    let card: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("card.json")).unwrap()).unwrap();
+    let iterations: Vec<u64> = card["averaged"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["iteration"].as_u64().unwrap())
+        .collect();
+    assert_eq!(iterations, [1, 2]);
+    assert_eq!(card["training"]["iterations"], 2);
+
+    let corrupt = dir.join("corrupt.bin");
+    std::fs::write(&corrupt, b"not a checkpoint").unwrap();
+    let elsewhere = dir.join("not-written");
+    let (code, err) = ftcpg(&[
+        "export",
+        "--run",
+        run_s,
+        "--average",
+        corrupt.to_str().unwrap(),
+        "--out",
+        elsewhere.to_str().unwrap(),
+    ]);
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("corrupt.bin") && !err.contains("panicked"),
+        "{err}"
+    );
+    assert!(!elsewhere.exists(), "a failed export writes nothing");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
