@@ -230,14 +230,20 @@ pub fn export(args: &ExportArgs) -> Result<()> {
     let mut averaged = Vec::new();
     if !args.average.is_empty() {
         let mut snapshots = Vec::new();
-        for path in args.average.iter().chain([&checkpoint_path]) {
-            let snapshot = Checkpoint::load(path)?;
-            averaged.push(AveragedSnapshot {
-                checkpoint: display(path),
-                iteration: snapshot.ppo.iteration,
-            });
-            snapshots.push(snapshot.ppo);
+        for path in &args.average {
+            snapshots.push(Checkpoint::load(path)?.ppo);
         }
+        snapshots.push(checkpoint.ppo.clone());
+        averaged = args
+            .average
+            .iter()
+            .chain([&checkpoint_path])
+            .zip(&snapshots)
+            .map(|(path, s)| AveragedSnapshot {
+                checkpoint: display(path),
+                iteration: s.iteration,
+            })
+            .collect();
         checkpoint.ppo = average_snapshots(&snapshots)?;
     }
     let weights = policy_weights(&checkpoint.ppo);

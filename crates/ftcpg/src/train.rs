@@ -17,8 +17,9 @@ use ftcpg_train::runner::{COMMANDS_FILE, Run, StopReason};
 #[derive(Args, Debug)]
 pub struct TrainArgs {
     /// Training config (TOML), e.g. configs/healthy.toml. With --resume it amends the run: only
-    /// run.iterations, [curriculum], env.commands.single_axis_* and the step size
-    /// (ppo.learning_rate, schedule, desired_kl) may differ from the config the run started with.
+    /// run.iterations, [curriculum], env.commands.single_axis_*, the step size
+    /// (ppo.learning_rate, schedule, desired_kl) and the batch (run.num_envs,
+    /// ppo.steps_per_env, ppo.minibatches) may differ from the config the run started with.
     #[arg(long, required_unless_present = "resume")]
     pub config: Option<PathBuf>,
     /// Continue the run saved in this folder (its checkpoint, optimiser, normaliser and RNG).
