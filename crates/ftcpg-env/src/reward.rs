@@ -1,5 +1,6 @@
 //! The CPG-RL reward (Bellegarda et al.), which FT-CPG uses unchanged: tracking of v_x, v_y,
-//! ω_z with f(x) = exp(−x²/σ), penalties on v_z, roll/pitch rates and power; all × dt.
+//! ω_z with f(x) = exp(−x²/σ), penalties on v_z, roll/pitch rates and power; all × dt. Beyond
+//! it, an optional one-off penalty for falling (0 by default, as in the paper).
 
 use ftcpg_sim::Sensors;
 use serde::{Deserialize, Serialize};
@@ -21,6 +22,10 @@ pub struct RewardScales {
     pub roll_pitch_rate: f32,
     /// × Σ |τ · q̇|.
     pub power: f32,
+    /// Added once, not × dt, at the step that ends in a fall. The paper has none: a fall only
+    /// ends the episode, which costs the tracking reward of γ's horizon (≈ 2 s), a signal the
+    /// rare falls of a nearly-trained policy barely register in.
+    pub termination: f32,
 }
 
 impl Default for RewardScales {
@@ -33,6 +38,7 @@ impl Default for RewardScales {
             vertical_velocity: -2.0,
             roll_pitch_rate: -0.05,
             power: -0.001,
+            termination: 0.0,
         }
     }
 }
@@ -46,6 +52,7 @@ pub struct RewardTerms {
     pub vertical_velocity: f32,
     pub roll_pitch_rate: f32,
     pub power: f32,
+    pub termination: f32,
 }
 
 impl RewardTerms {
@@ -56,6 +63,7 @@ impl RewardTerms {
             + self.vertical_velocity
             + self.roll_pitch_rate
             + self.power
+            + self.termination
     }
 
     /// `power` is the mean of Σ|τ·q̇| over the physics steps of this policy step.
@@ -76,6 +84,7 @@ impl RewardTerms {
             vertical_velocity: dt * scales.vertical_velocity * v[2] * v[2],
             roll_pitch_rate: dt * scales.roll_pitch_rate * (w[0] * w[0] + w[1] * w[1]),
             power: dt * scales.power * power,
+            termination: if s.fallen() { scales.termination } else { 0.0 },
         }
     }
 }

@@ -81,6 +81,38 @@ fn phase_two_draws_every_leg_state_and_reports_it_in_z() {
 }
 
 #[test]
+fn a_fall_costs_the_termination_penalty_once_and_nothing_by_default() {
+    let powerless = LegState::from_index(26).unwrap();
+    let fall_with = |termination: f32| {
+        let mut config = flat();
+        config.rewards.termination = termination;
+        let mut env = LocomotionEnv::new(config, 4).unwrap();
+        for leg in Leg::ALL {
+            env.set_leg_state(leg, powerless);
+        }
+        let a = forward_action(&config);
+        let mut before = Vec::new();
+        for _ in 0..500 {
+            let out = env.step(&a, None);
+            if out.terminated {
+                return (before, out.terms.termination, out.reward);
+            }
+            before.push(out.terms.termination);
+        }
+        panic!("a robot with every joint powerless did not fall in 10 s");
+    };
+    let (before, penalty, reward) = fall_with(-5.0);
+    assert!(before.iter().all(|t| *t == 0.0), "{before:?}");
+    assert_eq!(penalty, -5.0);
+    let (steps, penalty, reward_without) = fall_with(0.0);
+    assert_eq!((steps.len(), penalty), (before.len(), 0.0));
+    assert!(
+        (reward - reward_without + 5.0).abs() < 1e-5,
+        "{reward} {reward_without}"
+    );
+}
+
+#[test]
 fn vec_env_resets_finished_episodes() {
     let mut config = flat();
     config.episode_seconds = 0.2;

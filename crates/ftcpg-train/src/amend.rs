@@ -4,9 +4,9 @@ use crate::config::{ConfigError, TrainConfig};
 
 /// What a resumed run may change: how long it trains, what it is shown, its step size (to
 /// fine-tune with smaller steps) and how many samples an iteration collects and learns from
-/// in how many minibatches (to fine-tune with less noisy gradients); not its networks, its
-/// discounting (γ, λ), its epochs or its rewards.
-pub const AMENDABLE: [&str; 10] = [
+/// in how many minibatches (to fine-tune with less noisy gradients), and the penalty for a
+/// fall; not its networks, its discounting (γ, λ), its epochs or its other rewards.
+pub const AMENDABLE: [&str; 11] = [
     "run.iterations",
     "run.num_envs",
     "ppo.steps_per_env",
@@ -17,6 +17,7 @@ pub const AMENDABLE: [&str; 10] = [
     "ppo.learning_rate",
     "ppo.schedule",
     "ppo.desired_kl",
+    "env.rewards.termination",
 ];
 
 /// Dotted keys whose values differ between two TOML trees.
@@ -103,6 +104,12 @@ mod tests {
                 next.ppo.minibatches
             ),
             (512, 48, 8)
+        );
+
+        amended.env.rewards.termination = -5.0;
+        assert_eq!(
+            stored.amend(&amended).unwrap().env.rewards.termination,
+            -5.0
         );
 
         amended.ppo.epochs = 2;
