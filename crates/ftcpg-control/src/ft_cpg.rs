@@ -1,8 +1,6 @@
 //! The FT-CPG controller (Section III.C.2 and the deployment rule of Section III.C): π^h and
 //! π^f drive one CPG; a leg-state estimate ẑ masks π^f out whenever it says "healthy".
 
-use std::collections::VecDeque;
-
 use ftcpg_cpg::{CpgParams, Oscillators};
 use ftcpg_env::layout::{FAULT_ACTION_DIM, FAULT_OBS_DIM, HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM};
 use ftcpg_env::mirror::{mirror_command, mirror_joints, mirror_oscillators, mirror_sensors};
@@ -11,10 +9,8 @@ use ftcpg_nn::Network;
 use ftcpg_robot::{JointId, JointKind, Leg, LegState, NUM_JOINTS, RobotHealth, RobotSpec};
 use ftcpg_sim::Sensors;
 
+use crate::estimate::{JointProbabilities, ObservationWindow, check_discriminator};
 use crate::{ControlError, Controller, check_shape};
-
-/// Steps of s^h history the discriminator reads.
-pub const DISCRIMINATOR_HISTORY: usize = 10;
 
 /// Where ẑ comes from.
 #[derive(Clone, Debug)]
@@ -59,8 +55,8 @@ pub struct FtCpg {
     true_state: LegState,
     estimate: LegState,
     /// The discriminator's probabilities per joint (healthy, locked, power loss).
-    probabilities: [[f32; 3]; 3],
-    history: VecDeque<[f32; HEALTHY_OBS_DIM]>,
+    probabilities: JointProbabilities,
+    window: ObservationWindow,
     /// Mirrored: the CPG as the robot's own, for display (the actuator's is the mirror image's).
     shown: Option<Oscillators>,
 }
@@ -83,12 +79,7 @@ impl FtCpg {
         )?;
         check_shape(&fault, "fault policy", FAULT_OBS_DIM, FAULT_ACTION_DIM)?;
         if let LegStateSource::Discriminator(d) = &source {
-            check_shape(
-                d,
-                "discriminator",
-                DISCRIMINATOR_HISTORY * HEALTHY_OBS_DIM,
-                9,
-            )?;
+            check_discriminator(d)?;
         }
         params.validate()?;
         let mut controller = Self {
@@ -101,7 +92,7 @@ impl FtCpg {
             true_state: LegState::HEALTHY,
             estimate: LegState::HEALTHY,
             probabilities: [[1.0, 0.0, 0.0]; 3],
-            history: VecDeque::with_capacity(DISCRIMINATOR_HISTORY),
+            window: ObservationWindow::default(),
             shown: None,
         };
         controller.reset();
@@ -119,7 +110,7 @@ impl FtCpg {
     }
 
     /// The leg state the controller acts on (ẑ), and the discriminator's probabilities.
-    pub fn estimate(&self) -> (LegState, [[f32; 3]; 3]) {
+    pub fn estimate(&self) -> (LegState, JointProbabilities) {
         (self.estimate, self.probabilities)
     }
 
@@ -134,31 +125,8 @@ impl FtCpg {
                 Ok(self.true_state)
             }
             LegStateSource::Discriminator(net) => {
-                // Until 10 steps exist, the oldest one stands in for the missing ones.
-                let oldest = *self.history.front().expect("update pushed one");
-                let mut input = Vec::with_capacity(DISCRIMINATOR_HISTORY * HEALTHY_OBS_DIM);
-                for _ in self.history.len()..DISCRIMINATOR_HISTORY {
-                    input.extend_from_slice(&oldest);
-                }
-                for s in &self.history {
-                    input.extend_from_slice(s);
-                }
-                let logits = net.run(&input)?;
-                let mut state = LegState::HEALTHY;
-                for j in 0..3 {
-                    let l = &logits[3 * j..3 * j + 3];
-                    let max = l.iter().copied().fold(f32::NEG_INFINITY, f32::max);
-                    let e: Vec<f32> = l.iter().map(|v| libm::expf(v - max)).collect();
-                    let sum: f32 = e.iter().sum();
-                    self.probabilities[j] = [e[0] / sum, e[1] / sum, e[2] / sum];
-                    let best = (0..3)
-                        .max_by(|&a, &b| {
-                            self.probabilities[j][a].total_cmp(&self.probabilities[j][b])
-                        })
-                        .unwrap_or(0);
-                    state.0[j] = ftcpg_robot::JointHealth::from_label(best)
-                        .unwrap_or(ftcpg_robot::JointHealth::Healthy);
-                }
+                let (state, probabilities) = self.window.estimate(net)?;
+                self.probabilities = probabilities;
                 Ok(state)
             }
         }
@@ -195,7 +163,7 @@ impl Controller for FtCpg {
     fn reset(&mut self) {
         self.actuator.reset();
         self.show_cpg();
-        self.history.clear();
+        self.window.clear();
         self.estimate = LegState::HEALTHY;
         self.probabilities = [[1.0, 0.0, 0.0]; 3];
     }
@@ -213,10 +181,7 @@ impl Controller for FtCpg {
             (sensors, command)
         };
         let s_h = self.actuator.healthy_observation(sensors, command);
-        if self.history.len() == DISCRIMINATOR_HISTORY {
-            self.history.pop_front();
-        }
-        self.history.push_back(s_h);
+        self.window.push(s_h);
         let healthy: [f32; HEALTHY_ACTION_DIM] =
             to_array(self.healthy.run(&s_h)?, "healthy policy")?;
         self.estimate = self.estimate_leg_state()?;

@@ -10,9 +10,13 @@ use ftcpg_env::{CpgActuator, VelocityCommand};
 use ftcpg_nn::{Network, NnError};
 use ftcpg_robot::{NUM_JOINTS, RobotHealth, RobotSpec};
 
+mod estimate;
 mod ft_cpg;
 pub mod reference;
-pub use ft_cpg::{DISCRIMINATOR_HISTORY, FtCpg, FtCpgOptions, LegStateSource, masked_fault_action};
+pub use estimate::{
+    DISCRIMINATOR_HISTORY, JointProbabilities, ObservationWindow, check_discriminator,
+};
+pub use ft_cpg::{FtCpg, FtCpgOptions, LegStateSource, masked_fault_action};
 use ftcpg_sim::Sensors;
 
 /// Why a controller could not be built or could not act.

@@ -4,9 +4,10 @@ use crate::config::{ConfigError, TrainConfig};
 
 /// What a resumed run may change: how long it trains, what it is shown, its step size (to
 /// fine-tune with smaller steps) and how many samples an iteration collects and learns from
-/// in how many minibatches (to fine-tune with less noisy gradients), and the penalty for a
-/// fall; not its networks, its discounting (γ, λ), its epochs or its other rewards.
-pub const AMENDABLE: [&str; 11] = [
+/// in how many minibatches (to fine-tune with less noisy gradients), the penalty for a fall,
+/// and whether robots see the discriminator's estimate; not its networks, its discounting
+/// (γ, λ), its epochs or its other rewards.
+pub const AMENDABLE: [&str; 12] = [
     "run.iterations",
     "run.num_envs",
     "ppo.steps_per_env",
@@ -18,6 +19,7 @@ pub const AMENDABLE: [&str; 11] = [
     "ppo.schedule",
     "ppo.desired_kl",
     "env.rewards.termination",
+    "estimated_leg_state",
 ];
 
 /// Dotted keys whose values differ between two TOML trees.

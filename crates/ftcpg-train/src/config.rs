@@ -6,6 +6,7 @@ use ftcpg_env::{EnvConfig, EnvConfigError};
 use serde::{Deserialize, Serialize};
 
 use crate::curriculum::CurriculumConfig;
+use crate::estimated::EstimatedLegStateConfig;
 use crate::ppo::{PpoConfig, PpoConfigError};
 
 /// How long and how wide to train, and where progress is saved.
@@ -48,6 +49,8 @@ pub struct TrainConfig {
     pub env: EnvConfig,
     /// Phase 2 only: draw leg states by recent fall rate instead of 1:1:1.
     pub curriculum: Option<CurriculumConfig>,
+    /// Phase 2 only: some robots see the discriminator's ẑ instead of the true Z.
+    pub estimated_leg_state: Option<EstimatedLegStateConfig>,
 }
 
 /// Why a config was refused.
@@ -72,6 +75,12 @@ pub enum ConfigError {
     },
     #[error("bad config: curriculum.{name} = {value}: {reason}")]
     Curriculum {
+        name: &'static str,
+        value: String,
+        reason: &'static str,
+    },
+    #[error("bad config: estimated_leg_state.{name} = {value}: {reason}")]
+    EstimatedLegState {
         name: &'static str,
         value: String,
         reason: &'static str,
@@ -133,6 +142,22 @@ impl TrainConfig {
             }
             if let Some((name, value, reason)) = curriculum.problem() {
                 return Err(ConfigError::Curriculum {
+                    name,
+                    value,
+                    reason,
+                });
+            }
+        }
+        if let Some(estimated) = &self.estimated_leg_state {
+            if self.env.faults == ftcpg_env::FaultSampling::None {
+                return Err(ConfigError::EstimatedLegState {
+                    name: "discriminator",
+                    value: format!("'{}'", estimated.discriminator),
+                    reason: "a leg-state estimate needs phase 2 (env.faults names a leg)",
+                });
+            }
+            if let Some((name, value, reason)) = estimated.problem() {
+                return Err(ConfigError::EstimatedLegState {
                     name,
                     value,
                     reason,
@@ -234,6 +259,20 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(err.contains("single_axis_min_fraction"), "{err}");
+        let err = TrainConfig::from_toml("[estimated_leg_state]\ndiscriminator = \"d.tar\"\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("estimated_leg_state") && err.contains("phase 2"),
+            "{err}"
+        );
+        let phase_two = "[run]\nhealthy_model = \"h.tar\"\n[env]\nfaults = { leg = \"HR\" }\n";
+        let err = TrainConfig::from_toml(&format!(
+            "{phase_two}[estimated_leg_state]\ndiscriminator = \"d.tar\"\nshare = 0.0\n"
+        ))
+        .unwrap_err()
+        .to_string();
+        assert!(err.contains("estimated_leg_state.share"), "{err}");
     }
 
     #[test]

@@ -6,6 +6,7 @@ pub mod checkpoint;
 pub mod config;
 pub mod curriculum;
 pub mod discriminator;
+pub mod estimated;
 pub mod eval;
 pub mod eval_table;
 pub mod export;

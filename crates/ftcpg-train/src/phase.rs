@@ -3,10 +3,12 @@
 use ftcpg_env::layout::{FAULT_ACTION_DIM, FAULT_OBS_DIM, HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM};
 use ftcpg_env::{FaultSampling, VecEnv, VecStep};
 use ftcpg_nn::Network;
+use ftcpg_robot::LegState;
 use rayon::prelude::*;
 
 use crate::config::TrainConfig;
 use crate::curriculum::LegStateCurriculum;
+use crate::estimated::LegStateEstimates;
 use crate::ppo::VecEnvironment;
 
 /// A phase-2 run's own copy of the frozen π^h.
@@ -49,6 +51,8 @@ pub enum PhaseError {
     HealthyPolicy { path: String, reason: String },
     #[error("the fault policy {path}: {reason}")]
     FaultPolicy { path: String, reason: String },
+    #[error("the discriminator {path}: {reason}")]
+    Discriminator { path: String, reason: String },
 }
 
 /// Loads the frozen π^h and checks that it maps s^h (73) to a^h (12).
@@ -76,6 +80,8 @@ pub struct FaultPhaseEnv {
     healthy_obs: Vec<f32>,
     curriculum: Option<LegStateCurriculum>,
     curriculum_active: bool,
+    /// `[estimated_leg_state]`: ẑ of the first robots.
+    estimates: Option<LegStateEstimates>,
 }
 
 impl FaultPhaseEnv {
@@ -87,7 +93,25 @@ impl FaultPhaseEnv {
             healthy_obs,
             curriculum,
             curriculum_active: false,
+            estimates: None,
         }
+    }
+
+    /// The first `robots` environments see ẑ from `discriminator` instead of the true Z.
+    pub fn with_estimates(mut self, discriminator: Network, robots: usize) -> Self {
+        self.envs.healthy_observations(&mut self.healthy_obs);
+        let robots = robots.min(self.envs.len());
+        self.estimates = Some(LegStateEstimates::new(
+            discriminator,
+            robots,
+            &self.healthy_obs,
+        ));
+        self
+    }
+
+    /// ẑ of the robots that see it (empty without `[estimated_leg_state]`).
+    pub fn estimates(&self) -> &[LegState] {
+        self.estimates.as_ref().map_or(&[], |e| e.estimates())
     }
 
     /// Called before each PPO iteration: the curriculum draws leg states from its start on.
@@ -127,9 +151,22 @@ impl VecEnvironment for FaultPhaseEnv {
 
     fn observe(&self, out: &mut [f32]) {
         self.envs.fault_observations(out);
+        if let Some(e) = &self.estimates {
+            e.overwrite(out);
+        }
     }
 
     fn step(&mut self, actions: &[f32]) -> VecStep {
+        let masked;
+        let actions = match &self.estimates {
+            Some(e) => {
+                let mut a = actions.to_vec();
+                e.mask(&mut a);
+                masked = a;
+                &masked
+            }
+            None => actions,
+        };
         self.envs.healthy_observations(&mut self.healthy_obs);
         let net = &self.healthy;
         let healthy: Vec<f32> = self
@@ -141,6 +178,12 @@ impl VecEnvironment for FaultPhaseEnv {
             })
             .collect();
         let step = self.envs.step_fault(&healthy, actions);
+        if let Some(e) = &mut self.estimates {
+            self.envs.healthy_observations(&mut self.healthy_obs);
+            e.observe(&self.healthy_obs, |i| {
+                step.terminated[i] || step.truncated[i]
+            });
+        }
         if let Some(c) = &mut self.curriculum
             && !step.finished.is_empty()
         {

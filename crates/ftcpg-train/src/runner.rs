@@ -12,6 +12,7 @@ use serde::Serialize;
 use crate::checkpoint::{Checkpoint, CheckpointError};
 use crate::config::TrainConfig;
 use crate::curriculum::LegStateCurriculum;
+use crate::estimated::{DISCRIMINATOR_FILE, load_discriminator, read_discriminator};
 use crate::phase::{FaultPhaseEnv, HEALTHY_POLICY_FILE, Phase, load_healthy_policy};
 use crate::ppo::{IterationStats, Ppo, VecEnvironment};
 
@@ -118,11 +119,19 @@ impl Run {
             }
             None => None,
         };
+        let discriminator = config
+            .estimated_leg_state
+            .as_ref()
+            .map(read_discriminator)
+            .transpose()?;
         std::fs::create_dir_all(dir).map_err(io)?;
         crate::checkpoint::write_atomic(&dir.join(CONFIG_FILE), config.to_toml().as_bytes())
             .map_err(io)?;
         if let Some(bytes) = healthy_policy {
             crate::checkpoint::write_atomic(&dir.join(HEALTHY_POLICY_FILE), &bytes).map_err(io)?;
+        }
+        if let Some(bytes) = discriminator {
+            crate::checkpoint::write_atomic(&dir.join(DISCRIMINATOR_FILE), &bytes).map_err(io)?;
         }
         let (obs_dim, act_dim) = phase.dims();
         let ppo = Ppo::new(config.ppo.clone(), obs_dim, act_dim, config.run.seed);
@@ -152,6 +161,7 @@ impl Run {
         let config = match amended {
             Some(amended) => {
                 let config = stored.amend(amended)?;
+                keep_new_discriminator(dir, &config, &stored)?;
                 let path = dir.join(CONFIG_FILE);
                 crate::checkpoint::write_atomic(&path, config.to_toml().as_bytes()).map_err(
                     |source| TrainError::Io {
@@ -227,11 +237,17 @@ impl Run {
                     source,
                 })?;
                 let healthy = load_healthy_policy(&bytes, &path.display().to_string())?;
-                PhaseEnvs::Fault(Box::new(FaultPhaseEnv::new(
-                    envs,
-                    healthy,
-                    self.curriculum.clone(),
-                )))
+                let mut env = FaultPhaseEnv::new(envs, healthy, self.curriculum.clone());
+                if let Some(estimated) = &self.config.estimated_leg_state {
+                    let path = self.dir.join(DISCRIMINATOR_FILE);
+                    let bytes = std::fs::read(&path).map_err(|source| TrainError::Io {
+                        path: path.display().to_string(),
+                        source,
+                    })?;
+                    let net = load_discriminator(&bytes, &path.display().to_string())?;
+                    env = env.with_estimates(net, estimated.robots(run.num_envs));
+                }
+                PhaseEnvs::Fault(Box::new(env))
             }
         };
         let metrics_path = self.dir.join(METRICS_FILE);
@@ -283,6 +299,31 @@ impl Run {
         self.save(self.prior_seconds + clock.elapsed().as_secs_f64())?;
         Ok(reason)
     }
+}
+
+/// An amended `[estimated_leg_state]` that names another discriminator than the run's (or
+/// one the run has no copy of yet): the run keeps a copy of the new one.
+fn keep_new_discriminator(
+    dir: &Path,
+    config: &TrainConfig,
+    stored: &TrainConfig,
+) -> Result<(), TrainError> {
+    let Some(estimated) = &config.estimated_leg_state else {
+        return Ok(());
+    };
+    let path = dir.join(DISCRIMINATOR_FILE);
+    let same = stored
+        .estimated_leg_state
+        .as_ref()
+        .is_some_and(|s| s.discriminator == estimated.discriminator);
+    if same && path.exists() {
+        return Ok(());
+    }
+    let bytes = read_discriminator(estimated)?;
+    crate::checkpoint::write_atomic(&path, &bytes).map_err(|source| TrainError::Io {
+        path: path.display().to_string(),
+        source,
+    })
 }
 
 /// The counts saved beside the checkpoint at `iteration`; fresh ones when there are none and
