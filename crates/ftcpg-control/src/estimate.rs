@@ -59,7 +59,6 @@ impl ObservationWindow {
             input.extend_from_slice(s);
         }
         let logits = net.run(&input)?;
-        let mut state = LegState::HEALTHY;
         let mut probabilities = [[0.0; 3]; 3];
         for (j, p) in probabilities.iter_mut().enumerate() {
             let l = &logits[3 * j..3 * j + 3];
@@ -67,9 +66,35 @@ impl ObservationWindow {
             let e = [0, 1, 2].map(|k| libm::expf(l[k] - max));
             let sum: f32 = e.iter().sum();
             *p = e.map(|x| x / sum);
-            let best = (0..3).max_by(|&a, &b| p[a].total_cmp(&p[b])).unwrap_or(0);
-            state.0[j] = JointHealth::from_label(best).unwrap_or(JointHealth::Healthy);
         }
-        Ok((state, probabilities))
+        Ok((most_probable(&probabilities), probabilities))
+    }
+}
+
+/// The most probable health of each joint.
+pub fn most_probable(probabilities: &JointProbabilities) -> LegState {
+    let mut state = LegState::HEALTHY;
+    for (health, p) in state.0.iter_mut().zip(probabilities) {
+        let best = (0..3).max_by(|&a, &b| p[a].total_cmp(&p[b])).unwrap_or(0);
+        *health = JointHealth::from_label(best).unwrap_or(JointHealth::Healthy);
+    }
+    state
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_joint_takes_its_most_probable_health() {
+        let p = [[0.9, 0.05, 0.05], [0.2, 0.1, 0.7], [0.3, 0.6, 0.1]];
+        assert_eq!(
+            most_probable(&p),
+            LegState([
+                JointHealth::Healthy,
+                JointHealth::PowerLoss,
+                JointHealth::Locked
+            ])
+        );
     }
 }
