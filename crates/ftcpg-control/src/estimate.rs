@@ -16,6 +16,9 @@ pub const DISCRIMINATOR_HISTORY: usize = 10;
 /// Per joint (hip, thigh, calf): probabilities of healthy, locked, power loss.
 pub type JointProbabilities = [[f32; 3]; 3];
 
+/// Every joint surely healthy: ẑ before the discriminator has seen anything.
+pub const HEALTHY_PROBABILITIES: JointProbabilities = [[1.0, 0.0, 0.0]; 3];
+
 /// Checks that `net` maps the flattened window (730) to 9 logits (3 joints × 3).
 pub fn check_discriminator(net: &Network) -> Result<(), ControlError> {
     check_shape(
@@ -33,6 +36,7 @@ pub struct ObservationWindow {
 }
 
 impl ObservationWindow {
+    /// Adds this step's s^h, dropping the oldest once the window is full.
     pub fn push(&mut self, s_h: [f32; HEALTHY_OBS_DIM]) {
         if self.history.len() == DISCRIMINATOR_HISTORY {
             self.history.pop_front();
@@ -48,7 +52,7 @@ impl ObservationWindow {
     /// The discriminator's ẑ and probabilities for this window; healthy while it is empty.
     pub fn estimate(&self, net: &Network) -> Result<(LegState, JointProbabilities), ControlError> {
         let Some(oldest) = self.history.front() else {
-            return Ok((LegState::HEALTHY, [[1.0, 0.0, 0.0]; 3]));
+            return Ok((LegState::HEALTHY, HEALTHY_PROBABILITIES));
         };
         // Until 10 steps exist, the oldest one stands in for the missing ones.
         let mut input = Vec::with_capacity(DISCRIMINATOR_HISTORY * HEALTHY_OBS_DIM);

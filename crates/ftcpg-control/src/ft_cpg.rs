@@ -9,7 +9,9 @@ use ftcpg_nn::Network;
 use ftcpg_robot::{JointId, JointKind, Leg, LegState, NUM_JOINTS, RobotHealth, RobotSpec};
 use ftcpg_sim::Sensors;
 
-use crate::estimate::{JointProbabilities, ObservationWindow, check_discriminator};
+use crate::estimate::{
+    HEALTHY_PROBABILITIES, JointProbabilities, ObservationWindow, check_discriminator,
+};
 use crate::{ControlError, Controller, check_shape};
 
 /// Where ẑ comes from.
@@ -91,7 +93,7 @@ impl FtCpg {
             actuator: CpgActuator::new(params, spec),
             true_state: LegState::HEALTHY,
             estimate: LegState::HEALTHY,
-            probabilities: [[1.0, 0.0, 0.0]; 3],
+            probabilities: HEALTHY_PROBABILITIES,
             window: ObservationWindow::default(),
             shown: None,
         };
@@ -165,7 +167,7 @@ impl Controller for FtCpg {
         self.show_cpg();
         self.window.clear();
         self.estimate = LegState::HEALTHY;
-        self.probabilities = [[1.0, 0.0, 0.0]; 3];
+        self.probabilities = HEALTHY_PROBABILITIES;
     }
 
     fn observe_faults(&mut self, health: RobotHealth) {

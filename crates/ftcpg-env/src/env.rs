@@ -177,7 +177,15 @@ impl LocomotionEnv {
         self.steps += 1;
 
         let s = self.sim.sensors();
-        let terms = RewardTerms::compute(&cfg.rewards, self.command, s, power, cfg.policy_dt());
+        let terminated = s.fallen() || !s.is_finite();
+        let terms = RewardTerms::compute(
+            &cfg.rewards,
+            self.command,
+            s,
+            power,
+            cfg.policy_dt(),
+            terminated,
+        );
         let c = self.command;
         let err = [
             c.vx - s.base_linear_velocity[0],
@@ -187,7 +195,7 @@ impl LocomotionEnv {
         let outcome = StepOutcome {
             reward: terms.total(),
             terms,
-            terminated: s.fallen() || !s.is_finite(),
+            terminated,
             truncated: self.steps >= cfg.episode_steps(),
             tracking_sq_error: err.map(|e| e * e),
         };

@@ -66,13 +66,15 @@ impl RewardTerms {
             + self.termination
     }
 
-    /// `power` is the mean of Σ|τ·q̇| over the physics steps of this policy step.
+    /// `power` is the mean of Σ|τ·q̇| over the physics steps of this policy step; `terminated`
+    /// says this step ends the episode in a fall.
     pub fn compute(
         scales: &RewardScales,
         cmd: VelocityCommand,
         s: &Sensors,
         power: f32,
         dt: f32,
+        terminated: bool,
     ) -> Self {
         let f = |err: f32| libm::expf(-err * err / scales.tracking_sigma);
         let v = s.base_linear_velocity;
@@ -84,7 +86,7 @@ impl RewardTerms {
             vertical_velocity: dt * scales.vertical_velocity * v[2] * v[2],
             roll_pitch_rate: dt * scales.roll_pitch_rate * (w[0] * w[0] + w[1] * w[1]),
             power: dt * scales.power * power,
-            termination: if s.fallen() { scales.termination } else { 0.0 },
+            termination: if terminated { scales.termination } else { 0.0 },
         }
     }
 }

@@ -91,6 +91,7 @@ impl LegStateEstimates {
         estimates
     }
 
+    /// ẑ of each estimated robot, for the observation it sees next.
     pub fn estimates(&self) -> &[LegState] {
         &self.estimates
     }

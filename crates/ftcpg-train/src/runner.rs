@@ -161,7 +161,7 @@ impl Run {
         let config = match amended {
             Some(amended) => {
                 let config = stored.amend(amended)?;
-                keep_new_discriminator(dir, &config, &stored)?;
+                keep_discriminator(dir, &config, &stored, true)?;
                 let path = dir.join(CONFIG_FILE);
                 crate::checkpoint::write_atomic(&path, config.to_toml().as_bytes()).map_err(
                     |source| TrainError::Io {
@@ -171,7 +171,10 @@ impl Run {
                 )?;
                 config
             }
-            None => stored.clone(),
+            None => {
+                keep_discriminator(dir, &stored, &stored, false)?;
+                stored.clone()
+            }
         };
         let curriculum = match config.curriculum {
             Some(c) => Some(load_curriculum(
@@ -301,29 +304,41 @@ impl Run {
     }
 }
 
-/// An amended `[estimated_leg_state]` that names another discriminator than the run's (or
-/// one the run has no copy of yet): the run keeps a copy of the new one.
-fn keep_new_discriminator(
+/// A resumed run's discriminator copy. Amended with `[estimated_leg_state]`, the run takes the
+/// file it names afresh (it may have been replaced in place); when that file is gone, the copy
+/// it already has stands in only if it came from the same path. A plain resume keeps its copy.
+/// Either way the copy must exist before training starts.
+fn keep_discriminator(
     dir: &Path,
     config: &TrainConfig,
     stored: &TrainConfig,
+    amended: bool,
 ) -> Result<(), TrainError> {
     let Some(estimated) = &config.estimated_leg_state else {
         return Ok(());
     };
     let path = dir.join(DISCRIMINATOR_FILE);
-    let same = stored
+    let io = |source| TrainError::Io {
+        path: path.display().to_string(),
+        source,
+    };
+    let same_path = stored
         .estimated_leg_state
         .as_ref()
         .is_some_and(|s| s.discriminator == estimated.discriminator);
-    if same && path.exists() {
-        return Ok(());
+    let named_is_there = Path::new(&estimated.discriminator).exists();
+    if amended && (named_is_there || !same_path) {
+        let bytes = read_discriminator(estimated)?;
+        return crate::checkpoint::write_atomic(&path, &bytes).map_err(io);
     }
-    let bytes = read_discriminator(estimated)?;
-    crate::checkpoint::write_atomic(&path, &bytes).map_err(|source| TrainError::Io {
-        path: path.display().to_string(),
-        source,
-    })
+    if !path.exists() {
+        return Err(io(std::io::Error::new(
+            std::io::ErrorKind::NotFound,
+            "is missing, but the run trains with [estimated_leg_state]: restore it from the run \
+             folder, or resume with --config naming the discriminator",
+        )));
+    }
+    Ok(())
 }
 
 /// The counts saved beside the checkpoint at `iteration`; fresh ones when there are none and

@@ -5,10 +5,10 @@
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
-use ftcpg_control::{DISCRIMINATOR_HISTORY, ObservationWindow};
+use ftcpg_control::DISCRIMINATOR_HISTORY;
 use ftcpg_env::layout::{self, FAULT_ACTION_DIM, FAULT_OBS_DIM, HEALTHY_OBS_DIM};
 use ftcpg_env::{EnvConfig, FaultSampling, VecEnv};
-use ftcpg_nn::{MlpWeights, Network, write_nnef};
+use ftcpg_nn::{DenseLayer, MlpWeights, Network, write_nnef};
 use ftcpg_robot::{JointHealth, Leg, LegState};
 use ftcpg_train::config::TrainConfig;
 use ftcpg_train::estimated::{DISCRIMINATOR_FILE, EstimatedLegStateConfig, LegStateEstimates};
@@ -78,14 +78,14 @@ fn estimated_robots_see_z_hat_and_the_others_the_true_state() {
 }
 
 #[test]
-fn a_healthy_estimate_masks_the_fault_action_out() {
-    let steps = |actions: &[f32]| {
+fn the_mask_follows_each_estimated_robots_z_hat_and_spares_the_others() {
+    let rewards = |said: LegState, actions: &[f32]| {
         let mut env = FaultPhaseEnv::new(
             VecEnv::new(phase_two_env(), 3, 11).unwrap(),
             healthy_policy(),
             None,
         )
-        .with_estimates(saying(LegState::HEALTHY), 3);
+        .with_estimates(saying(said), 2);
         (0..20)
             .map(|_| env.step(actions).rewards)
             .collect::<Vec<_>>()
@@ -93,36 +93,82 @@ fn a_healthy_estimate_masks_the_fault_action_out() {
     let noisy: Vec<f32> = (0..3 * FAULT_ACTION_DIM)
         .map(|i| 0.4 * ((i % 7) as f32 - 3.0) / 3.0)
         .collect();
-    assert_eq!(steps(&noisy), steps(&[0.0; 3 * FAULT_ACTION_DIM]));
+    let zero = [0.0; 3 * FAULT_ACTION_DIM];
+    let robot = |steps: &[Vec<f32>], i: usize| steps.iter().map(|r| r[i]).collect::<Vec<_>>();
+    let (masked, unmasked) = (
+        rewards(LegState::HEALTHY, &noisy),
+        rewards(LegState::HEALTHY, &zero),
+    );
+    for i in 0..2 {
+        assert_eq!(
+            robot(&masked, i),
+            robot(&unmasked, i),
+            "robot {i} is masked"
+        );
+    }
+    assert_ne!(
+        robot(&masked, 2),
+        robot(&unmasked, 2),
+        "robot 2 sees the true Z"
+    );
+    let faulty = LegState([
+        JointHealth::PowerLoss,
+        JointHealth::Healthy,
+        JointHealth::Locked,
+    ]);
+    let (acting, idle) = (rewards(faulty, &noisy), rewards(faulty, &zero));
+    assert_ne!(
+        robot(&acting, 0),
+        robot(&idle, 0),
+        "a faulty ẑ lets a^f through"
+    );
+}
+
+/// A discriminator that reads the hip as locked exactly when the window's oldest s^h starts
+/// with a positive value.
+fn oldest_row_reader() -> Network {
+    let inputs = DISCRIMINATOR_HISTORY * HEALTHY_OBS_DIM;
+    let mut weight = vec![0.0; 9 * inputs];
+    weight[inputs] = 10.0; // output 1 (hip locked) × input 0 (oldest row, first value)
+    let weights = MlpWeights {
+        input_mean: vec![0.0; inputs],
+        input_scale: vec![1.0; inputs],
+        input_clip: 5.0,
+        layers: vec![DenseLayer {
+            inputs,
+            outputs: 9,
+            weight,
+            // Healthy otherwise, not a tie with power loss.
+            bias: vec![1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0],
+        }],
+    };
+    Network::from_nnef(&write_nnef(&weights).unwrap()).unwrap()
 }
 
 #[test]
-fn estimates_follow_the_controllers_window_and_restart_with_an_episode() {
-    let path =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../models/discriminator_HR/policy.nnef.tar");
-    let net = Network::from_nnef(&std::fs::read(path).unwrap()).unwrap();
+fn estimates_read_the_last_ten_steps_and_restart_with_an_episode() {
+    // Two robots; the first value of s^h is +1 at step 0 and at step 12 (robot 1's new
+    // episode), −1 otherwise.
     let obs = |k: usize| -> Vec<f32> {
-        (0..2 * HEALTHY_OBS_DIM)
-            .map(|i| 0.3 * (((i * 7 + k * 13) % 17) as f32 - 8.0) / 8.0)
-            .collect()
+        let mut o = vec![0.0; 2 * HEALTHY_OBS_DIM];
+        o[0] = if k == 0 { 1.0 } else { -1.0 };
+        o[HEALTHY_OBS_DIM] = if k == 0 || k == 12 { 1.0 } else { -1.0 };
+        o
     };
-    let mut estimates = LegStateEstimates::new(net.clone(), 2, &obs(0));
-    let mut windows = [ObservationWindow::default(), ObservationWindow::default()];
-    let push = |windows: &mut [ObservationWindow; 2], o: &[f32]| {
-        for (w, row) in windows.iter_mut().zip(o.chunks_exact(HEALTHY_OBS_DIM)) {
-            w.push(row.try_into().unwrap());
-        }
+    let hip_locked = |e: &LegStateEstimates| {
+        e.estimates()
+            .iter()
+            .map(|z| z.0[0] == JointHealth::Locked)
+            .collect::<Vec<_>>()
     };
-    push(&mut windows, &obs(0));
-    for k in 1..=DISCRIMINATOR_HISTORY + 3 {
+    let mut estimates = LegStateEstimates::new(oldest_row_reader(), 2, &obs(0));
+    assert_eq!(hip_locked(&estimates), [true, true]);
+    for k in 1..=14 {
         estimates.observe(&obs(k), |i| k == 12 && i == 1);
-        if k == 12 {
-            windows[1].clear();
-        }
-        push(&mut windows, &obs(k));
-        for (w, z) in windows.iter().zip(estimates.estimates()) {
-            assert_eq!(w.estimate(&net).unwrap().0, *z, "step {k}");
-        }
+        // Step 0 is the oldest of the window until step 10 pushes it out.
+        let first_episode = k < DISCRIMINATOR_HISTORY;
+        let robot_1 = first_episode || k >= 12;
+        assert_eq!(hip_locked(&estimates), [first_episode, robot_1], "step {k}");
     }
 }
 
@@ -177,11 +223,23 @@ fn a_run_keeps_its_discriminator_and_refuses_a_wrong_one() {
     let mut amended = config(&healthy, Some(&disc));
     amended.run.iterations = 3;
     let mut run = Run::resume_amended(&dir, &amended).unwrap();
-    std::fs::remove_file(&disc).unwrap();
     run.train(None, &stop, |_, _| {}).unwrap();
     assert_eq!(run.ppo.iteration, 3);
     assert!(dir.join(DISCRIMINATOR_FILE).exists());
-    // Resuming needs only the run's copy.
+    // Replaced in place: an amended resume takes the new file.
+    std::fs::write(&disc, network(730, 0.002, vec![0.0; 9])).unwrap();
+    Run::resume_amended(&dir, &amended).unwrap();
+    assert_eq!(
+        std::fs::read(dir.join(DISCRIMINATOR_FILE)).unwrap(),
+        std::fs::read(&disc).unwrap()
+    );
+    std::fs::remove_file(&disc).unwrap();
+    // Resuming needs only the run's copy, and says so when it is gone.
+    let copy = std::fs::read(dir.join(DISCRIMINATOR_FILE)).unwrap();
+    std::fs::remove_file(dir.join(DISCRIMINATOR_FILE)).unwrap();
+    let err = Run::resume(&dir).unwrap_err().to_string();
+    assert!(err.contains(DISCRIMINATOR_FILE), "{err}");
+    std::fs::write(dir.join(DISCRIMINATOR_FILE), copy).unwrap();
     let resumed = Run::resume(&dir).unwrap();
     assert_eq!(
         resumed.config.estimated_leg_state,
