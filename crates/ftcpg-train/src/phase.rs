@@ -167,7 +167,10 @@ impl VecEnvironment for FaultPhaseEnv {
             }
             None => actions,
         };
-        self.envs.healthy_observations(&mut self.healthy_obs);
+        // With estimates the buffer already holds this step's s^h, read after the last step.
+        if self.estimates.is_none() {
+            self.envs.healthy_observations(&mut self.healthy_obs);
+        }
         let net = &self.healthy;
         let healthy: Vec<f32> = self
             .healthy_obs

@@ -235,19 +235,11 @@ impl Run {
             Phase::Healthy => PhaseEnvs::Healthy(envs),
             Phase::Fault => {
                 let path = self.dir.join(HEALTHY_POLICY_FILE);
-                let bytes = std::fs::read(&path).map_err(|source| TrainError::Io {
-                    path: path.display().to_string(),
-                    source,
-                })?;
-                let healthy = load_healthy_policy(&bytes, &path.display().to_string())?;
+                let healthy = load_healthy_policy(&read(&path)?, &path.display().to_string())?;
                 let mut env = FaultPhaseEnv::new(envs, healthy, self.curriculum.clone());
                 if let Some(estimated) = &self.config.estimated_leg_state {
                     let path = self.dir.join(DISCRIMINATOR_FILE);
-                    let bytes = std::fs::read(&path).map_err(|source| TrainError::Io {
-                        path: path.display().to_string(),
-                        source,
-                    })?;
-                    let net = load_discriminator(&bytes, &path.display().to_string())?;
+                    let net = load_discriminator(&read(&path)?, &path.display().to_string())?;
                     env = env.with_estimates(net, estimated.robots(run.num_envs));
                 }
                 PhaseEnvs::Fault(Box::new(env))
@@ -302,6 +294,14 @@ impl Run {
         self.save(self.prior_seconds + clock.elapsed().as_secs_f64())?;
         Ok(reason)
     }
+}
+
+/// A file of the run folder.
+fn read(path: &Path) -> Result<Vec<u8>, TrainError> {
+    std::fs::read(path).map_err(|source| TrainError::Io {
+        path: path.display().to_string(),
+        source,
+    })
 }
 
 /// A resumed run's discriminator copy. Amended with `[estimated_leg_state]`, the run takes the
