@@ -2,7 +2,9 @@
 //! π^f drive one CPG; a leg-state estimate ẑ masks π^f out whenever it says "healthy".
 
 use ftcpg_cpg::{CpgParams, Oscillators};
-use ftcpg_env::layout::{FAULT_ACTION_DIM, FAULT_OBS_DIM, HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM};
+use ftcpg_env::layout::{
+    ANY_LEG_FAULT_OBS_DIM, FAULT_ACTION_DIM, FAULT_OBS_DIM, HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM,
+};
 use ftcpg_env::mirror::{mirror_command, mirror_joints, mirror_oscillators, mirror_sensors};
 use ftcpg_env::{CpgActuator, VelocityCommand};
 use ftcpg_nn::Network;
@@ -53,7 +55,10 @@ pub struct FtCpg {
     source: LegStateSource,
     options: FtCpgOptions,
     leg: Leg,
+    /// π^f was trained for any leg (s^f_any, 133 inputs): it sees the whole robot's Z.
+    any_leg: bool,
     actuator: CpgActuator,
+    true_health: RobotHealth,
     true_state: LegState,
     estimate: LegState,
     /// The discriminator's probabilities per joint (healthy, locked, power loss).
@@ -79,7 +84,27 @@ impl FtCpg {
             HEALTHY_OBS_DIM,
             HEALTHY_ACTION_DIM,
         )?;
-        check_shape(&fault, "fault policy", FAULT_OBS_DIM, FAULT_ACTION_DIM)?;
+        let any_leg = fault.input_dim() == ANY_LEG_FAULT_OBS_DIM;
+        if any_leg {
+            check_shape(
+                &fault,
+                "fault policy",
+                ANY_LEG_FAULT_OBS_DIM,
+                FAULT_ACTION_DIM,
+            )?;
+            if matches!(source, LegStateSource::Discriminator(_)) {
+                return Err(ControlError::Unsupported(
+                    "a fault policy for any leg runs with the true leg state only: no discriminator for any leg is trained yet",
+                ));
+            }
+            if options.mirrored {
+                return Err(ControlError::Unsupported(
+                    "a fault policy for any leg serves every leg as it is; it is never mirrored",
+                ));
+            }
+        } else {
+            check_shape(&fault, "fault policy", FAULT_OBS_DIM, FAULT_ACTION_DIM)?;
+        }
         if let LegStateSource::Discriminator(d) = &source {
             check_discriminator(d)?;
         }
@@ -90,7 +115,9 @@ impl FtCpg {
             source,
             options,
             leg,
+            any_leg,
             actuator: CpgActuator::new(params, spec),
+            true_health: RobotHealth::HEALTHY,
             true_state: LegState::HEALTHY,
             estimate: LegState::HEALTHY,
             probabilities: HEALTHY_PROBABILITIES,
@@ -138,10 +165,10 @@ impl FtCpg {
 /// a^f ← (1 − mask) · a^f with mask = (ẑ == healthy), then the ablation switches.
 pub fn masked_fault_action(
     action: &[f32; FAULT_ACTION_DIM],
-    estimate: LegState,
+    estimated_healthy: bool,
     options: FtCpgOptions,
 ) -> [f32; FAULT_ACTION_DIM] {
-    if estimate.is_healthy() {
+    if estimated_healthy {
         return [0.0; FAULT_ACTION_DIM];
     }
     let mut a = *action;
@@ -172,6 +199,7 @@ impl Controller for FtCpg {
 
     fn observe_faults(&mut self, health: RobotHealth) {
         self.true_state = LegState(JointKind::ALL.map(|k| health.joint(JointId::new(self.leg, k))));
+        self.true_health = health;
     }
 
     fn update(&mut self, sensors: &Sensors, command: VelocityCommand) -> Result<(), ControlError> {
@@ -187,11 +215,21 @@ impl Controller for FtCpg {
         let healthy: [f32; HEALTHY_ACTION_DIM] =
             to_array(self.healthy.run(&s_h)?, "healthy policy")?;
         self.estimate = self.estimate_leg_state()?;
-        let s_f = self
-            .actuator
-            .fault_observation(sensors, command, self.estimate);
-        let fault: [f32; FAULT_ACTION_DIM] = to_array(self.fault.run(&s_f)?, "fault policy")?;
-        let fault = masked_fault_action(&fault, self.estimate, self.options);
+        let fault = if self.any_leg {
+            // Constructed with the oracle only: ẑ of every joint is the true health.
+            let health = self.true_health;
+            let s_f = self
+                .actuator
+                .any_leg_fault_observation(sensors, command, &health);
+            let fault = to_array(self.fault.run(&s_f)?, "fault policy")?;
+            masked_fault_action(&fault, health.num_faulty() == 0, self.options)
+        } else {
+            let s_f = self
+                .actuator
+                .fault_observation(sensors, command, self.estimate);
+            let fault = to_array(self.fault.run(&s_f)?, "fault policy")?;
+            masked_fault_action(&fault, self.estimate.is_healthy(), self.options)
+        };
         self.actuator.set_actions(&healthy, Some(&fault));
         Ok(())
     }

@@ -36,6 +36,8 @@ pub enum ControlError {
     },
     #[error(transparent)]
     Cpg(#[from] ParamError),
+    #[error("{0}")]
+    Unsupported(&'static str),
 }
 
 /// Observation in at 50 Hz, joint targets out at 200 Hz.

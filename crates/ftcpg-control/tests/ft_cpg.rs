@@ -8,7 +8,7 @@ use ftcpg_cpg::CpgParams;
 use ftcpg_env::VelocityCommand;
 use ftcpg_env::mirror::mirror_joints;
 use ftcpg_nn::{MlpWeights, Network, write_nnef};
-use ftcpg_robot::{JointHealth, JointId, JointKind, Leg, LegState, RobotSpec};
+use ftcpg_robot::{JointHealth, JointId, JointKind, Leg, RobotSpec};
 use ftcpg_sim::{SimConfig, Simulation};
 
 /// A one-layer network with a small deterministic weight pattern and the given bias.
@@ -148,19 +148,14 @@ fn a_mirrored_controller_on_the_mirror_leg_walks_the_mirror_image() {
 #[test]
 fn ablations_zero_their_half_of_the_fault_action() {
     let a = [0.7; 24];
-    let faulty = LegState([
-        JointHealth::Healthy,
-        JointHealth::PowerLoss,
-        JointHealth::Healthy,
-    ]);
     assert_eq!(
-        masked_fault_action(&a, LegState::HEALTHY, FtCpgOptions::default()),
+        masked_fault_action(&a, true, FtCpgOptions::default()),
         [0.0; 24]
     );
-    assert_eq!(masked_fault_action(&a, faulty, FtCpgOptions::default()), a);
+    assert_eq!(masked_fault_action(&a, false, FtCpgOptions::default()), a);
     let no_residual = masked_fault_action(
         &a,
-        faulty,
+        false,
         FtCpgOptions {
             residual: false,
             ..FtCpgOptions::default()
@@ -171,7 +166,7 @@ fn ablations_zero_their_half_of_the_fault_action() {
     );
     let no_cpg = masked_fault_action(
         &a,
-        faulty,
+        false,
         FtCpgOptions {
             fault_cpg: false,
             ..FtCpgOptions::default()
@@ -202,4 +197,36 @@ fn the_discriminator_picks_the_most_probable_state_per_joint() {
     )
     .unwrap_err();
     assert!(wrong.to_string().contains("discriminator"), "{wrong}");
+}
+
+#[test]
+fn a_fault_policy_for_any_leg_acts_on_a_fault_of_any_leg_and_only_then() {
+    let spec = RobotSpec::go1();
+    let any_leg = |source| {
+        FtCpg::new(
+            net(73, vec![0.1; 12]),
+            net(133, vec![0.9; 24]),
+            source,
+            Leg::FrontLeft,
+            FtCpgOptions::default(),
+            CpgParams::default(),
+            &spec,
+        )
+    };
+    let mut a = Simulation::new(spec.clone(), SimConfig::default(), 3).unwrap();
+    let mut b = Simulation::new(spec.clone(), SimConfig::default(), 3).unwrap();
+    let mut healthy = HealthyCpg::new(net(73, vec![0.1; 12]), CpgParams::default(), &spec).unwrap();
+    let mut ft = any_leg(LegStateSource::Oracle).unwrap();
+    assert_eq!(run(&mut healthy, &mut a, 40), run(&mut ft, &mut b, 40));
+
+    // A fault on HR, not the controller's displayed leg, still brings π^f in.
+    let calf = JointId::new(Leg::HindRight, JointKind::Calf);
+    a.set_joint_health(calf, JointHealth::Locked);
+    b.set_joint_health(calf, JointHealth::Locked);
+    assert_ne!(run(&mut healthy, &mut a, 5), run(&mut ft, &mut b, 5));
+
+    let err = any_leg(LegStateSource::Discriminator(net(730, vec![0.0; 9])))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("true leg state only"), "{err}");
 }

@@ -2,12 +2,15 @@
 //! training environment and the deployed controllers so both compute exactly the same.
 
 use ftcpg_cpg::{CpgParams, Drive, Modulation, Oscillators, foot_targets, joint_targets};
-use ftcpg_robot::{Leg, LegGeometry, LegState, NUM_JOINTS, RobotSpec};
+use ftcpg_robot::{Leg, LegGeometry, LegState, NUM_JOINTS, RobotHealth, RobotSpec};
 use ftcpg_sim::Sensors;
 
 use crate::action::{FaultAction, healthy_modulation};
 use crate::command::VelocityCommand;
-use crate::layout::{self, FAULT_ACTION_DIM, FAULT_OBS_DIM, HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM};
+use crate::layout::{
+    self, ANY_LEG_FAULT_OBS_DIM, FAULT_ACTION_DIM, FAULT_OBS_DIM, HEALTHY_ACTION_DIM,
+    HEALTHY_OBS_DIM,
+};
 
 fn clip(a: f32) -> f32 {
     if a.is_finite() {
@@ -108,10 +111,32 @@ impl CpgActuator {
         leg_state: LegState,
     ) -> [f32; FAULT_OBS_DIM] {
         let mut o = [0.0; FAULT_OBS_DIM];
+        self.write_fault_observation(s, command, &leg_state.matrix(), &mut o);
+        o
+    }
+
+    /// s^f_any: s^h, the last fault action, and the whole robot's leg-state matrix.
+    pub fn any_leg_fault_observation(
+        &self,
+        s: &Sensors,
+        command: VelocityCommand,
+        health: &RobotHealth,
+    ) -> [f32; ANY_LEG_FAULT_OBS_DIM] {
+        let mut o = [0.0; ANY_LEG_FAULT_OBS_DIM];
+        self.write_fault_observation(s, command, &health.matrix(), &mut o);
+        o
+    }
+
+    fn write_fault_observation(
+        &self,
+        s: &Sensors,
+        command: VelocityCommand,
+        z: &[[f32; 3]],
+        o: &mut [f32],
+    ) {
         o[..HEALTHY_OBS_DIM].copy_from_slice(&self.healthy_observation(s, command));
         o[layout::LAST_FAULT_ACTION].copy_from_slice(&self.last_fault_action);
-        o[layout::LEG_STATE].copy_from_slice(&leg_state.matrix().concat());
-        o
+        o[layout::LEG_STATE.start..].copy_from_slice(z.as_flattened());
     }
 
     /// Takes the policies' actions (clipped to [−1, 1]) for the next policy step: eqs. (4)–(6).

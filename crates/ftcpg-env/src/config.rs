@@ -17,6 +17,19 @@ pub enum FaultSampling {
     None,
     /// Phase 2: every joint of this leg healthy / locked / power loss with probability 1:1:1.
     Leg(Leg),
+    /// Beyond the paper: each episode picks one of the four legs uniformly, then its joints
+    /// 1:1:1; π^f sees the whole robot's Z (s^f_any, [`crate::layout::ANY_LEG_FAULT_OBS_DIM`]).
+    AnyLeg,
+}
+
+impl FaultSampling {
+    /// Size of s^f in this setting (phase 1 has none, but reports the paper's).
+    pub fn fault_obs_dim(self) -> usize {
+        match self {
+            FaultSampling::AnyLeg => crate::layout::ANY_LEG_FAULT_OBS_DIM,
+            FaultSampling::None | FaultSampling::Leg(_) => crate::layout::FAULT_OBS_DIM,
+        }
+    }
 }
 
 /// Domain randomisation, drawn at every reset.

@@ -7,7 +7,9 @@ use ftcpg_sim::{Simulation, SplitMix64};
 use crate::actuator::CpgActuator;
 use crate::command::VelocityCommand;
 use crate::config::{EnvConfig, EnvConfigError, FaultSampling};
-use crate::layout::{FAULT_ACTION_DIM, FAULT_OBS_DIM, HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM};
+use crate::layout::{
+    ANY_LEG_FAULT_OBS_DIM, FAULT_ACTION_DIM, FAULT_OBS_DIM, HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM,
+};
 use crate::reward::RewardTerms;
 
 /// What one policy step produced.
@@ -59,7 +61,8 @@ impl LocomotionEnv {
     }
 
     /// A new episode: fresh terrain, randomised robot, new command, and (in phase 2) a new
-    /// leg state drawn 1:1:1 per joint, or by the weights a curriculum set.
+    /// leg state drawn 1:1:1 per joint, or by the weights a curriculum set (with
+    /// `faults = "any_leg"`, on a leg drawn uniformly first).
     pub fn reset(&mut self) {
         let r = self.config.randomization;
         let mut draw = |[lo, hi]: [f32; 2]| if hi > lo { self.rng.range(lo, hi) } else { lo };
@@ -81,7 +84,12 @@ impl LocomotionEnv {
         self.command = self.config.commands.sample(&mut self.rng);
         self.steps = 0;
         self.fault_leg = None;
-        if let FaultSampling::Leg(leg) = self.config.faults {
+        let leg = match self.config.faults {
+            FaultSampling::None => None,
+            FaultSampling::Leg(leg) => Some(leg),
+            FaultSampling::AnyLeg => Leg::from_index(self.rng.below(4) as usize),
+        };
+        if let Some(leg) = leg {
             let index = match &self.leg_state_weights {
                 None => self.rng.below(LegState::COUNT as u64) as usize,
                 Some(weights) => weighted_index(weights, self.rng.next_f32()),
@@ -154,6 +162,31 @@ impl LocomotionEnv {
     pub fn fault_observation(&self) -> [f32; FAULT_OBS_DIM] {
         self.actuator
             .fault_observation(self.sim.sensors(), self.command, self.leg_state())
+    }
+
+    /// s^f_any: s^h, the last fault action, and the true Z of every joint.
+    pub fn any_leg_fault_observation(&self) -> [f32; ANY_LEG_FAULT_OBS_DIM] {
+        self.actuator.any_leg_fault_observation(
+            self.sim.sensors(),
+            self.command,
+            &self.sim.health(),
+        )
+    }
+
+    /// The observation π^f sees in this configuration: s^f, or s^f_any with
+    /// `faults = "any_leg"`; `out` holds [`FaultSampling::fault_obs_dim`] values.
+    pub fn write_fault_observation(&self, out: &mut [f32]) {
+        match self.config.faults {
+            FaultSampling::AnyLeg => out.copy_from_slice(&self.any_leg_fault_observation()),
+            FaultSampling::None | FaultSampling::Leg(_) => {
+                out.copy_from_slice(&self.fault_observation());
+            }
+        }
+    }
+
+    /// The leg whose state s^f reports and episode statistics record, once one was set.
+    pub fn fault_leg(&self) -> Option<Leg> {
+        self.fault_leg
     }
 
     /// One policy step: a^h (and in phase 2 a^f) drive the CPG for `decimation` physics steps.

@@ -17,6 +17,10 @@
 //! matrix Z (row-major: row j is joint j of the faulty leg, one-hot over healthy / locked /
 //! power loss). The discriminator sees the last [`HISTORY_LEN`] s^h, oldest first.
 //!
+//! Beyond the paper, a fault policy for any leg (`faults = "any_leg"`) sees s^f_any ∈ R^133:
+//! the first 97 values of s^f, then 97..133 the whole robot's Z (row i is joint i in the
+//! order of s^h's joints), so the policy learns which leg failed from Z itself.
+//!
 //! a^h ∈ R^12: [μ_x (4), μ_y (4), ω (4)], each in [−1, 1], mapped linearly onto the clip
 //! ranges of eqs. (4)–(6). a^f ∈ R^24: [μ^f_x, μ^f_y, ω^f (12), Δq (12)], each in [−1, 1]:
 //! offsets of up to ± half of each range, and Δq = 0.5 · a rad (eq. 10's ±0.5 rad).
@@ -25,6 +29,7 @@ use core::ops::Range;
 
 pub const HEALTHY_OBS_DIM: usize = 73;
 pub const FAULT_OBS_DIM: usize = 106;
+pub const ANY_LEG_FAULT_OBS_DIM: usize = 133;
 pub const HEALTHY_ACTION_DIM: usize = 12;
 pub const FAULT_ACTION_DIM: usize = 24;
 /// Steps of s^h history the discriminator sees.
@@ -40,6 +45,7 @@ pub const LAST_ACTION: Range<usize> = 37..49;
 pub const CPG_STATE: Range<usize> = 49..73;
 pub const LAST_FAULT_ACTION: Range<usize> = 73..97;
 pub const LEG_STATE: Range<usize> = 97..106;
+pub const ROBOT_STATE: Range<usize> = 97..133;
 
 #[cfg(test)]
 mod tests {
@@ -66,6 +72,9 @@ mod tests {
         }
         assert_eq!(CPG_STATE.end, HEALTHY_OBS_DIM);
         assert_eq!(next, FAULT_OBS_DIM);
+        assert_eq!(ROBOT_STATE.start, LEG_STATE.start);
+        assert_eq!(ROBOT_STATE.end, ANY_LEG_FAULT_OBS_DIM);
+        assert_eq!(ROBOT_STATE.len(), 3 * ftcpg_robot::NUM_JOINTS);
         assert_eq!(LAST_FAULT_ACTION.len(), FAULT_ACTION_DIM);
         assert_eq!(LAST_ACTION.len(), HEALTHY_ACTION_DIM);
     }

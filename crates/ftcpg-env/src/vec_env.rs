@@ -1,10 +1,10 @@
 //! Many independent environments stepped together, with automatic reset.
 
-use ftcpg_robot::LegState;
+use ftcpg_robot::{Leg, LegState};
 
 use crate::config::{EnvConfig, EnvConfigError};
 use crate::env::{LocomotionEnv, StepOutcome};
-use crate::layout::{FAULT_ACTION_DIM, FAULT_OBS_DIM, HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM};
+use crate::layout::{FAULT_ACTION_DIM, HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM};
 
 /// One finished episode.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -16,6 +16,8 @@ pub struct EpisodeStats {
     pub tracking_rmse: [f32; 3],
     /// The reported leg's state when the episode ended.
     pub leg_state: LegState,
+    /// The leg phase 2 drew for this episode (`None` in phase 1).
+    pub fault_leg: Option<Leg>,
 }
 
 /// Per-environment results of one vectorised step.
@@ -27,6 +29,9 @@ pub struct VecStep {
     /// Episodes that ended in this step (their environments were reset).
     pub finished: Vec<EpisodeStats>,
 }
+
+/// One environment's step, with its leg's state and which leg it was before any reset.
+type Outcome = (StepOutcome, (LegState, Option<Leg>));
 
 #[derive(Debug, Default, Clone, Copy)]
 struct Running {
@@ -80,10 +85,15 @@ impl VecEnv {
         }
     }
 
-    /// Writes every environment's s^f into `out` (n × 106, row-major).
+    /// Writes every environment's s^f into `out` (n × 106, row-major; n × 133 with
+    /// `faults = "any_leg"`).
     pub fn fault_observations(&self, out: &mut [f32]) {
-        for (env, row) in self.envs.iter().zip(out.chunks_exact_mut(FAULT_OBS_DIM)) {
-            row.copy_from_slice(&env.fault_observation());
+        let Some(first) = self.envs.first() else {
+            return;
+        };
+        let dim = first.config().faults.fault_obs_dim();
+        for (env, row) in self.envs.iter().zip(out.chunks_exact_mut(dim)) {
+            env.write_fault_observation(row);
         }
     }
 
@@ -108,7 +118,7 @@ impl VecEnv {
             self.envs.len() * HEALTHY_ACTION_DIM,
             "one action row per env"
         );
-        let step_one = |(k, env): (usize, &mut LocomotionEnv)| -> (StepOutcome, LegState) {
+        let step_one = |(k, env): (usize, &mut LocomotionEnv)| -> Outcome {
             let h: &[f32; HEALTHY_ACTION_DIM] = healthy[k * HEALTHY_ACTION_DIM..]
                 [..HEALTHY_ACTION_DIM]
                 .try_into()
@@ -119,24 +129,23 @@ impl VecEnv {
                     .expect("row of 24")
             });
             let outcome = env.step(h, f);
-            let leg_state = env.leg_state();
+            let leg = (env.leg_state(), env.fault_leg());
             if outcome.terminated || outcome.truncated {
                 // The caller reads the next observation from the new episode.
                 env.reset();
             }
-            (outcome, leg_state)
+            (outcome, leg)
         };
         #[cfg(feature = "parallel")]
-        let outcomes: Vec<(StepOutcome, LegState)> = {
+        let outcomes: Vec<Outcome> = {
             use rayon::prelude::*;
             self.envs.par_iter_mut().enumerate().map(step_one).collect()
         };
         #[cfg(not(feature = "parallel"))]
-        let outcomes: Vec<(StepOutcome, LegState)> =
-            self.envs.iter_mut().enumerate().map(step_one).collect();
+        let outcomes: Vec<Outcome> = self.envs.iter_mut().enumerate().map(step_one).collect();
 
         let mut result = VecStep::default();
-        for ((o, leg_state), run) in outcomes.iter().zip(&mut self.running) {
+        for ((o, (leg_state, fault_leg)), run) in outcomes.iter().zip(&mut self.running) {
             run.reward += o.reward;
             run.steps += 1;
             for k in 0..3 {
@@ -150,6 +159,7 @@ impl VecEnv {
                     fell: o.terminated,
                     tracking_rmse: run.sq_error.map(|e| libm::sqrtf(e / n)),
                     leg_state: *leg_state,
+                    fault_leg: *fault_leg,
                 });
                 *run = Running::default();
             }

@@ -1,6 +1,6 @@
 //! The MDP's contracts: layout, actions reaching the CPG, phase-2 fault sampling, auto-reset.
 
-use ftcpg_env::layout::{self, FAULT_OBS_DIM, HEALTHY_OBS_DIM};
+use ftcpg_env::layout::{self, ANY_LEG_FAULT_OBS_DIM, FAULT_OBS_DIM, HEALTHY_OBS_DIM};
 use ftcpg_env::{EnvConfig, FaultSampling, LocomotionEnv, VecEnv, VelocityCommand};
 use ftcpg_robot::{Leg, LegState};
 use ftcpg_sim::TerrainKind;
@@ -168,4 +168,38 @@ fn bad_settings_are_rejected_with_their_name() {
             .to_string()
             .contains("friction")
     );
+}
+
+#[test]
+fn any_leg_sampling_draws_every_leg_and_reports_the_whole_robot_in_z() {
+    let mut config = flat();
+    config.faults = FaultSampling::AnyLeg;
+    assert_eq!(config.faults.fault_obs_dim(), ANY_LEG_FAULT_OBS_DIM);
+    let mut legs = [0u32; 4];
+    let mut faulty = 0;
+    for seed in 0..200 {
+        let envs = VecEnv::new(config, 2, seed).unwrap();
+        let mut out = vec![0.0; 2 * ANY_LEG_FAULT_OBS_DIM];
+        envs.fault_observations(&mut out);
+        for (env, row) in envs
+            .envs()
+            .iter()
+            .zip(out.chunks_exact(ANY_LEG_FAULT_OBS_DIM))
+        {
+            let health = env.sim().health();
+            let leg = env.fault_leg().expect("phase 2 always draws a leg");
+            legs[leg.index()] += 1;
+            // Only the drawn leg may fail, and s^f_any's Z is the whole robot's.
+            for other in Leg::ALL.into_iter().filter(|l| *l != leg) {
+                assert!(health.leg(other).is_healthy());
+            }
+            faulty += usize::from(!health.leg(leg).is_healthy());
+            assert_eq!(&row[layout::ROBOT_STATE], health.matrix().as_flattened());
+            assert_eq!(&row[..HEALTHY_OBS_DIM], &env.healthy_observation()[..]);
+            assert_eq!(env.leg_state(), health.leg(leg));
+        }
+    }
+    // 400 draws over 4 legs: 100 each expected; 26 of 27 leg states are faulty.
+    assert!(legs.iter().all(|n| (60..=140).contains(n)), "{legs:?}");
+    assert!(faulty > 350, "{faulty}");
 }

@@ -37,6 +37,13 @@ impl JointHealth {
         Self::ALL[(self.label() + 1) % 3]
     }
 
+    /// One row of Z: 1 at this state's label, 0 elsewhere.
+    pub fn one_hot(self) -> [f32; 3] {
+        let mut row = [0.0; 3];
+        row[self.label()] = 1.0;
+        row
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             JointHealth::Healthy => "healthy",
@@ -114,11 +121,7 @@ impl LegState {
     /// The one-hot leg-state matrix Z ∈ R^{3×3}: row j is joint j, column k is label k.
     /// z = (1, 2, 0) → Z = [0,1,0; 0,0,1; 1,0,0].
     pub fn matrix(self) -> [[f32; 3]; 3] {
-        self.0.map(|h| {
-            let mut row = [0.0; 3];
-            row[h.label()] = 1.0;
-            row
-        })
+        self.0.map(JointHealth::one_hot)
     }
 }
 
@@ -180,6 +183,11 @@ impl RobotHealth {
             .filter(|h| **h != JointHealth::Healthy)
             .count()
     }
+
+    /// Z of the whole robot ∈ R^{12×3}: row i is joint i in [`JointId::index`] order.
+    pub fn matrix(&self) -> [[f32; 3]; NUM_JOINTS] {
+        self.0.map(JointHealth::one_hot)
+    }
 }
 
 #[cfg(test)]
@@ -220,6 +228,9 @@ mod tests {
         assert_eq!(h.num_faulty(), 3);
         assert_eq!(h.leg(Leg::HindRight).labels(), [1, 1, 1]);
         assert!(h.leg(Leg::FrontLeft).is_healthy());
+        let z = h.matrix();
+        assert_eq!(z[9..], LegState([JointHealth::Locked; 3]).matrix());
+        assert_eq!(z[0], [1.0, 0.0, 0.0]);
         assert_eq!(JointHealth::PowerLoss.cycled(), JointHealth::Healthy);
     }
 }

@@ -62,6 +62,7 @@ fn leg_name(faults: FaultSampling) -> Option<String> {
         FaultSampling::Leg(leg) => serde_json::to_value(leg)
             .ok()
             .and_then(|v| v.as_str().map(str::to_owned)),
+        FaultSampling::AnyLeg => Some("any".to_owned()),
     }
 }
 
@@ -138,6 +139,12 @@ pub fn parse(
     let kind = match config.env.faults {
         FaultSampling::None => ModelKind::Healthy,
         FaultSampling::Leg(_) => ModelKind::Fault,
+        FaultSampling::AnyLeg => {
+            return Err(
+                "env.faults = \"any_leg\" trains a policy of 133 inputs, which the server does not register yet: train it with `ftcpg train`"
+                    .to_owned(),
+            );
+        }
     };
     match (&config.run.healthy_model, kind) {
         (Some(reference), ModelKind::Fault) => {
@@ -251,5 +258,7 @@ mod tests {
         let text = shipped("fault_FL.toml").replace("models/healthy/", "models/fault_FL/");
         let e = parse(&text, &lookup).unwrap_err();
         assert!(e.contains("not a healthy one"), "{e}");
+        let e = parse(&shipped("fault_any_leg.toml"), &lookup).unwrap_err();
+        assert!(e.contains("any_leg") && e.contains("ftcpg train"), "{e}");
     }
 }

@@ -137,7 +137,7 @@ impl TrainConfig {
                 return Err(ConfigError::Curriculum {
                     name: "start_iteration",
                     value: curriculum.start_iteration.to_string(),
-                    reason: "a leg-state curriculum needs phase 2 (env.faults names a leg)",
+                    reason: "a leg-state curriculum needs phase 2 (env.faults names a leg or any_leg)",
                 });
             }
             if let Some((name, value, reason)) = curriculum.problem() {
@@ -154,6 +154,13 @@ impl TrainConfig {
                     name: "discriminator",
                     value: format!("'{}'", estimated.discriminator),
                     reason: "a leg-state estimate needs phase 2 (env.faults names a leg)",
+                });
+            }
+            if self.env.faults == ftcpg_env::FaultSampling::AnyLeg {
+                return Err(ConfigError::EstimatedLegState {
+                    name: "discriminator",
+                    value: format!("'{}'", estimated.discriminator),
+                    reason: "a leg-state estimate needs one faulty leg (env.faults names a leg), not any_leg",
                 });
             }
             if let Some((name, value, reason)) = estimated.problem() {

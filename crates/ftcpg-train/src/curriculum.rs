@@ -164,6 +164,7 @@ mod tests {
             fell,
             tracking_rmse: [0.0; 3],
             leg_state: LegState::from_index(state).unwrap(),
+            fault_leg: None,
         }
     }
 

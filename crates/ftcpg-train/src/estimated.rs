@@ -134,7 +134,7 @@ impl LegStateEstimates {
             .zip(&self.estimates)
         {
             let a: &[f32; FAULT_ACTION_DIM] = (&*row).try_into().expect("rows of 24");
-            let masked = masked_fault_action(a, *z, FtCpgOptions::default());
+            let masked = masked_fault_action(a, z.is_healthy(), FtCpgOptions::default());
             row.copy_from_slice(&masked);
         }
     }

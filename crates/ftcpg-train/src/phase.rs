@@ -1,6 +1,8 @@
 //! The two training phases of Section III.C: what each trains, and the environments it sees.
 
-use ftcpg_env::layout::{FAULT_ACTION_DIM, FAULT_OBS_DIM, HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM};
+use ftcpg_env::layout::{
+    ANY_LEG_FAULT_OBS_DIM, FAULT_ACTION_DIM, FAULT_OBS_DIM, HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM,
+};
 use ftcpg_env::{FaultSampling, VecEnv, VecStep};
 use ftcpg_nn::Network;
 use ftcpg_robot::LegState;
@@ -14,11 +16,13 @@ use crate::ppo::VecEnvironment;
 /// A phase-2 run's own copy of the frozen π^h.
 pub const HEALTHY_POLICY_FILE: &str = "healthy_policy.nnef.tar";
 
-/// Phase 1 trains π^h on the healthy robot; phase 2 trains π^f with π^h frozen.
+/// Phase 1 trains π^h on the healthy robot; phase 2 trains π^f with π^h frozen, for one leg
+/// as the paper does or (beyond it) for any leg.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Phase {
     Healthy,
     Fault,
+    AnyLegFault,
 }
 
 impl Phase {
@@ -26,6 +30,7 @@ impl Phase {
         match config.env.faults {
             FaultSampling::None => Phase::Healthy,
             FaultSampling::Leg(_) => Phase::Fault,
+            FaultSampling::AnyLeg => Phase::AnyLegFault,
         }
     }
 
@@ -34,6 +39,7 @@ impl Phase {
         match self {
             Phase::Healthy => (HEALTHY_OBS_DIM, HEALTHY_ACTION_DIM),
             Phase::Fault => (FAULT_OBS_DIM, FAULT_ACTION_DIM),
+            Phase::AnyLegFault => (ANY_LEG_FAULT_OBS_DIM, FAULT_ACTION_DIM),
         }
     }
 
@@ -41,6 +47,7 @@ impl Phase {
         match self {
             Phase::Healthy => "healthy",
             Phase::Fault => "fault",
+            Phase::AnyLegFault => "fault_any_leg",
         }
     }
 }
@@ -76,6 +83,8 @@ pub fn load_healthy_policy(bytes: &[u8], path: &str) -> Result<Network, PhaseErr
 #[derive(Debug)]
 pub struct FaultPhaseEnv {
     envs: VecEnv,
+    /// 106, or 133 for a policy of any leg.
+    obs_dim: usize,
     healthy: Network,
     healthy_obs: Vec<f32>,
     curriculum: Option<LegStateCurriculum>,
@@ -87,8 +96,13 @@ pub struct FaultPhaseEnv {
 impl FaultPhaseEnv {
     pub fn new(envs: VecEnv, healthy: Network, curriculum: Option<LegStateCurriculum>) -> Self {
         let healthy_obs = vec![0.0; envs.len() * HEALTHY_OBS_DIM];
+        let obs_dim = envs
+            .envs()
+            .first()
+            .map_or(FAULT_OBS_DIM, |e| e.config().faults.fault_obs_dim());
         Self {
             envs,
+            obs_dim,
             healthy,
             healthy_obs,
             curriculum,
@@ -142,7 +156,7 @@ impl VecEnvironment for FaultPhaseEnv {
     }
 
     fn obs_dim(&self) -> usize {
-        FAULT_OBS_DIM
+        self.obs_dim
     }
 
     fn act_dim(&self) -> usize {

@@ -233,7 +233,7 @@ impl Run {
         let envs = VecEnv::new(self.config.env, run.num_envs, env_seed)?;
         let mut envs = match Phase::of(&self.config) {
             Phase::Healthy => PhaseEnvs::Healthy(envs),
-            Phase::Fault => {
+            Phase::Fault | Phase::AnyLegFault => {
                 let path = self.dir.join(HEALTHY_POLICY_FILE);
                 let healthy = load_healthy_policy(&read(&path)?, &path.display().to_string())?;
                 let mut env = FaultPhaseEnv::new(envs, healthy, self.curriculum.clone());

@@ -1,10 +1,12 @@
 //! Phase 2 end to end in seconds: π^f (106 → 24) trains on top of a frozen π^h loaded from NNEF,
 //! the run keeps its own copy of π^h, and a π^h of the wrong shape is refused before anything
-//! is written; a run resumed with a leg-state curriculum keeps its counts.
+//! is written; a run resumed with a leg-state curriculum keeps its counts; a policy for any
+//! leg (133 → 24) trains on faults of all four legs.
 
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
+use ftcpg_env::FaultSampling;
 use ftcpg_nn::{MlpWeights, write_nnef};
 use ftcpg_train::config::TrainConfig;
 use ftcpg_train::curriculum::CurriculumConfig;
@@ -112,5 +114,49 @@ fn a_resumed_run_takes_a_curriculum_and_keeps_its_counts() {
     std::fs::write(dir.join(CURRICULUM_FILE), "{\"episodes\": [1]}").unwrap();
     let err = Run::resume(&dir).unwrap_err().to_string();
     assert!(err.contains(CURRICULUM_FILE), "{err}");
+    std::fs::remove_dir_all(&root).unwrap();
+}
+
+#[test]
+fn a_fault_policy_for_any_leg_sees_the_whole_robot_and_every_leg_fails() {
+    let root = std::env::temp_dir().join(format!("ftcpg-any-leg-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    std::fs::create_dir_all(&root).unwrap();
+    let healthy = root.join("healthy.nnef.tar");
+    std::fs::write(&healthy, policy(73, 12)).unwrap();
+    let mut config = config(&healthy);
+    config.env.faults = FaultSampling::AnyLeg;
+    config.run.num_envs = 8;
+    config.run.iterations = 3;
+    config.curriculum = Some(CurriculumConfig {
+        start_iteration: 1,
+        ..CurriculumConfig::default()
+    });
+    let dir = root.join("run");
+    let mut run = Run::start(config.clone(), &dir).unwrap();
+    assert_eq!(
+        (run.ppo.model.obs_dim(), run.ppo.model.act_dim()),
+        (133, 24)
+    );
+    let stop = AtomicBool::new(false);
+    let mut seen = Vec::new();
+    run.train(None, &stop, |_, _| {}).unwrap();
+    let counts = run.curriculum.clone().unwrap();
+    assert!(counts.episodes.iter().sum::<f32>() > 10.0);
+    // The env the run steps draws its faulty leg anew each episode.
+    let mut envs = ftcpg_env::VecEnv::new(config.env, 8, 9).unwrap();
+    for _ in 0..30 {
+        let step = envs.step_fault(&[0.0; 8 * 12], &[0.0; 8 * 24]);
+        seen.extend(step.finished.iter().filter_map(|e| e.fault_leg));
+    }
+    seen.sort();
+    seen.dedup();
+    assert_eq!(seen.len(), 4, "{seen:?}");
+
+    // A discriminator in the loop needs one faulty leg.
+    let mut estimated = config.clone();
+    estimated.estimated_leg_state = Some(toml::from_str("discriminator = \"d.nnef.tar\"").unwrap());
+    let err = estimated.validate().unwrap_err().to_string();
+    assert!(err.contains("any_leg"), "{err}");
     std::fs::remove_dir_all(&root).unwrap();
 }

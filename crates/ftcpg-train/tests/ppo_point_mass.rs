@@ -79,6 +79,7 @@ impl VecEnvironment for PointMass {
                     fell: false,
                     tracking_rmse: [self.distance(k), 0.0, 0.0],
                     leg_state: Default::default(),
+                    fault_leg: None,
                 });
                 self.reset(k);
             }

@@ -172,7 +172,7 @@ fn export_discriminator(args: &ExportArgs) -> Result<()> {
     let onnx = ftcpg_nn::write_encoder_onnx(&weights)?;
     let leg = match config.env.faults {
         FaultSampling::Leg(leg) => Some(leg),
-        FaultSampling::None => None,
+        FaultSampling::None | FaultSampling::AnyLeg => None,
     };
     let card = DiscriminatorCard {
         name: model_name(&args.out),
@@ -256,7 +256,7 @@ pub fn export(args: &ExportArgs) -> Result<()> {
     let phase = Phase::of(&train_config);
     let leg = match train_config.env.faults {
         FaultSampling::Leg(leg) => Some(leg),
-        FaultSampling::None => None,
+        FaultSampling::None | FaultSampling::AnyLeg => None,
     };
     let commands = run_commands(&args.run)?;
     let name = model_name(&args.out);

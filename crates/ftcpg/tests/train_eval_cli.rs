@@ -160,3 +160,75 @@ fn an_export_averages_snapshots_of_its_run_and_names_a_bad_one() {
     assert!(!elsewhere.exists(), "a failed export writes nothing");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_fault_policy_for_any_leg_exports_as_such_and_serves_every_leg_with_the_true_state() {
+    let dir = std::env::temp_dir().join(format!("ftcpg-cli-any-leg-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let healthy = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/healthy");
+    let config = dir.join("any.toml");
+    std::fs::write(
+        &config,
+        format!(
+            "[run]\nname = \"any\"\nnum_envs = 2\niterations = 1\nhealthy_model = \"{healthy}/policy.nnef.tar\"\n[ppo]\nhidden = [8]\nsteps_per_env = 4\nepochs = 1\nminibatches = 1\n[env]\nepisode_seconds = 0.1\nfaults = \"any_leg\"\n"
+        ),
+    )
+    .unwrap();
+    let (run, out) = (dir.join("run"), dir.join("model"));
+    let (run_s, out_s) = (run.to_str().unwrap(), out.to_str().unwrap());
+    let (code, err) = ftcpg(&[
+        "train",
+        "--config",
+        config.to_str().unwrap(),
+        "--out",
+        run_s,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let (code, err) = ftcpg(&["export", "--run", run_s, "--out", out_s]);
+    assert_eq!(code, 0, "{err}");
+    let card: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("card.json")).unwrap()).unwrap();
+    assert_eq!(card["kind"], "fault_any_leg");
+    assert_eq!(card["input_dim"], 133);
+    assert!(card["leg"].is_null(), "{card}");
+
+    let eval = |leg: &str, source: &[&str]| {
+        let mut args = vec![
+            "eval",
+            "--controller",
+            "ft-cpg",
+            "--model",
+            healthy,
+            "--fault-model",
+            out_s,
+            "--leg",
+            leg,
+            "--states",
+            "222",
+            "--robots",
+            "1",
+            "--json",
+        ];
+        args.extend_from_slice(source);
+        Command::new(env!("CARGO_BIN_EXE_ftcpg"))
+            .args(&args)
+            .output()
+            .unwrap()
+    };
+    // Not mirrored for any leg: the report names the leg asked for.
+    let o = eval("HL", &["--oracle"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let report: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(!report.to_string().contains("mirrored"), "{report}");
+
+    let disc = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/discriminator_HR");
+    let o = eval("HR", &["--discriminator", disc]);
+    let err = String::from_utf8(o.stderr).unwrap();
+    assert!(!o.status.success());
+    assert!(
+        err.contains("true leg state only") && !err.contains("panicked"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -113,6 +113,13 @@ impl DiscriminatorConfig {
 
     pub fn validate(&self) -> Result<(), ConfigError> {
         self.env.validate()?;
+        if self.env.faults == FaultSampling::AnyLeg {
+            return Err(bad(
+                "env.faults",
+                "any_leg",
+                "a discriminator for any leg is not built yet; it learns one leg's states: set env.faults = { leg = \"FL\" }",
+            ));
+        }
         if self.env.faults == FaultSampling::None {
             return Err(bad(
                 "env.faults",

@@ -149,7 +149,7 @@ fn record_env(
             .fault_observation(env.sim().sensors(), env.command(), acted_on);
         let fault: [f32; FAULT_ACTION_DIM] =
             run(&walkers.fault, &s_f).try_into().expect("π^f gives 24");
-        let fault = masked_fault_action(&fault, acted_on, options);
+        let fault = masked_fault_action(&fault, acted_on.is_healthy(), options);
         let outcome = env.step(&healthy, Some(&fault));
         in_episode += 1;
         since += 1;
@@ -176,7 +176,7 @@ pub fn record(
     let FaultSampling::Leg(leg) = config.faults else {
         return Err(EnvConfigError::Range {
             name: "faults",
-            value: "none".into(),
+            value: format!("{:?}", config.faults),
             reason: "recording leg states needs env.faults = { leg = ... }",
         });
     };
