@@ -1,7 +1,7 @@
 //! The environment's settings, as the trainer's TOML gives them.
 
 use ftcpg_cpg::{CpgParams, ParamError};
-use ftcpg_robot::Leg;
+use ftcpg_robot::{Leg, LegState, NUM_LEGS};
 use ftcpg_sim::{SimConfig, SimConfigError, TerrainKind};
 use serde::{Deserialize, Serialize};
 
@@ -28,6 +28,41 @@ impl FaultSampling {
         match self {
             FaultSampling::AnyLeg => crate::layout::ANY_LEG_FAULT_OBS_DIM,
             FaultSampling::None | FaultSampling::Leg(_) => crate::layout::FAULT_OBS_DIM,
+        }
+    }
+
+    /// How many fault cases an episode can start in: the 27 leg states of the leg, or 4 × 27
+    /// (leg, state) pairs for any leg (each leg's healthy state counted once per leg).
+    pub fn cases(self) -> usize {
+        match self {
+            FaultSampling::None => 0,
+            FaultSampling::Leg(_) => LegState::COUNT,
+            FaultSampling::AnyLeg => NUM_LEGS * LegState::COUNT,
+        }
+    }
+
+    /// The case an episode with `state` on `leg` is in: the state's index, or for any leg
+    /// 27 · leg + state. `None` in phase 1.
+    pub fn case(self, leg: Option<Leg>, state: LegState) -> Option<usize> {
+        match (self, leg) {
+            (FaultSampling::None, _) => None,
+            (FaultSampling::Leg(_), _) => Some(state.index()),
+            (FaultSampling::AnyLeg, Some(leg)) => {
+                Some(LegState::COUNT * leg.index() + state.index())
+            }
+            (FaultSampling::AnyLeg, None) => None,
+        }
+    }
+
+    /// The leg and state of case `case` (see [`Self::case`]).
+    pub fn case_leg_state(self, case: usize) -> Option<(Leg, LegState)> {
+        match self {
+            FaultSampling::None => None,
+            FaultSampling::Leg(leg) => Some((leg, LegState::from_index(case)?)),
+            FaultSampling::AnyLeg => Some((
+                Leg::from_index(case / LegState::COUNT)?,
+                LegState::from_index(case % LegState::COUNT)?,
+            )),
         }
     }
 }

@@ -1,7 +1,9 @@
 //! One FT-CPG environment: a simulated Go1 driven through the CPG by policy actions.
 
 use ftcpg_cpg::Oscillators;
-use ftcpg_robot::{JointHealth, JointId, JointKind, Leg, LegState, NUM_JOINTS, RobotSpec};
+use ftcpg_robot::{
+    JointHealth, JointId, JointKind, Leg, LegState, NUM_JOINTS, NUM_LEGS, RobotSpec,
+};
 use ftcpg_sim::{Simulation, SplitMix64};
 
 use crate::actuator::CpgActuator;
@@ -35,7 +37,7 @@ pub struct LocomotionEnv {
     rng: SplitMix64,
     command: VelocityCommand,
     fault_leg: Option<Leg>,
-    leg_state_weights: Option<[f32; LegState::COUNT]>,
+    leg_state_weights: Option<Vec<f32>>,
     steps: u32,
 }
 
@@ -84,27 +86,34 @@ impl LocomotionEnv {
         self.command = self.config.commands.sample(&mut self.rng);
         self.steps = 0;
         self.fault_leg = None;
-        let leg = match self.config.faults {
-            FaultSampling::None => None,
-            FaultSampling::Leg(leg) => Some(leg),
-            FaultSampling::AnyLeg => Leg::from_index(self.rng.below(4) as usize),
+        let faults = self.config.faults;
+        let case = match (faults, &self.leg_state_weights) {
+            (FaultSampling::None, _) => None,
+            (_, Some(weights)) => Some(weighted_index(weights, self.rng.next_f32())),
+            (FaultSampling::Leg(_), None) => Some(self.rng.below(LegState::COUNT as u64) as usize),
+            (FaultSampling::AnyLeg, None) => {
+                let leg = self.rng.below(NUM_LEGS as u64) as usize;
+                let state = self.rng.below(LegState::COUNT as u64) as usize;
+                Some(LegState::COUNT * leg + state)
+            }
         };
-        if let Some(leg) = leg {
-            let index = match &self.leg_state_weights {
-                None => self.rng.below(LegState::COUNT as u64) as usize,
-                Some(weights) => weighted_index(weights, self.rng.next_f32()),
-            };
-            let state = LegState::from_index(index).expect("index below COUNT");
+        if let Some((leg, state)) = case.and_then(|c| faults.case_leg_state(c)) {
             self.set_leg_state(leg, state);
         }
     }
 
-    /// Phase 2: draw the leg state of later episodes in proportion to `weights` (indexed as
-    /// [`LegState::index`]) instead of 1:1:1 per joint; `None` restores 1:1:1.
-    pub fn set_leg_state_weights(&mut self, weights: Option<[f32; LegState::COUNT]>) {
-        self.leg_state_weights = weights.filter(|w| {
-            w.iter().all(|x| x.is_finite() && *x >= 0.0) && w.iter().sum::<f32>() > 0.0
-        });
+    /// Phase 2: draw the fault case of later episodes in proportion to `weights` (one per
+    /// [`FaultSampling::cases`], indexed as [`FaultSampling::case`]) instead of 1:1:1 per
+    /// joint; `None`, or weights of another length or that cannot be normalised, restore 1:1:1.
+    pub fn set_leg_state_weights(&mut self, weights: Option<&[f32]>) {
+        let cases = self.config.faults.cases();
+        self.leg_state_weights = weights
+            .filter(|w| {
+                w.len() == cases
+                    && w.iter().all(|x| x.is_finite() && *x >= 0.0)
+                    && w.iter().sum::<f32>() > 0.0
+            })
+            .map(<[f32]>::to_vec);
     }
 
     pub fn config(&self) -> &EnvConfig {
@@ -248,7 +257,7 @@ impl LocomotionEnv {
 }
 
 /// The index whose share of the cumulative weights holds `u` ∈ [0, 1).
-fn weighted_index(weights: &[f32; LegState::COUNT], u: f32) -> usize {
+fn weighted_index(weights: &[f32], u: f32) -> usize {
     let total: f32 = weights.iter().sum();
     let mut target = u * total;
     for (i, w) in weights.iter().enumerate() {
@@ -290,13 +299,13 @@ mod tests {
         let mut env = LocomotionEnv::new(config, 3).unwrap();
         let mut only = [0.0; LegState::COUNT];
         only[17] = 1.0;
-        env.set_leg_state_weights(Some(only));
+        env.set_leg_state_weights(Some(&only));
         for _ in 0..5 {
             env.reset();
             assert_eq!(env.leg_state().index(), 17);
         }
         // Weights that cannot be normalised are refused: back to 1:1:1.
-        env.set_leg_state_weights(Some([0.0; LegState::COUNT]));
+        env.set_leg_state_weights(Some(&[0.0; LegState::COUNT]));
         let seen: std::collections::HashSet<usize> = (0..60)
             .map(|_| {
                 env.reset();

@@ -72,7 +72,7 @@ impl VecEnv {
 
     /// Phase 2: every environment draws its next leg states by `weights` (see
     /// [`LocomotionEnv::set_leg_state_weights`]).
-    pub fn set_leg_state_weights(&mut self, weights: Option<[f32; LegState::COUNT]>) {
+    pub fn set_leg_state_weights(&mut self, weights: Option<&[f32]>) {
         for env in &mut self.envs {
             env.set_leg_state_weights(weights);
         }

@@ -203,3 +203,36 @@ fn any_leg_sampling_draws_every_leg_and_reports_the_whole_robot_in_z() {
     assert!(legs.iter().all(|n| (60..=140).contains(n)), "{legs:?}");
     assert!(faulty > 350, "{faulty}");
 }
+
+#[test]
+fn any_leg_weights_pick_the_leg_and_the_state_together() {
+    let mut config = flat();
+    config.faults = FaultSampling::AnyLeg;
+    assert_eq!(config.faults.cases(), 108);
+    let mut env = LocomotionEnv::new(config, 6).unwrap();
+    let mut only = vec![0.0; 108];
+    let case = config
+        .faults
+        .case(Some(Leg::HindLeft), LegState::from_index(17).unwrap())
+        .unwrap();
+    only[case] = 1.0;
+    env.set_leg_state_weights(Some(&only));
+    for _ in 0..5 {
+        env.reset();
+        assert_eq!(env.fault_leg(), Some(Leg::HindLeft));
+        assert_eq!(env.leg_state().index(), 17);
+    }
+    assert_eq!(
+        config.faults.case_leg_state(case),
+        Some((Leg::HindLeft, LegState::from_index(17).unwrap()))
+    );
+    // One leg's 27 weights do not fit any leg's 108 cases: back to uniform draws.
+    env.set_leg_state_weights(Some(&only[..27]));
+    let legs: std::collections::HashSet<_> = (0..40)
+        .map(|_| {
+            env.reset();
+            env.fault_leg()
+        })
+        .collect();
+    assert_eq!(legs.len(), 4);
+}

@@ -3,9 +3,10 @@
 //! The paper draws every joint healthy / locked / power loss 1:1:1. Falls are rare in most of
 //! the 27 states and concentrated in a few (hip and thigh hanging), so those few give PPO little
 //! signal. The curriculum keeps a share of episodes 1:1:1 and draws the rest in proportion to
-//! each state's recent fall rate.
+//! each state's recent fall rate. A policy for any leg keeps the counts per (leg, state): a
+//! state that is hard on a hind leg need not be on a front one.
 
-use ftcpg_env::EpisodeStats;
+use ftcpg_env::{EpisodeStats, FaultSampling};
 use ftcpg_robot::LegState;
 use serde::{Deserialize, Serialize};
 
@@ -56,25 +57,36 @@ impl CurriculumConfig {
     }
 }
 
-/// Decayed episode and fall counts per leg state: the curriculum's whole state.
+/// Decayed episode and fall counts per fault case (leg state, or (leg, state) for any leg):
+/// the curriculum's whole state.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct LegStateCurriculum {
     pub config: CurriculumConfig,
     /// The PPO iteration the counts were saved at (absent in files written before it was).
     #[serde(default)]
     pub iteration: Option<u64>,
-    /// Indexed by [`LegState::index`].
+    /// Indexed by [`FaultSampling::case`]: 27 values, or 108 for any leg.
     pub episodes: Vec<f32>,
     pub falls: Vec<f32>,
 }
 
 impl LegStateCurriculum {
+    /// Counts for one leg's 27 states.
     pub fn new(config: CurriculumConfig) -> Self {
+        Self::with_cases(config, LegState::COUNT)
+    }
+
+    /// Counts for the cases of `faults` ([`FaultSampling::cases`]).
+    pub fn for_faults(config: CurriculumConfig, faults: FaultSampling) -> Self {
+        Self::with_cases(config, faults.cases().max(LegState::COUNT))
+    }
+
+    fn with_cases(config: CurriculumConfig, cases: usize) -> Self {
         Self {
             config,
             iteration: None,
-            episodes: vec![0.0; LegState::COUNT],
-            falls: vec![0.0; LegState::COUNT],
+            episodes: vec![0.0; cases],
+            falls: vec![0.0; cases],
         }
     }
 
@@ -89,17 +101,24 @@ impl LegStateCurriculum {
 
     /// Counts saved by [`Self::to_json`] for a checkpoint at `iteration`, to go on under
     /// `config`; why not, if they cannot be used.
-    pub fn from_json(text: &str, config: CurriculumConfig, iteration: u64) -> Result<Self, String> {
+    pub fn from_json(
+        text: &str,
+        config: CurriculumConfig,
+        faults: FaultSampling,
+        iteration: u64,
+    ) -> Result<Self, String> {
         let mut saved: Self = serde_json::from_str(text).map_err(|e| e.to_string())?;
-        let counts =
-            |v: &[f32]| v.len() == LegState::COUNT && v.iter().all(|x| x.is_finite() && *x >= 0.0);
+        let cases = faults.cases().max(LegState::COUNT);
+        let counts = |v: &[f32]| v.len() == cases && v.iter().all(|x| x.is_finite() && *x >= 0.0);
         let plausible = saved
             .falls
             .iter()
             .zip(&saved.episodes)
             .all(|(f, e)| *f <= *e + 1e-3);
         if !(counts(&saved.episodes) && counts(&saved.falls) && plausible) {
-            return Err("expected 27 counts of episodes and of falls, falls ≤ episodes".into());
+            return Err(format!(
+                "expected {cases} counts of episodes and of falls, falls ≤ episodes"
+            ));
         }
         if let Some(at) = saved.iteration
             && at != iteration
@@ -123,7 +142,7 @@ impl LegStateCurriculum {
                 *e *= keep;
                 *f *= keep;
             }
-            let s = episode.leg_state.index();
+            let s = self.case(episode);
             self.episodes[s] += 1.0;
             if episode.fell {
                 self.falls[s] += 1.0;
@@ -131,20 +150,36 @@ impl LegStateCurriculum {
         }
     }
 
-    /// Estimated fall rate of each leg state.
-    pub fn fall_rates(&self) -> [f32; LegState::COUNT] {
-        std::array::from_fn(|s| {
-            (self.falls[s] + PRIOR_EPISODES * PRIOR_FALL_RATE) / (self.episodes[s] + PRIOR_EPISODES)
-        })
+    /// The case an episode counts for: its leg state, offset by 27 per leg with 108 counts.
+    fn case(&self, episode: &EpisodeStats) -> usize {
+        let state = episode.leg_state.index();
+        match episode.fault_leg {
+            Some(leg) if self.episodes.len() > LegState::COUNT => {
+                LegState::COUNT * leg.index() + state
+            }
+            _ => state,
+        }
     }
 
-    /// The probability of drawing each leg state: the uniform share, and the rest by fall rate.
-    pub fn weights(&self) -> [f32; LegState::COUNT] {
+    /// Estimated fall rate of each case.
+    pub fn fall_rates(&self) -> Vec<f32> {
+        self.falls
+            .iter()
+            .zip(&self.episodes)
+            .map(|(f, e)| (f + PRIOR_EPISODES * PRIOR_FALL_RATE) / (e + PRIOR_EPISODES))
+            .collect()
+    }
+
+    /// The probability of drawing each case: the uniform share, and the rest by fall rate.
+    pub fn weights(&self) -> Vec<f32> {
         let rates = self.fall_rates();
         let total: f32 = rates.iter().sum();
         let u = self.config.uniform_share;
-        let n = LegState::COUNT as f32;
-        std::array::from_fn(|s| u / n + (1.0 - u) * rates[s] / total)
+        let n = rates.len() as f32;
+        rates
+            .iter()
+            .map(|r| u / n + (1.0 - u) * r / total)
+            .collect()
     }
 
     /// Whether iteration `iteration` draws by the curriculum.
@@ -199,23 +234,52 @@ mod tests {
         assert!((c.falls[5] - 0.5).abs() < 1e-4, "{}", c.falls[5]);
     }
 
+    const HR: FaultSampling = FaultSampling::Leg(ftcpg_robot::Leg::HindRight);
+
+    #[test]
+    fn any_leg_counts_each_leg_apart() {
+        let mut c =
+            LegStateCurriculum::for_faults(CurriculumConfig::default(), FaultSampling::AnyLeg);
+        assert_eq!(c.weights().len(), 108);
+        let on = |leg, fell| EpisodeStats {
+            fault_leg: Some(leg),
+            ..episode(26, fell)
+        };
+        let mut batch = Vec::new();
+        for k in 0..40 {
+            batch.push(on(ftcpg_robot::Leg::HindRight, k % 2 == 0));
+            batch.push(on(ftcpg_robot::Leg::FrontLeft, false));
+        }
+        c.record(&batch);
+        let w = c.weights();
+        // (HR, (2,2,2)) falls, (FL, (2,2,2)) does not: against a case never seen (w[1]), the
+        // first is drawn more and the second less.
+        assert!(w[3 * 27 + 26] > 1.5 * w[1], "{w:?}");
+        assert!(w[26] < 0.6 * w[1], "{w:?}");
+        let text = c.to_json(3);
+        let loaded = LegStateCurriculum::from_json(&text, c.config, FaultSampling::AnyLeg, 3);
+        assert_eq!(loaded.unwrap().falls, c.falls);
+        let err = LegStateCurriculum::from_json(&text, c.config, HR, 3).unwrap_err();
+        assert!(err.contains("expected 27"), "{err}");
+    }
+
     #[test]
     fn saved_counts_load_only_beside_their_checkpoint() {
         let config = CurriculumConfig::default();
         let mut c = LegStateCurriculum::new(config);
         c.record(&[episode(4, true), episode(4, false)]);
         let text = c.to_json(12);
-        let loaded = LegStateCurriculum::from_json(&text, config, 12).unwrap();
+        let loaded = LegStateCurriculum::from_json(&text, config, HR, 12).unwrap();
         assert_eq!(
             (loaded.episodes, loaded.falls),
             (c.episodes.clone(), c.falls.clone())
         );
-        let err = LegStateCurriculum::from_json(&text, config, 13).unwrap_err();
+        let err = LegStateCurriculum::from_json(&text, config, HR, 13).unwrap_err();
         assert!(err.contains("iteration 12"), "{err}");
         let mut negative = c.clone();
         negative.falls[4] = -1.0;
-        assert!(LegStateCurriculum::from_json(&negative.to_json(12), config, 12).is_err());
-        assert!(LegStateCurriculum::from_json("{\"episodes\": [1]}", config, 12).is_err());
+        assert!(LegStateCurriculum::from_json(&negative.to_json(12), config, HR, 12).is_err());
+        assert!(LegStateCurriculum::from_json("{\"episodes\": [1]}", config, HR, 12).is_err());
     }
 
     #[test]

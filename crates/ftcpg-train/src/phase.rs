@@ -146,7 +146,7 @@ impl FaultPhaseEnv {
             Some(c) if self.curriculum_active => Some(c.weights()),
             _ => None,
         };
-        self.envs.set_leg_state_weights(weights);
+        self.envs.set_leg_state_weights(weights.as_deref());
     }
 }
 

@@ -136,7 +136,9 @@ impl Run {
         let (obs_dim, act_dim) = phase.dims();
         let ppo = Ppo::new(config.ppo.clone(), obs_dim, act_dim, config.run.seed);
         Ok(Self {
-            curriculum: config.curriculum.map(LegStateCurriculum::new),
+            curriculum: config
+                .curriculum
+                .map(|c| LegStateCurriculum::for_faults(c, config.env.faults)),
             config,
             dir: dir.to_path_buf(),
             ppo,
@@ -180,6 +182,7 @@ impl Run {
             Some(c) => Some(load_curriculum(
                 dir,
                 c,
+                config.env.faults,
                 checkpoint.ppo.iteration,
                 stored.curriculum.is_some(),
             )?),
@@ -346,6 +349,7 @@ fn keep_discriminator(
 fn load_curriculum(
     dir: &Path,
     config: crate::curriculum::CurriculumConfig,
+    faults: ftcpg_env::FaultSampling,
     iteration: u64,
     had_curriculum: bool,
 ) -> Result<LegStateCurriculum, TrainError> {
@@ -355,9 +359,9 @@ fn load_curriculum(
         reason,
     };
     match std::fs::read_to_string(&path) {
-        Ok(text) => LegStateCurriculum::from_json(&text, config, iteration).map_err(bad),
+        Ok(text) => LegStateCurriculum::from_json(&text, config, faults, iteration).map_err(bad),
         Err(e) if e.kind() == std::io::ErrorKind::NotFound && !had_curriculum => {
-            Ok(LegStateCurriculum::new(config))
+            Ok(LegStateCurriculum::for_faults(config, faults))
         }
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Err(bad(
             "is missing, but the run trains with a [curriculum]: restore it from the run folder"

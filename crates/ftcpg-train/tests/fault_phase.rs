@@ -142,6 +142,8 @@ fn a_fault_policy_for_any_leg_sees_the_whole_robot_and_every_leg_fails() {
     let mut seen = Vec::new();
     run.train(None, &stop, |_, _| {}).unwrap();
     let counts = run.curriculum.clone().unwrap();
+    // Counted per (leg, state): 4 × 27 cases.
+    assert_eq!(counts.episodes.len(), 108);
     assert!(counts.episodes.iter().sum::<f32>() > 10.0);
     // The env the run steps draws its faulty leg anew each episode.
     let mut envs = ftcpg_env::VecEnv::new(config.env, 8, 9).unwrap();
