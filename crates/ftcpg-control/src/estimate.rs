@@ -6,7 +6,7 @@ use std::collections::VecDeque;
 
 use ftcpg_env::layout::HEALTHY_OBS_DIM;
 use ftcpg_nn::Network;
-use ftcpg_robot::{JointHealth, LegState};
+use ftcpg_robot::{JointHealth, LegState, NUM_JOINTS, RobotHealth};
 
 use crate::{ControlError, check_shape};
 
@@ -26,6 +26,17 @@ pub fn check_discriminator(net: &Network) -> Result<(), ControlError> {
         "discriminator",
         DISCRIMINATOR_HISTORY * HEALTHY_OBS_DIM,
         9,
+    )
+}
+
+/// Checks that `net`, a discriminator for any leg, maps the window (730) to 36 logits (12
+/// joints × 3, in s^h's joint order).
+pub fn check_any_leg_discriminator(net: &Network) -> Result<(), ControlError> {
+    check_shape(
+        net,
+        "discriminator for any leg",
+        DISCRIMINATOR_HISTORY * HEALTHY_OBS_DIM,
+        3 * NUM_JOINTS,
     )
 }
 
@@ -49,10 +60,11 @@ impl ObservationWindow {
         self.history.clear();
     }
 
-    /// The discriminator's ẑ and probabilities for this window; healthy while it is empty.
-    pub fn estimate(&self, net: &Network) -> Result<(LegState, JointProbabilities), ControlError> {
+    /// Per joint, the discriminator's probabilities for this window (as many joints as it has
+    /// logits in threes); `None` while the window is empty.
+    fn probabilities(&self, net: &Network) -> Result<Option<Vec<[f32; 3]>>, ControlError> {
         let Some(oldest) = self.history.front() else {
-            return Ok((LegState::HEALTHY, HEALTHY_PROBABILITIES));
+            return Ok(None);
         };
         // Until 10 steps exist, the oldest one stands in for the missing ones.
         let mut input = Vec::with_capacity(DISCRIMINATOR_HISTORY * HEALTHY_OBS_DIM);
@@ -63,26 +75,59 @@ impl ObservationWindow {
             input.extend_from_slice(s);
         }
         let logits = net.run(&input)?;
-        let mut probabilities = [[0.0; 3]; 3];
-        for (j, p) in probabilities.iter_mut().enumerate() {
-            let l = &logits[3 * j..3 * j + 3];
-            let max = l.iter().copied().fold(f32::NEG_INFINITY, f32::max);
-            let e = [0, 1, 2].map(|k| libm::expf(l[k] - max));
-            let sum: f32 = e.iter().sum();
-            *p = e.map(|x| x / sum);
+        Ok(Some(
+            logits
+                .chunks_exact(3)
+                .map(|l| {
+                    let max = l.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+                    let e = [0, 1, 2].map(|k| libm::expf(l[k] - max));
+                    let sum: f32 = e.iter().sum();
+                    e.map(|x| x / sum)
+                })
+                .collect(),
+        ))
+    }
+
+    /// The discriminator's ẑ and probabilities for this window; healthy while it is empty.
+    pub fn estimate(&self, net: &Network) -> Result<(LegState, JointProbabilities), ControlError> {
+        let Some(p) = self.probabilities(net)? else {
+            return Ok((LegState::HEALTHY, HEALTHY_PROBABILITIES));
+        };
+        let mut probabilities = HEALTHY_PROBABILITIES;
+        for (row, p) in probabilities.iter_mut().zip(p) {
+            *row = p;
         }
         Ok((most_probable(&probabilities), probabilities))
     }
+
+    /// A discriminator for any leg's ẑ of every joint and its probabilities (12 rows in s^h's
+    /// joint order); all healthy while the window is empty.
+    pub fn estimate_robot(
+        &self,
+        net: &Network,
+    ) -> Result<(RobotHealth, [[f32; 3]; NUM_JOINTS]), ControlError> {
+        let mut probabilities = [[1.0, 0.0, 0.0]; NUM_JOINTS];
+        if let Some(p) = self.probabilities(net)? {
+            for (row, p) in probabilities.iter_mut().zip(p) {
+                *row = p;
+            }
+        }
+        let mut health = RobotHealth::HEALTHY;
+        for (h, p) in health.0.iter_mut().zip(&probabilities) {
+            *h = most_probable_health(p);
+        }
+        Ok((health, probabilities))
+    }
+}
+
+fn most_probable_health(p: &[f32; 3]) -> JointHealth {
+    let best = (0..3).max_by(|&a, &b| p[a].total_cmp(&p[b])).unwrap_or(0);
+    JointHealth::from_label(best).unwrap_or(JointHealth::Healthy)
 }
 
 /// The most probable health of each joint.
 pub fn most_probable(probabilities: &JointProbabilities) -> LegState {
-    let mut state = LegState::HEALTHY;
-    for (health, p) in state.0.iter_mut().zip(probabilities) {
-        let best = (0..3).max_by(|&a, &b| p[a].total_cmp(&p[b])).unwrap_or(0);
-        *health = JointHealth::from_label(best).unwrap_or(JointHealth::Healthy);
-    }
-    state
+    LegState(probabilities.map(|p| most_probable_health(&p)))
 }
 
 #[cfg(test)]

@@ -12,7 +12,8 @@ use ftcpg_robot::{JointId, JointKind, Leg, LegState, NUM_JOINTS, RobotHealth, Ro
 use ftcpg_sim::Sensors;
 
 use crate::estimate::{
-    HEALTHY_PROBABILITIES, JointProbabilities, ObservationWindow, check_discriminator,
+    HEALTHY_PROBABILITIES, JointProbabilities, ObservationWindow, check_any_leg_discriminator,
+    check_discriminator,
 };
 use crate::{ControlError, Controller, check_shape};
 
@@ -21,7 +22,8 @@ use crate::{ControlError, Controller, check_shape};
 pub enum LegStateSource {
     /// The true leg state (diagnosis; the paper's discriminator-free upper bound).
     Oracle,
-    /// A discriminator mapping the last 10 s^h (flattened, 730) to 9 logits (3 joints × 3).
+    /// A discriminator mapping the last 10 s^h (flattened, 730) to 9 logits (3 joints × 3),
+    /// or with a fault policy for any leg to 36 (12 joints × 3).
     Discriminator(Network),
 }
 
@@ -60,7 +62,9 @@ pub struct FtCpg {
     actuator: CpgActuator,
     true_health: RobotHealth,
     true_state: LegState,
+    /// ẑ of the controller's leg, and (for a policy of any leg) of every joint.
     estimate: LegState,
+    robot_estimate: RobotHealth,
     /// The discriminator's probabilities per joint (healthy, locked, power loss).
     probabilities: JointProbabilities,
     window: ObservationWindow,
@@ -92,10 +96,8 @@ impl FtCpg {
                 ANY_LEG_FAULT_OBS_DIM,
                 FAULT_ACTION_DIM,
             )?;
-            if matches!(source, LegStateSource::Discriminator(_)) {
-                return Err(ControlError::Unsupported(
-                    "a fault policy for any leg runs with the true leg state only: no discriminator for any leg is trained yet",
-                ));
+            if let LegStateSource::Discriminator(d) = &source {
+                check_any_leg_discriminator(d)?;
             }
             if options.mirrored {
                 return Err(ControlError::Unsupported(
@@ -104,9 +106,9 @@ impl FtCpg {
             }
         } else {
             check_shape(&fault, "fault policy", FAULT_OBS_DIM, FAULT_ACTION_DIM)?;
-        }
-        if let LegStateSource::Discriminator(d) = &source {
-            check_discriminator(d)?;
+            if let LegStateSource::Discriminator(d) = &source {
+                check_discriminator(d)?;
+            }
         }
         params.validate()?;
         let mut controller = Self {
@@ -120,6 +122,7 @@ impl FtCpg {
             true_health: RobotHealth::HEALTHY,
             true_state: LegState::HEALTHY,
             estimate: LegState::HEALTHY,
+            robot_estimate: RobotHealth::HEALTHY,
             probabilities: HEALTHY_PROBABILITIES,
             window: ObservationWindow::default(),
             shown: None,
@@ -147,18 +150,28 @@ impl FtCpg {
         self.leg
     }
 
-    fn estimate_leg_state(&mut self) -> Result<LegState, ControlError> {
-        match &self.source {
-            LegStateSource::Oracle => {
+    /// Sets ẑ (and for a policy of any leg ẑ of every joint) and the shown probabilities.
+    fn estimate_leg_state(&mut self) -> Result<(), ControlError> {
+        let leg_rows = 3 * self.leg.index()..3 * self.leg.index() + 3;
+        match (&self.source, self.any_leg) {
+            (LegStateSource::Oracle, any_leg) => {
                 self.probabilities = self.true_state.matrix();
-                Ok(self.true_state)
+                self.estimate = self.true_state;
+                if any_leg {
+                    self.robot_estimate = self.true_health;
+                }
             }
-            LegStateSource::Discriminator(net) => {
-                let (state, probabilities) = self.window.estimate(net)?;
-                self.probabilities = probabilities;
-                Ok(state)
+            (LegStateSource::Discriminator(net), false) => {
+                (self.estimate, self.probabilities) = self.window.estimate(net)?;
+            }
+            (LegStateSource::Discriminator(net), true) => {
+                let (health, probabilities) = self.window.estimate_robot(net)?;
+                self.robot_estimate = health;
+                self.estimate = health.leg(self.leg);
+                self.probabilities.copy_from_slice(&probabilities[leg_rows]);
             }
         }
+        Ok(())
     }
 }
 
@@ -194,6 +207,7 @@ impl Controller for FtCpg {
         self.show_cpg();
         self.window.clear();
         self.estimate = LegState::HEALTHY;
+        self.robot_estimate = RobotHealth::HEALTHY;
         self.probabilities = HEALTHY_PROBABILITIES;
     }
 
@@ -214,10 +228,9 @@ impl Controller for FtCpg {
         self.window.push(s_h);
         let healthy: [f32; HEALTHY_ACTION_DIM] =
             to_array(self.healthy.run(&s_h)?, "healthy policy")?;
-        self.estimate = self.estimate_leg_state()?;
+        self.estimate_leg_state()?;
         let fault = if self.any_leg {
-            // Constructed with the oracle only: ẑ of every joint is the true health.
-            let health = self.true_health;
+            let health = self.robot_estimate;
             let s_f = self
                 .actuator
                 .any_leg_fault_observation(sensors, command, &health);

@@ -14,7 +14,8 @@ mod estimate;
 mod ft_cpg;
 pub mod reference;
 pub use estimate::{
-    DISCRIMINATOR_HISTORY, JointProbabilities, ObservationWindow, check_discriminator,
+    DISCRIMINATOR_HISTORY, JointProbabilities, ObservationWindow, check_any_leg_discriminator,
+    check_discriminator,
 };
 pub use ft_cpg::{FtCpg, FtCpgOptions, LegStateSource, masked_fault_action};
 use ftcpg_sim::Sensors;

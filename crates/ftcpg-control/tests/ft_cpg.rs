@@ -225,8 +225,30 @@ fn a_fault_policy_for_any_leg_acts_on_a_fault_of_any_leg_and_only_then() {
     b.set_joint_health(calf, JointHealth::Locked);
     assert_ne!(run(&mut healthy, &mut a, 5), run(&mut ft, &mut b, 5));
 
+    // Its discriminator names all 12 joints; one leg's 9 logits are refused.
     let err = any_leg(LegStateSource::Discriminator(net(730, vec![0.0; 9])))
         .unwrap_err()
         .to_string();
-    assert!(err.contains("true leg state only"), "{err}");
+    assert!(err.contains("for any leg") && err.contains("36"), "{err}");
+
+    // A discriminator that says HR's calf is locked brings π^f in on a healthy robot; one that
+    // says every joint is healthy keeps it out.
+    let mut says = vec![0.0; 36];
+    for j in 0..12 {
+        says[3 * j] = 20.0;
+    }
+    let healthy_disc = net(730, says.clone());
+    says[3 * calf.index() + 1] = 60.0;
+    let locked_disc = net(730, says);
+    for (disc, acts) in [(healthy_disc, false), (locked_disc, true)] {
+        let mut a = Simulation::new(spec.clone(), SimConfig::default(), 3).unwrap();
+        let mut b = Simulation::new(spec.clone(), SimConfig::default(), 3).unwrap();
+        let mut ft = any_leg(LegStateSource::Discriminator(disc)).unwrap();
+        let mut healthy =
+            HealthyCpg::new(net(73, vec![0.1; 12]), CpgParams::default(), &spec).unwrap();
+        let same = run(&mut healthy, &mut a, 10) == run(&mut ft, &mut b, 10);
+        assert_eq!(same, !acts);
+        // The controller's own leg (FL) shows healthy either way.
+        assert!(ft.estimate().0.is_healthy());
+    }
 }

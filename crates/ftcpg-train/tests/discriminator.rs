@@ -64,6 +64,13 @@ fn recorded_windows_pad_at_episode_starts_and_labels_follow_the_leg() {
     assert_eq!(again, data, "recording is deterministic");
 }
 
+fn labels(states: &[LegState]) -> Vec<u8> {
+    states
+        .iter()
+        .flat_map(|s| s.labels().map(|l| l as u8))
+        .collect()
+}
+
 #[test]
 fn the_encoder_learns_which_joint_state_a_feature_encodes() {
     let shape = EncoderShape {
@@ -92,16 +99,17 @@ fn the_encoder_learns_which_joint_state_a_feature_encodes() {
         let (xs, states): (Vec<Vec<f32>>, Vec<LegState>) =
             (0..32).map(|_| sample(&mut rng)).unzip();
         let logits = encoder.forward(&xs.concat(), 32, Some(&mut cache));
-        let (_, d_logits, _) = cross_entropy(&logits, &states);
+        let (_, d_logits, _) = cross_entropy(&logits, &labels(&states));
         grad.fill(0.0);
         encoder.backward(&cache, &d_logits, &mut grad);
         adam.step(&mut encoder.params, &grad, 3e-3);
     }
     let (xs, states): (Vec<Vec<f32>>, Vec<LegState>) = (0..500).map(|_| sample(&mut rng)).unzip();
-    let (_, _, predicted) = cross_entropy(&encoder.forward(&xs.concat(), 500, None), &states);
+    let (_, _, predicted) =
+        cross_entropy(&encoder.forward(&xs.concat(), 500, None), &labels(&states));
     let right = predicted
-        .iter()
-        .zip(&states)
+        .chunks_exact(3)
+        .zip(labels(&states).chunks_exact(3))
         .filter(|(p, s)| p == s)
         .count();
     assert!(right > 450, "only {right} of 500 leg states right");
@@ -147,5 +155,58 @@ fn a_discriminator_run_trains_resumes_and_refuses_bad_policies() {
     std::fs::write(dir.join(DISCRIMINATOR_CHECKPOINT_FILE), b"not a checkpoint").unwrap();
     let corrupt = DiscriminatorRun::resume(&dir).unwrap_err();
     assert!(corrupt.to_string().contains("corrupt"), "{corrupt}");
+    std::fs::remove_dir_all(&root).unwrap();
+}
+
+#[test]
+fn a_discriminator_for_any_leg_labels_all_twelve_joints() {
+    let root = std::env::temp_dir().join(format!("ftcpg-any-leg-disc-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    std::fs::create_dir_all(&root).unwrap();
+    let (healthy, fault) = (root.join("healthy.nnef.tar"), root.join("fault.nnef.tar"));
+    std::fs::write(&healthy, policy(73, 12)).unwrap();
+    std::fs::write(&fault, policy(106, 24)).unwrap();
+    let mut config = config(&healthy, &fault);
+    config.env.faults = ftcpg_env::FaultSampling::AnyLeg;
+    // A one-leg π^f cannot walk the robot for any leg.
+    let refused = DiscriminatorRun::start(config.clone(), &root.join("refused")).unwrap_err();
+    assert!(refused.to_string().contains("133"), "{refused}");
+
+    std::fs::write(&fault, policy(133, 24)).unwrap();
+    let walkers = Walkers {
+        healthy: ftcpg_nn::Network::from_nnef(&policy(73, 12)).unwrap(),
+        fault: ftcpg_nn::Network::from_nnef(&policy(133, 24)).unwrap(),
+    };
+    let mut env = config.env;
+    env.episode_seconds = 0.1;
+    let data = record(env, &walkers, 2, 200, 0.0, 7, None).unwrap();
+    assert!(data.any_leg && data.joints() == 12);
+    let mut labels = Vec::new();
+    let mut legs = std::collections::HashSet::new();
+    for i in 0..data.len() {
+        labels.clear();
+        data.push_labels(i, &mut labels);
+        let health = data.health(i);
+        assert_eq!(labels.len(), 12);
+        assert!(
+            labels
+                .iter()
+                .zip(health.0)
+                .all(|(l, h)| *l as usize == h.label())
+        );
+        let leg = ftcpg_robot::Leg::from_index(data.legs[i] as usize).unwrap();
+        assert_eq!(health.leg(leg), data.state(i));
+        legs.insert(leg);
+    }
+    assert_eq!(legs.len(), 4, "every leg fails in 40 episodes");
+
+    let dir = root.join("run");
+    let mut run = DiscriminatorRun::start(config, &dir).unwrap();
+    assert_eq!(run.state.encoder.shape.classes, 36);
+    let stop = AtomicBool::new(false);
+    run.train(None, &stop, |_| {}).unwrap();
+    let report = run.state.report.clone().unwrap();
+    assert_eq!(report.settled_joint_accuracy.len(), 12);
+    assert_eq!(report.confusion.len(), 27);
     std::fs::remove_dir_all(&root).unwrap();
 }

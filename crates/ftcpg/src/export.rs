@@ -180,7 +180,11 @@ fn export_discriminator(args: &ExportArgs) -> Result<()> {
         leg,
         input_dim: weights.input_dim(),
         output_dim: weights.output_dim(),
-        layout: "input [1, 730] = 10 × s^h (73), oldest first; output [1, 9] = hip, thigh, calf × (healthy, locked, power loss) logits",
+        layout: if config.env.faults == FaultSampling::AnyLeg {
+            "input [1, 730] = 10 × s^h (73), oldest first; output [1, 36] = FL, FR, HL, HR × hip, thigh, calf × (healthy, locked, power loss) logits"
+        } else {
+            "input [1, 730] = 10 × s^h (73), oldest first; output [1, 9] = hip, thigh, calf × (healthy, locked, power loss) logits"
+        },
         files: [("nnef", NNEF_FILE), ("onnx", ONNX_FILE)],
         git_revision: git_revision(),
         training: DiscriminatorTraining {

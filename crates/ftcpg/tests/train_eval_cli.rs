@@ -162,7 +162,7 @@ fn an_export_averages_snapshots_of_its_run_and_names_a_bad_one() {
 }
 
 #[test]
-fn a_fault_policy_for_any_leg_exports_as_such_and_serves_every_leg_with_the_true_state() {
+fn a_fault_policy_for_any_leg_exports_as_such_and_serves_every_leg_unmirrored() {
     let dir = std::env::temp_dir().join(format!("ftcpg-cli-any-leg-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
@@ -222,12 +222,53 @@ fn a_fault_policy_for_any_leg_exports_as_such_and_serves_every_leg_with_the_true
     let report: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert!(!report.to_string().contains("mirrored"), "{report}");
 
+    // Its own discriminator names all 12 joints, and the pair runs on any leg.
+    let disc_config = dir.join("disc.toml");
+    std::fs::write(
+        &disc_config,
+        format!(
+            "[run]\nhealthy_model = \"{healthy}/policy.nnef.tar\"\nfault_model = \"{out_s}/policy.nnef.tar\"\n[discriminator]\nnum_envs = 2\ntrain_steps = 40\nvalidation_steps = 20\nwidth = 8\nheads = 2\nfeed_forward = 8\nepochs = 1\nbatch_size = 16\non_policy_after_epochs = 0\n[env]\nepisode_seconds = 0.2\nfaults = \"any_leg\"\n"
+        ),
+    )
+    .unwrap();
+    let (disc_run, disc_out) = (dir.join("disc_run"), dir.join("disc"));
+    let disc_s = disc_out.to_str().unwrap();
+    let (code, err) = ftcpg(&[
+        "train",
+        "--config",
+        disc_config.to_str().unwrap(),
+        "--out",
+        disc_run.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let (code, err) = ftcpg(&[
+        "export",
+        "--run",
+        disc_run.to_str().unwrap(),
+        "--out",
+        disc_s,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let card: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(disc_out.join("card.json")).unwrap())
+            .unwrap();
+    assert_eq!(card["output_dim"], 36);
+    assert!(
+        card["layout"].as_str().unwrap().contains("FL, FR, HL, HR"),
+        "{card}"
+    );
+    let o = eval("FR", &["--discriminator", disc_s]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+
     let disc = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/discriminator_HR");
     let o = eval("HR", &["--discriminator", disc]);
     let err = String::from_utf8(o.stderr).unwrap();
     assert!(!o.status.success());
+    // One leg's discriminator (9 logits) cannot tell a policy for any leg which leg failed.
     assert!(
-        err.contains("true leg state only") && !err.contains("panicked"),
+        err.contains("discriminator for any leg")
+            && err.contains("36")
+            && !err.contains("panicked"),
         "{err}"
     );
     std::fs::remove_dir_all(&dir).unwrap();

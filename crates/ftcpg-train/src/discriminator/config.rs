@@ -113,18 +113,11 @@ impl DiscriminatorConfig {
 
     pub fn validate(&self) -> Result<(), ConfigError> {
         self.env.validate()?;
-        if self.env.faults == FaultSampling::AnyLeg {
-            return Err(bad(
-                "env.faults",
-                "any_leg",
-                "a discriminator for any leg is not built yet; it learns one leg's states: set env.faults = { leg = \"FL\" }",
-            ));
-        }
         if self.env.faults == FaultSampling::None {
             return Err(bad(
                 "env.faults",
                 "none",
-                "the discriminator learns one leg's states: set env.faults = { leg = \"FL\" }",
+                "the discriminator learns leg states: set env.faults = { leg = \"FL\" } (or \"any_leg\")",
             ));
         }
         let d = &self.discriminator;

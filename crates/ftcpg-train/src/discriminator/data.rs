@@ -1,11 +1,12 @@
 //! Recording the discriminator's data: the phase-2 setting (π^h and π^f with the true Z) walking
-//! with random commands, each step's s^h and the leg's true state.
+//! with random commands, each step's s^h and the leg's true state — for one leg, or (with
+//! `faults = "any_leg"`) for whichever leg the episode drew, walked by a π^f for any leg.
 
 use ftcpg_control::{DISCRIMINATOR_HISTORY, FtCpgOptions, masked_fault_action};
 use ftcpg_env::layout::{FAULT_ACTION_DIM, HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM};
 use ftcpg_env::{EnvConfig, EnvConfigError, FaultSampling, LocomotionEnv};
 use ftcpg_nn::Network;
-use ftcpg_robot::{Leg, LegState};
+use ftcpg_robot::{Leg, LegState, NUM_JOINTS, RobotHealth};
 use ftcpg_sim::SplitMix64;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -20,6 +21,10 @@ pub struct LegStateData {
     pub observations: Vec<f32>,
     /// The leg's true state per step, as [`LegState::index`].
     pub states: Vec<u8>,
+    /// Which leg `states` describes per step, as [`Leg::index`] (the other legs are healthy).
+    pub legs: Vec<u8>,
+    /// Recorded for a discriminator of any leg: labels cover all 12 joints, not one leg's 3.
+    pub any_leg: bool,
     /// Index of the first step of each step's episode.
     pub episode_start: Vec<u32>,
     /// Steps the current state has lasted when the step was recorded (0: it just changed).
@@ -41,6 +46,29 @@ impl LegStateData {
         LegState::from_index(self.states[i] as usize).expect("recorded from a LegState")
     }
 
+    /// Joints a label row holds: 3 (one leg), or 12 for any leg.
+    pub fn joints(&self) -> usize {
+        if self.any_leg { NUM_JOINTS } else { 3 }
+    }
+
+    /// The true health of every joint at step `i`.
+    pub fn health(&self, i: usize) -> RobotHealth {
+        let mut health = RobotHealth::HEALTHY;
+        let leg = Leg::from_index(self.legs[i] as usize).expect("recorded from a Leg");
+        health.set_leg(leg, self.state(i));
+        health
+    }
+
+    /// Appends step `i`'s labels ([`Self::joints`] of them, 0 healthy, 1 locked, 2 power
+    /// loss) to `out`.
+    pub fn push_labels(&self, i: usize, out: &mut Vec<u8>) {
+        if self.any_leg {
+            out.extend(self.health(i).0.iter().map(|h| h.label() as u8));
+        } else {
+            out.extend(self.state(i).labels().iter().map(|&l| l as u8));
+        }
+    }
+
     /// The window ending at step `i` (oldest first), padded at an episode start with the
     /// episode's first step, as the controller pads its history.
     pub fn window(&self, i: usize, out: &mut [f32]) {
@@ -59,6 +87,8 @@ impl LegStateData {
         other.episode_start.iter_mut().for_each(|s| *s += offset);
         self.observations.append(&mut other.observations);
         self.states.append(&mut other.states);
+        self.legs.append(&mut other.legs);
+        self.any_leg |= other.any_leg;
         self.episode_start.append(&mut other.episode_start);
         self.since_change.append(&mut other.since_change);
         self.sudden.append(&mut other.sudden);
@@ -72,30 +102,31 @@ pub struct Walkers {
     pub fault: Network,
 }
 
-/// A discriminator in the loop: maps the last 10 s^h (730 values, oldest first) to ẑ. With
-/// one, π^f sees ẑ and the mask follows ẑ, exactly as FT-CPG runs, while the labels stay the
-/// true state (DAgger-style data on the states the discriminator itself leads to).
-pub type Estimator<'a> = &'a (dyn Fn(&[f32]) -> LegState + Sync);
+/// A discriminator in the loop: maps the last 10 s^h (730 values, oldest first) to ẑ of every
+/// joint (a one-leg discriminator's on its leg, the rest healthy). With one, π^f sees ẑ and the
+/// mask follows ẑ, exactly as FT-CPG runs, while the labels stay the true state (DAgger-style
+/// data on the states the discriminator itself leads to).
+pub type Estimator<'a> = &'a (dyn Fn(&[f32]) -> RobotHealth + Sync);
 
 /// One environment's plan for its episode: the state it will switch to, and when.
 struct Episode {
     start: u32,
-    switch: Option<(u32, LegState)>,
+    switch: Option<(u32, Leg, LegState)>,
 }
 
 fn begin_episode(
     env: &mut LocomotionEnv,
-    leg: Leg,
     rng: &mut SplitMix64,
     sudden: f32,
     start: u32,
 ) -> Episode {
     let drawn = env.leg_state();
+    let leg = env.fault_leg().expect("phase 2 draws a leg at every reset");
     let switch = if rng.range(0.0, 1.0) < sudden {
         env.set_leg_state(leg, LegState::HEALTHY);
         let at =
             SUDDEN_AFTER_STEPS.start + rng.below(SUDDEN_AFTER_STEPS.end - SUDDEN_AFTER_STEPS.start);
-        Some((at as u32, drawn))
+        Some((at as u32, leg, drawn))
     } else {
         None
     };
@@ -104,7 +135,6 @@ fn begin_episode(
 
 fn record_env(
     config: EnvConfig,
-    leg: Leg,
     walkers: &Walkers,
     steps: usize,
     seed: u64,
@@ -114,12 +144,15 @@ fn record_env(
     let mut env = LocomotionEnv::new(config, seed)?;
     let mut window = vec![0.0; DISCRIMINATOR_HISTORY * HEALTHY_OBS_DIM];
     let mut rng = SplitMix64::new(seed ^ 0x5DEE_CE66_D1CE_4E5B);
-    let mut data = LegStateData::default();
-    let mut episode = begin_episode(&mut env, leg, &mut rng, sudden, 0);
+    let mut data = LegStateData {
+        any_leg: config.faults == FaultSampling::AnyLeg,
+        ..LegStateData::default()
+    };
+    let mut episode = begin_episode(&mut env, &mut rng, sudden, 0);
     let (mut in_episode, mut since, mut is_sudden) = (0u32, 0u32, false);
     let options = FtCpgOptions::default();
     for i in 0..steps {
-        if let Some((at, state)) = episode.switch
+        if let Some((at, leg, state)) = episode.switch
             && at == in_episode
         {
             env.set_leg_state(leg, state);
@@ -127,8 +160,10 @@ fn record_env(
         }
         let s_h = env.healthy_observation();
         let state = env.leg_state();
+        let leg = env.fault_leg().expect("phase 2 draws a leg at every reset");
         data.observations.extend_from_slice(&s_h);
         data.states.push(state.index() as u8);
+        data.legs.push(leg.index() as u8);
         data.episode_start.push(episode.start);
         data.since_change.push(since);
         data.sudden.push(is_sudden);
@@ -142,20 +177,29 @@ fn record_env(
                 data.window(i, &mut window);
                 estimate(&window)
             }
-            None => state,
+            None => env.sim().health(),
         };
-        let s_f = env
-            .actuator()
-            .fault_observation(env.sim().sensors(), env.command(), acted_on);
+        let (sensors, command) = (env.sim().sensors(), env.command());
+        let s_f: Vec<f32> = if data.any_leg {
+            let s_f = env
+                .actuator()
+                .any_leg_fault_observation(sensors, command, &acted_on);
+            s_f.to_vec()
+        } else {
+            let s_f = env
+                .actuator()
+                .fault_observation(sensors, command, acted_on.leg(leg));
+            s_f.to_vec()
+        };
         let fault: [f32; FAULT_ACTION_DIM] =
             run(&walkers.fault, &s_f).try_into().expect("π^f gives 24");
-        let fault = masked_fault_action(&fault, acted_on.is_healthy(), options);
+        let fault = masked_fault_action(&fault, acted_on.num_faulty() == 0, options);
         let outcome = env.step(&healthy, Some(&fault));
         in_episode += 1;
         since += 1;
         if outcome.terminated || outcome.truncated {
             env.reset();
-            episode = begin_episode(&mut env, leg, &mut rng, sudden, i as u32 + 1);
+            episode = begin_episode(&mut env, &mut rng, sudden, i as u32 + 1);
             (in_episode, since, is_sudden) = (0, 0, false);
         }
     }
@@ -173,20 +217,20 @@ pub fn record(
     seed: u64,
     estimator: Option<Estimator>,
 ) -> Result<LegStateData, EnvConfigError> {
-    let FaultSampling::Leg(leg) = config.faults else {
+    if config.faults == FaultSampling::None {
         return Err(EnvConfigError::Range {
             name: "faults",
-            value: format!("{:?}", config.faults),
-            reason: "recording leg states needs env.faults = { leg = ... }",
+            value: "none".into(),
+            reason: "recording leg states needs env.faults = { leg = ... } or \"any_leg\"",
         });
-    };
+    }
     let per_env = steps.div_ceil(num_envs);
     let parts: Vec<Result<LegStateData, EnvConfigError>> = (0..num_envs)
         .into_par_iter()
         .map(|e| {
             let seed =
                 SplitMix64::new(seed ^ (e as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)).next_u64();
-            record_env(config, leg, walkers, per_env, seed, sudden, estimator)
+            record_env(config, walkers, per_env, seed, sudden, estimator)
         })
         .collect();
     let mut data = LegStateData::default();

@@ -1,7 +1,8 @@
 //! The discriminator's loss and its figures: accuracy per joint, the 27 × 27 confusion of leg
-//! states, and how many steps after a sudden fault it first names the right state.
+//! states, and how many steps after a sudden fault it first names the right state. Labels are
+//! rows of 3 joints (one leg's discriminator) or 12 (any leg's), 0 healthy, 1 locked, 2 power loss.
 
-use ftcpg_robot::LegState;
+use ftcpg_robot::{JointHealth, Leg, LegState, RobotHealth};
 use serde::{Deserialize, Serialize};
 
 use super::data::LegStateData;
@@ -16,44 +17,55 @@ pub const SETTLED_STEPS: u32 = 10;
 /// How far after a sudden fault a detection is looked for.
 pub const DETECTION_HORIZON: u32 = 100;
 
-/// The most probable state of each joint, from one window's 9 logits.
-pub fn predicted_state(logits: &[f32]) -> LegState {
-    let mut state = LegState::HEALTHY;
-    for (j, l) in logits.chunks_exact(CLASSES).take(JOINTS).enumerate() {
-        let best = (0..CLASSES)
+/// The most probable label of each joint, from logits laid out joint by joint.
+pub fn predicted_labels(logits: &[f32]) -> impl Iterator<Item = u8> + '_ {
+    logits.chunks_exact(CLASSES).map(|l| {
+        (0..CLASSES)
             .max_by(|&a, &b| l[a].total_cmp(&l[b]))
-            .unwrap_or(0);
-        state.0[j] = ftcpg_robot::JointHealth::from_label(best).unwrap_or_default();
+            .unwrap_or(0) as u8
+    })
+}
+
+/// The most probable health of every joint: from 9 logits on `leg` (the rest healthy), or
+/// from 36 for the whole robot.
+pub fn predicted_health(logits: &[f32], leg: Leg) -> RobotHealth {
+    let labels: Vec<u8> = predicted_labels(logits).collect();
+    let health = |l: &u8| JointHealth::from_label(*l as usize).unwrap_or_default();
+    let mut robot = RobotHealth::HEALTHY;
+    if labels.len() == robot.0.len() {
+        robot.0 = std::array::from_fn(|i| health(&labels[i]));
+    } else {
+        let mut state = LegState::HEALTHY;
+        for (h, l) in state.0.iter_mut().zip(&labels) {
+            *h = health(l);
+        }
+        robot.set_leg(leg, state);
     }
-    state
+    robot
 }
 
 /// Mean cross-entropy over samples and joints, its gradient with respect to the logits, and
-/// the per-joint predictions.
-pub fn cross_entropy(logits: &[f32], states: &[LegState]) -> (f32, Vec<f32>, Vec<LegState>) {
-    let n = states.len();
-    let scale = 1.0 / (n * JOINTS) as f32;
+/// the predicted labels; `labels` holds one label per joint of each sample, as `logits` holds
+/// 3 per joint.
+pub fn cross_entropy(logits: &[f32], labels: &[u8]) -> (f32, Vec<f32>, Vec<u8>) {
+    assert_eq!(logits.len(), labels.len() * CLASSES, "3 logits per label");
+    let scale = 1.0 / labels.len().max(1) as f32;
     let mut loss = 0.0;
     let mut grad = vec![0.0; logits.len()];
-    let mut predictions = Vec::with_capacity(n);
-    for (s, state) in states.iter().enumerate() {
-        let labels = state.labels();
-        for j in 0..JOINTS {
-            let at = (s * JOINTS + j) * CLASSES;
-            let l = &logits[at..at + CLASSES];
-            let max = l.iter().copied().fold(f32::NEG_INFINITY, f32::max);
-            let e: Vec<f32> = l.iter().map(|v| libm::expf(v - max)).collect();
-            let sum: f32 = e.iter().sum();
-            loss -= libm::logf(e[labels[j]] / sum) * scale;
-            for c in 0..CLASSES {
-                let target = if c == labels[j] { 1.0 } else { 0.0 };
-                grad[at + c] = (e[c] / sum - target) * scale;
-            }
+    for (j, &label) in labels.iter().enumerate() {
+        let at = j * CLASSES;
+        let l = &logits[at..at + CLASSES];
+        let max = l.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+        let e: Vec<f32> = l.iter().map(|v| libm::expf(v - max)).collect();
+        let sum: f32 = e.iter().sum();
+        let label = label as usize;
+        loss -= libm::logf(e[label] / sum) * scale;
+        for c in 0..CLASSES {
+            let target = if c == label { 1.0 } else { 0.0 };
+            grad[at + c] = (e[c] / sum - target) * scale;
         }
-        let row = s * JOINTS * CLASSES;
-        predictions.push(predicted_state(&logits[row..row + JOINTS * CLASSES]));
     }
-    (loss, grad, predictions)
+    (loss, grad, predicted_labels(logits).collect())
 }
 
 /// The discriminator's figures on a data set.
@@ -61,14 +73,15 @@ pub fn cross_entropy(logits: &[f32], states: &[LegState]) -> (f32, Vec<f32>, Vec
 pub struct DiscriminatorReport {
     pub windows: usize,
     pub loss: f32,
-    /// Share of windows whose joint is classified right, per joint (hip, thigh, calf), over
-    /// every window.
-    pub joint_accuracy: [f32; JOINTS],
+    /// Share of windows whose joint is classified right, per joint (hip, thigh, calf; for any
+    /// leg FL, FR, HL, HR × hip, thigh, calf), over every window.
+    pub joint_accuracy: Vec<f32>,
     /// The same over windows whose state has lasted at least [`SETTLED_STEPS`].
-    pub settled_joint_accuracy: [f32; JOINTS],
-    /// Share of settled windows whose whole leg state is right.
+    pub settled_joint_accuracy: Vec<f32>,
+    /// Share of settled windows whose every joint is right.
     pub settled_leg_accuracy: f32,
-    /// confusion[true][predicted] over settled windows, indexed by [`LegState::index`].
+    /// confusion[true][predicted] over settled windows, indexed by [`LegState::index`]: the
+    /// state of the leg that holds the fault (for any leg, as predicted on that same leg).
     pub confusion: Vec<Vec<u32>>,
     /// Sudden faults seen, and how many were named right within [`DETECTION_HORIZON`] steps.
     pub sudden_faults: usize,
@@ -80,25 +93,52 @@ pub struct DiscriminatorReport {
 }
 
 impl DiscriminatorReport {
-    pub fn new(data: &LegStateData, predictions: &[LegState], loss: f32) -> Self {
+    /// The figures of `predictions` (labels laid out as [`LegStateData::push_labels`] lays
+    /// out the truth, [`LegStateData::joints`] per window) on `data`.
+    pub fn new(data: &LegStateData, predictions: &[u8], loss: f32) -> Self {
         let n = data.len();
+        let joints = data.joints();
         let (mut joint, mut settled_joint, mut settled, mut settled_leg) =
-            ([0u32; JOINTS], [0u32; JOINTS], 0u32, 0u32);
+            (vec![0u32; joints], vec![0u32; joints], 0u32, 0u32);
         let mut confusion = vec![vec![0u32; LegState::COUNT]; LegState::COUNT];
-        for (i, predicted) in predictions.iter().enumerate() {
-            let truth = data.state(i);
+        let mut truth = Vec::with_capacity(joints);
+        let right_at = |i: usize, truth: &mut Vec<u8>| {
+            truth.clear();
+            data.push_labels(i, truth);
+            let predicted = &predictions[i * joints..(i + 1) * joints];
+            (
+                truth
+                    .iter()
+                    .zip(predicted)
+                    .map(|(t, p)| t == p)
+                    .collect::<Vec<_>>(),
+                predicted,
+            )
+        };
+        for i in 0..n {
+            let (right, predicted) = right_at(i, &mut truth);
             let is_settled = data.since_change[i] >= SETTLED_STEPS;
-            for j in 0..JOINTS {
-                let right = u32::from(truth.0[j] == predicted.0[j]);
-                joint[j] += right;
+            for (j, r) in right.iter().enumerate() {
+                joint[j] += u32::from(*r);
                 if is_settled {
-                    settled_joint[j] += right;
+                    settled_joint[j] += u32::from(*r);
                 }
             }
             if is_settled {
                 settled += 1;
-                settled_leg += u32::from(truth == *predicted);
-                confusion[truth.index()][predicted.index()] += 1;
+                settled_leg += u32::from(right.iter().all(|r| *r));
+                // The leg the fault is on: its rows of the labels.
+                let at = if data.any_leg {
+                    3 * data.legs[i] as usize
+                } else {
+                    0
+                };
+                let state = |labels: &[u8]| {
+                    labels[at..at + 3]
+                        .iter()
+                        .fold(0, |acc, l| 3 * acc + *l as usize)
+                };
+                confusion[state(&truth)][state(predicted)] += 1;
             }
         }
         let share = |k: u32, of: u32| if of == 0 { 0.0 } else { k as f32 / of as f32 };
@@ -111,7 +151,7 @@ impl DiscriminatorReport {
             sudden_faults += 1;
             let found = (i..n.min(i + DETECTION_HORIZON as usize + 1))
                 .take_while(|&k| data.episode_start[k] == data.episode_start[i])
-                .find(|&k| predictions[k] == data.state(i));
+                .find(|&k| right_at(k, &mut truth).0.iter().all(|r| *r));
             if let Some(k) = found {
                 delays.push(data.since_change[k]);
             }
@@ -125,8 +165,8 @@ impl DiscriminatorReport {
         Self {
             windows: n,
             loss,
-            joint_accuracy: joint.map(|k| share(k, n as u32)),
-            settled_joint_accuracy: settled_joint.map(|k| share(k, settled)),
+            joint_accuracy: joint.iter().map(|&k| share(k, n as u32)).collect(),
+            settled_joint_accuracy: settled_joint.iter().map(|&k| share(k, settled)).collect(),
             settled_leg_accuracy: share(settled_leg, settled),
             confusion,
             sudden_faults,
@@ -149,6 +189,10 @@ mod tests {
             LegState::from_index(5).unwrap(),
             LegState::from_index(19).unwrap(),
         ];
+        let states: Vec<u8> = states
+            .iter()
+            .flat_map(|s| s.labels().map(|l| l as u8))
+            .collect();
         let logits: Vec<f32> = (0..2 * 9)
             .map(|i| ((i * 7 % 5) as f32 - 2.0) * 0.7)
             .collect();
@@ -174,8 +218,29 @@ mod tests {
         for (j, l) in state.labels().into_iter().enumerate() {
             logits[j * 3 + l] = 20.0;
         }
-        let (loss, _, predicted) = cross_entropy(&logits, &[state]);
+        let labels = state.labels().map(|l| l as u8);
+        let (loss, _, predicted) = cross_entropy(&logits, &labels);
         assert!(loss < 1e-6);
-        assert_eq!(predicted, vec![state]);
+        assert_eq!(predicted, labels);
+        assert_eq!(
+            predicted_health(&logits, Leg::HindLeft).leg(Leg::HindLeft),
+            state
+        );
+        assert!(
+            predicted_health(&logits, Leg::HindLeft)
+                .leg(Leg::FrontLeft)
+                .is_healthy()
+        );
+    }
+
+    #[test]
+    fn thirty_six_logits_name_every_joint() {
+        let mut truth = RobotHealth::HEALTHY;
+        truth.set_leg(Leg::FrontRight, LegState::from_index(21).unwrap());
+        let mut logits = vec![0.0; 36];
+        for (j, h) in truth.0.iter().enumerate() {
+            logits[j * 3 + h.label()] = 5.0;
+        }
+        assert_eq!(predicted_health(&logits, Leg::FrontLeft), truth);
     }
 }

@@ -7,15 +7,16 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use ftcpg_control::DISCRIMINATOR_HISTORY;
-use ftcpg_env::layout::{FAULT_ACTION_DIM, FAULT_OBS_DIM, HEALTHY_OBS_DIM};
+use ftcpg_env::FaultSampling;
+use ftcpg_env::layout::{FAULT_ACTION_DIM, HEALTHY_OBS_DIM};
 use ftcpg_nn::Network;
-use ftcpg_robot::LegState;
+use ftcpg_robot::{Leg, NUM_JOINTS};
 use ftcpg_sim::SplitMix64;
 use serde::{Deserialize, Serialize};
 
 use super::config::DiscriminatorConfig;
 use super::data::{Estimator, LegStateData, Walkers, record};
-use super::report::{CLASSES, DiscriminatorReport, JOINTS, cross_entropy, predicted_state};
+use super::report::{CLASSES, DiscriminatorReport, JOINTS, cross_entropy, predicted_health};
 use crate::checkpoint::write_atomic;
 use crate::nn::{Adam, Encoder, EncoderCache, EncoderShape, Normalizer, clip_grad_norm};
 use crate::phase::{PhaseError, load_healthy_policy};
@@ -54,6 +55,23 @@ struct EpochLine<'a> {
     validation: &'a DiscriminatorReport,
 }
 
+/// Joints a discriminator for `faults` names: one leg's 3, or all 12 for any leg.
+pub fn joints(faults: FaultSampling) -> usize {
+    match faults {
+        FaultSampling::AnyLeg => NUM_JOINTS,
+        FaultSampling::None | FaultSampling::Leg(_) => JOINTS,
+    }
+}
+
+/// The labels of the given steps, one row of [`LegStateData::joints`] per step.
+fn labels(data: &LegStateData, steps: &[usize]) -> Vec<u8> {
+    let mut out = Vec::with_capacity(steps.len() * data.joints());
+    for &i in steps {
+        data.push_labels(i, &mut out);
+    }
+    out
+}
+
 fn io_error(path: &Path) -> impl Fn(std::io::Error) -> TrainError + '_ {
     move |source| TrainError::Io {
         path: path.display().to_string(),
@@ -70,13 +88,15 @@ fn load_walkers(config: &DiscriminatorConfig) -> Result<Walkers, TrainError> {
         path: path.clone(),
         reason: e.to_string(),
     })?;
-    if (fault.input_dim(), fault.output_dim()) != (FAULT_OBS_DIM, FAULT_ACTION_DIM) {
+    let inputs = config.env.faults.fault_obs_dim();
+    if (fault.input_dim(), fault.output_dim()) != (inputs, FAULT_ACTION_DIM) {
         return Err(PhaseError::FaultPolicy {
             path: path.clone(),
             reason: format!(
-                "maps {} → {}, but π^f maps {FAULT_OBS_DIM} → {FAULT_ACTION_DIM}",
+                "maps {} → {}, but π^f for {:?} maps {inputs} → {FAULT_ACTION_DIM}",
                 fault.input_dim(),
-                fault.output_dim()
+                fault.output_dim(),
+                config.env.faults
             ),
         }
         .into());
@@ -147,7 +167,7 @@ impl DiscriminatorRun {
             width: d.width,
             heads: d.heads,
             feed_forward: d.feed_forward,
-            classes: JOINTS * CLASSES,
+            classes: joints(config.env.faults) * CLASSES,
         };
         let encoder = Encoder::new(shape, &mut SplitMix64::new(config.run.seed));
         let state = DiscriminatorCheckpoint {
@@ -234,8 +254,8 @@ impl DiscriminatorRun {
         for chunk in all.chunks(1024) {
             let x = self.windows(data, chunk);
             let logits = self.state.encoder.forward(&x, chunk.len(), None);
-            let states: Vec<LegState> = chunk.iter().map(|&i| data.state(i)).collect();
-            let (l, _, p) = cross_entropy(&logits, &states);
+            let labels = labels(data, chunk);
+            let (l, _, p) = cross_entropy(&logits, &labels);
             loss += l * chunk.len() as f32 / data.len() as f32;
             predictions.extend(p);
         }
@@ -301,10 +321,14 @@ impl DiscriminatorRun {
                 ));
                 let (encoder, normalizer) =
                     (self.state.encoder.clone(), self.state.normalizer.clone());
+                let leg = match self.config.env.faults {
+                    FaultSampling::Leg(leg) => leg,
+                    FaultSampling::None | FaultSampling::AnyLeg => Leg::FrontLeft,
+                };
                 let estimator = move |window: &[f32]| {
                     let mut x = window.to_vec();
                     normalizer.apply(&mut x);
-                    predicted_state(&encoder.forward(&x, 1, None))
+                    predicted_health(&encoder.forward(&x, 1, None), leg)
                 };
                 let seed = self.config.run.seed.wrapping_add(0x0F0F_0F0F);
                 let extra = data(
@@ -348,12 +372,12 @@ impl DiscriminatorRun {
                 let first = self.state.batch * d.batch_size;
                 let batch = &order[first..(first + d.batch_size).min(order.len())];
                 let x = self.windows(&train, batch);
-                let states: Vec<LegState> = batch.iter().map(|&i| train.state(i)).collect();
+                let labels = labels(&train, batch);
                 let logits = self
                     .state
                     .encoder
                     .forward(&x, batch.len(), Some(&mut cache));
-                let (loss, d_logits, _) = cross_entropy(&logits, &states);
+                let (loss, d_logits, _) = cross_entropy(&logits, &labels);
                 grad.fill(0.0);
                 self.state.encoder.backward(&cache, &d_logits, &mut grad);
                 clip_grad_norm(&mut [&mut grad], d.max_grad_norm);
@@ -374,16 +398,21 @@ impl DiscriminatorRun {
             };
             let text = serde_json::to_string(&line).expect("metrics serialise");
             writeln!(metrics, "{text}").map_err(io_error(&metrics_path))?;
-            let a = report.settled_joint_accuracy;
+            // Per kind of joint, over the legs a discriminator for any leg covers.
+            let a = &report.settled_joint_accuracy;
+            let kind = |k: usize| {
+                let of: Vec<f32> = a.iter().skip(k).step_by(JOINTS).copied().collect();
+                of.iter().sum::<f32>() / of.len().max(1) as f32
+            };
             progress(&format!(
                 "epoch {}/{}: train loss {:.4}, validation loss {:.4}, settled accuracy hip {:.3} thigh {:.3} calf {:.3} leg {:.3}, detection median {:?} steps",
                 line.epoch,
                 d.epochs,
                 line.train_loss,
                 report.loss,
-                a[0],
-                a[1],
-                a[2],
+                kind(0),
+                kind(1),
+                kind(2),
                 report.settled_leg_accuracy,
                 report.detection_steps_median
             ));
