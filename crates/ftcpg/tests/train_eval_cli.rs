@@ -73,6 +73,27 @@ fn bad_configs_models_and_states_are_named() {
         );
         assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
     }
+    // A missing file is named once, as read, with its reason once (regression: "cannot
+    // write" for a file being read, and the OS reason printed twice).
+    let missing = dir.join("missing_model.toml");
+    std::fs::write(
+        &missing,
+        "[run]\nname = \"m\"\nhealthy_model = \"/nonexistent/h.nnef.tar\"\n[env]\nfaults = { leg = \"FL\" }\n",
+    )
+    .unwrap();
+    let (code, err) = ftcpg(&[
+        "train",
+        "--config",
+        missing.to_str().unwrap(),
+        "--out",
+        dir.join("m").to_str().unwrap(),
+    ]);
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("/nonexistent/h.nnef.tar") && !err.contains("cannot write"),
+        "{err}"
+    );
+    assert_eq!(err.matches("os error 2").count(), 1, "{err}");
     let (code, out) = {
         let o = Command::new(env!("CARGO_BIN_EXE_ftcpg"))
             .args([
