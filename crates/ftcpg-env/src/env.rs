@@ -107,6 +107,11 @@ impl LocomotionEnv {
     /// joint; `None`, or weights of another length or that cannot be normalised, restore 1:1:1.
     pub fn set_leg_state_weights(&mut self, weights: Option<&[f32]>) {
         let cases = self.config.faults.cases();
+        // A curriculum sized for another setting would silently fall back to 1:1:1.
+        debug_assert!(
+            weights.is_none_or(|w| w.len() == cases),
+            "{cases} fault cases, weights for another number"
+        );
         self.leg_state_weights = weights
             .filter(|w| {
                 w.len() == cases

@@ -226,8 +226,8 @@ fn any_leg_weights_pick_the_leg_and_the_state_together() {
         config.faults.case_leg_state(case),
         Some((Leg::HindLeft, LegState::from_index(17).unwrap()))
     );
-    // One leg's 27 weights do not fit any leg's 108 cases: back to uniform draws.
-    env.set_leg_state_weights(Some(&only[..27]));
+    // Weights that cannot be normalised: back to uniform draws.
+    env.set_leg_state_weights(Some(&[0.0; 108]));
     let legs: std::collections::HashSet<_> = (0..40)
         .map(|_| {
             env.reset();

@@ -56,13 +56,18 @@ fn resolve(
     Ok(path.to_string_lossy().into_owned())
 }
 
+/// Models for any leg (133-input π^f, 36-logit discriminator) are not among the kinds the
+/// registry holds yet.
+const ANY_LEG_REFUSED: &str = "env.faults = \"any_leg\" trains a model for any leg, which the server does not register yet: train it with `ftcpg train`";
+
 fn leg_name(faults: FaultSampling) -> Option<String> {
     match faults {
         FaultSampling::None => None,
         FaultSampling::Leg(leg) => serde_json::to_value(leg)
             .ok()
             .and_then(|v| v.as_str().map(str::to_owned)),
-        FaultSampling::AnyLeg => Some("any".to_owned()),
+        // Refused before a name is needed.
+        FaultSampling::AnyLeg => None,
     }
 }
 
@@ -113,6 +118,9 @@ pub fn parse(
     };
     if DiscriminatorConfig::is_discriminator(text) {
         let config = DiscriminatorConfig::from_toml(text).map_err(|e| e.to_string())?;
+        if config.env.faults == FaultSampling::AnyLeg {
+            return Err(ANY_LEG_REFUSED.to_owned());
+        }
         let healthy = resolve(
             "run.healthy_model",
             &config.run.healthy_model,
@@ -139,12 +147,7 @@ pub fn parse(
     let kind = match config.env.faults {
         FaultSampling::None => ModelKind::Healthy,
         FaultSampling::Leg(_) => ModelKind::Fault,
-        FaultSampling::AnyLeg => {
-            return Err(
-                "env.faults = \"any_leg\" trains a policy of 133 inputs, which the server does not register yet: train it with `ftcpg train`"
-                    .to_owned(),
-            );
-        }
+        FaultSampling::AnyLeg => return Err(ANY_LEG_REFUSED.to_owned()),
     };
     match (&config.run.healthy_model, kind) {
         (Some(reference), ModelKind::Fault) => {
@@ -258,7 +261,12 @@ mod tests {
         let text = shipped("fault_FL.toml").replace("models/healthy/", "models/fault_FL/");
         let e = parse(&text, &lookup).unwrap_err();
         assert!(e.contains("not a healthy one"), "{e}");
-        let e = parse(&shipped("fault_any_leg.toml"), &lookup).unwrap_err();
-        assert!(e.contains("any_leg") && e.contains("ftcpg train"), "{e}");
+        for config in ["fault_any_leg.toml", "discriminator_any_leg.toml"] {
+            let e = parse(&shipped(config), &lookup).unwrap_err();
+            assert!(
+                e.contains("any_leg") && e.contains("ftcpg train"),
+                "{config}: {e}"
+            );
+        }
     }
 }

@@ -31,8 +31,13 @@ pub enum TrainError {
     Checkpoint(#[from] CheckpointError),
     #[error(transparent)]
     Config(#[from] crate::config::ConfigError),
-    #[error("{path}: {source}")]
+    #[error("cannot write {path}: {source}")]
     Io {
+        path: String,
+        source: std::io::Error,
+    },
+    #[error("cannot read {path}: {source}")]
+    Read {
         path: String,
         source: std::io::Error,
     },
@@ -110,7 +115,7 @@ impl Run {
         // Check π^h before anything is written, so a bad path leaves no half-made run.
         let healthy_policy = match &config.run.healthy_model {
             Some(path) => {
-                let bytes = std::fs::read(path).map_err(|source| TrainError::Io {
+                let bytes = std::fs::read(path).map_err(|source| TrainError::Read {
                     path: path.clone(),
                     source,
                 })?;
@@ -301,7 +306,7 @@ impl Run {
 
 /// A file of the run folder.
 fn read(path: &Path) -> Result<Vec<u8>, TrainError> {
-    std::fs::read(path).map_err(|source| TrainError::Io {
+    std::fs::read(path).map_err(|source| TrainError::Read {
         path: path.display().to_string(),
         source,
     })
@@ -367,7 +372,7 @@ fn load_curriculum(
             "is missing, but the run trains with a [curriculum]: restore it from the run folder"
                 .into(),
         )),
-        Err(source) => Err(TrainError::Io {
+        Err(source) => Err(TrainError::Read {
             path: path.display().to_string(),
             source,
         }),

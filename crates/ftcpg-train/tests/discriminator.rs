@@ -198,7 +198,7 @@ fn a_discriminator_for_any_leg_labels_all_twelve_joints() {
         assert_eq!(health.leg(leg), data.state(i));
         legs.insert(leg);
     }
-    assert_eq!(legs.len(), 4, "every leg fails in 40 episodes");
+    assert_eq!(legs.len(), 4, "each leg is drawn in 40 episodes");
 
     let dir = root.join("run");
     let mut run = DiscriminatorRun::start(config, &dir).unwrap();

@@ -139,21 +139,17 @@ fn a_fault_policy_for_any_leg_sees_the_whole_robot_and_every_leg_fails() {
         (133, 24)
     );
     let stop = AtomicBool::new(false);
-    let mut seen = Vec::new();
     run.train(None, &stop, |_, _| {}).unwrap();
     let counts = run.curriculum.clone().unwrap();
-    // Counted per (leg, state): 4 × 27 cases.
+    // Counted per (leg, state): 4 × 27 cases, and the run's episodes reach every leg's block
+    // (≈ 38 episodes: all four are missed about once in 10^4 seeds, and the seed is fixed).
     assert_eq!(counts.episodes.len(), 108);
-    assert!(counts.episodes.iter().sum::<f32>() > 10.0);
-    // The env the run steps draws its faulty leg anew each episode.
-    let mut envs = ftcpg_env::VecEnv::new(config.env, 8, 9).unwrap();
-    for _ in 0..30 {
-        let step = envs.step_fault(&[0.0; 8 * 12], &[0.0; 8 * 24]);
-        seen.extend(step.finished.iter().filter_map(|e| e.fault_leg));
-    }
-    seen.sort();
-    seen.dedup();
-    assert_eq!(seen.len(), 4, "{seen:?}");
+    let per_leg: Vec<f32> = counts
+        .episodes
+        .chunks_exact(27)
+        .map(|leg| leg.iter().sum())
+        .collect();
+    assert!(per_leg.iter().all(|n| *n > 0.0), "{per_leg:?}");
 
     // A discriminator in the loop needs one faulty leg.
     let mut estimated = config.clone();

@@ -247,13 +247,13 @@ fn main() -> ExitCode {
     }
 }
 
-/// The error and its causes on one line, leaving out a cause whose text the line already
-/// holds (our errors quote their source, which `{:#}` would print a second time).
+/// The error and its causes on one line, leaving out a cause the line already ends with (our
+/// errors quote their source last, which `{:#}` would print a second time).
 fn error_line(e: &anyhow::Error) -> String {
     let mut line = e.to_string();
     for cause in e.chain().skip(1) {
         let text = cause.to_string();
-        if !line.contains(&text) {
+        if !line.ends_with(&text) {
             line = format!("{line}: {text}");
         }
     }

@@ -241,7 +241,11 @@ fn a_fault_policy_for_any_leg_exports_as_such_and_serves_every_leg_unmirrored() 
     let o = eval("HL", &["--oracle"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let report: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    assert!(!report.to_string().contains("mirrored"), "{report}");
+    assert_eq!(report["leg"], "HL", "{report}");
+    assert!(
+        !report["controller"].as_str().unwrap().contains("mirrored"),
+        "{report}"
+    );
 
     // Its own discriminator names all 12 joints, and the pair runs on any leg.
     let disc_config = dir.join("disc.toml");
@@ -291,6 +295,45 @@ fn a_fault_policy_for_any_leg_exports_as_such_and_serves_every_leg_unmirrored() 
             && err.contains("36")
             && !err.contains("panicked"),
         "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_discriminator_run_of_the_first_format_still_exports() {
+    // runs/discriminator_FL was written before reports held one accuracy per joint named
+    // (format version 1); regression: it read back as corrupt.
+    let repo = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+    let dir = std::env::temp_dir().join(format!("ftcpg-cli-legacy-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = dir.join("model");
+    let (code, err) = ftcpg(&[
+        "export",
+        "--run",
+        &format!("{repo}/runs/discriminator_FL"),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let card = |path: &str| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+    };
+    let exported = card(out.join("card.json").to_str().unwrap());
+    let shipped = card(&format!("{repo}/models/discriminator_FL/card.json"));
+    assert_eq!(
+        exported["validation"]["settled_joint_accuracy"],
+        shipped["validation"]["settled_joint_accuracy"]
+    );
+    assert_eq!(
+        exported["training"]["epochs"],
+        shipped["training"]["epochs"]
+    );
+    let nnef = |d: &std::path::Path| std::fs::read(d.join("policy.nnef.tar")).unwrap();
+    assert_eq!(
+        nnef(&out),
+        nnef(std::path::Path::new(&format!(
+            "{repo}/models/discriminator_FL"
+        )))
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -4,6 +4,7 @@
 
 pub mod config;
 pub mod data;
+mod legacy;
 pub mod report;
 pub mod run;
 

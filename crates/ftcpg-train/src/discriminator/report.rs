@@ -80,8 +80,12 @@ pub struct DiscriminatorReport {
     pub settled_joint_accuracy: Vec<f32>,
     /// Share of settled windows whose every joint is right.
     pub settled_leg_accuracy: f32,
+    /// For any leg: share of settled windows that name a fault on a leg other than the one
+    /// that holds it (0 for one leg's discriminator, which names one leg only).
+    pub settled_other_legs_faulty: f32,
     /// confusion[true][predicted] over settled windows, indexed by [`LegState::index`]: the
-    /// state of the leg that holds the fault (for any leg, as predicted on that same leg).
+    /// state of the leg that holds the fault (for any leg, as predicted on that same leg; a
+    /// fault named on another leg is in `settled_other_legs_faulty`, not here).
     pub confusion: Vec<Vec<u32>>,
     /// Sudden faults seen, and how many were named right within [`DETECTION_HORIZON`] steps.
     pub sudden_faults: usize,
@@ -100,6 +104,7 @@ impl DiscriminatorReport {
         let joints = data.joints();
         let (mut joint, mut settled_joint, mut settled, mut settled_leg) =
             (vec![0u32; joints], vec![0u32; joints], 0u32, 0u32);
+        let mut other_legs_faulty = 0u32;
         let mut confusion = vec![vec![0u32; LegState::COUNT]; LegState::COUNT];
         let mut truth = Vec::with_capacity(joints);
         let right_at = |i: usize, truth: &mut Vec<u8>| {
@@ -133,6 +138,11 @@ impl DiscriminatorReport {
                 } else {
                     0
                 };
+                let elsewhere = predicted
+                    .iter()
+                    .enumerate()
+                    .any(|(j, p)| *p != 0 && !(at..at + 3).contains(&j));
+                other_legs_faulty += u32::from(elsewhere);
                 let state = |labels: &[u8]| {
                     labels[at..at + 3]
                         .iter()
@@ -168,6 +178,7 @@ impl DiscriminatorReport {
             joint_accuracy: joint.iter().map(|&k| share(k, n as u32)).collect(),
             settled_joint_accuracy: settled_joint.iter().map(|&k| share(k, settled)).collect(),
             settled_leg_accuracy: share(settled_leg, settled),
+            settled_other_legs_faulty: share(other_legs_faulty, settled),
             confusion,
             sudden_faults,
             sudden_detected: delays.len(),

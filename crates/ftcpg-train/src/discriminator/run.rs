@@ -27,7 +27,8 @@ pub const TRAIN_DATA_FILE: &str = "train_data.bin";
 pub const VALIDATION_DATA_FILE: &str = "validation_data.bin";
 pub const ON_POLICY_TRAIN_FILE: &str = "on_policy_train_data.bin";
 pub const ON_POLICY_VALIDATION_FILE: &str = "on_policy_validation_data.bin";
-const FORMAT_VERSION: u32 = 1;
+/// 2: reports hold one accuracy per joint named (3 or 12); 1 is read by [`super::legacy`].
+pub(super) const FORMAT_VERSION: u32 = 2;
 
 /// Everything needed to continue: the encoder, its optimiser, and where in which epoch.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -72,6 +73,13 @@ fn labels(data: &LegStateData, steps: &[usize]) -> Vec<u8> {
     out
 }
 
+fn read_error(path: &Path) -> impl Fn(std::io::Error) -> TrainError + '_ {
+    move |source| TrainError::Read {
+        path: path.display().to_string(),
+        source,
+    }
+}
+
 fn io_error(path: &Path) -> impl Fn(std::io::Error) -> TrainError + '_ {
     move |source| TrainError::Io {
         path: path.display().to_string(),
@@ -80,7 +88,7 @@ fn io_error(path: &Path) -> impl Fn(std::io::Error) -> TrainError + '_ {
 }
 
 fn load_walkers(config: &DiscriminatorConfig) -> Result<Walkers, TrainError> {
-    let read = |path: &str| std::fs::read(path).map_err(io_error(Path::new(path)));
+    let read = |path: &str| std::fs::read(path).map_err(read_error(Path::new(path)));
     let healthy =
         load_healthy_policy(&read(&config.run.healthy_model)?, &config.run.healthy_model)?;
     let path = &config.run.fault_model;
@@ -112,13 +120,24 @@ fn data(
     steps: usize,
     seed: u64,
     estimator: Option<Estimator>,
+    progress: &mut dyn FnMut(&str),
 ) -> Result<LegStateData, TrainError> {
     let path = dir.join(file);
-    if let Ok(bytes) = std::fs::read(&path)
-        && let Ok(data) = bincode::deserialize::<LegStateData>(&bytes)
-        && data.len() >= steps
-    {
-        return Ok(data);
+    if let Ok(bytes) = std::fs::read(&path) {
+        let cached = bincode::deserialize::<LegStateData>(&bytes)
+            .ok()
+            .or_else(|| match config.env.faults {
+                FaultSampling::Leg(leg) => super::legacy::recording(&bytes, leg),
+                FaultSampling::None | FaultSampling::AnyLeg => None,
+            });
+        match cached {
+            Some(data) if data.len() >= steps => return Ok(data),
+            // Recorded again, deterministically: say so, as it takes minutes.
+            _ => progress(&format!(
+                "{} is not a recording of {steps} steps this build reads: recording it again",
+                path.display()
+            )),
+        }
     }
     let walkers = load_walkers(config)?;
     let d = &config.discriminator;
@@ -190,15 +209,17 @@ impl DiscriminatorRun {
     }
 
     pub fn load_checkpoint(path: &Path) -> Result<DiscriminatorCheckpoint, TrainError> {
-        let bytes = std::fs::read(path).map_err(io_error(path))?;
+        let bytes = std::fs::read(path).map_err(read_error(path))?;
         let corrupt = |reason: String| {
             TrainError::Checkpoint(crate::checkpoint::CheckpointError::Corrupt {
                 path: path.display().to_string(),
                 reason,
             })
         };
-        let c: DiscriminatorCheckpoint =
-            bincode::deserialize(&bytes).map_err(|e| corrupt(e.to_string()))?;
+        let c: DiscriminatorCheckpoint = match bincode::deserialize(&bytes) {
+            Ok(c) => c,
+            Err(e) => super::legacy::checkpoint(&bytes).ok_or_else(|| corrupt(e.to_string()))?,
+        };
         if c.format_version != FORMAT_VERSION {
             return Err(corrupt(format!(
                 "format version {} (this build reads {FORMAT_VERSION})",
@@ -284,6 +305,7 @@ impl DiscriminatorRun {
             d.train_steps,
             self.config.run.seed,
             None,
+            &mut progress,
         )?;
         let mut validation = data(
             &self.config,
@@ -292,6 +314,7 @@ impl DiscriminatorRun {
             d.validation_steps,
             !self.config.run.seed,
             None,
+            &mut progress,
         )?;
         if self.state.updates == 0 {
             self.state.normalizer.update(&train.observations);
@@ -338,6 +361,7 @@ impl DiscriminatorRun {
                     d.on_policy_train_steps,
                     seed,
                     Some(&estimator),
+                    &mut progress,
                 )?;
                 train.append(extra);
                 let extra = data(
@@ -347,6 +371,7 @@ impl DiscriminatorRun {
                     d.on_policy_validation_steps,
                     !seed,
                     Some(&estimator),
+                    &mut progress,
                 )?;
                 validation.append(extra);
                 batches = train.len().div_ceil(d.batch_size);
