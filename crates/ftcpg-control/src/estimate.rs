@@ -88,7 +88,9 @@ impl ObservationWindow {
         ))
     }
 
-    /// The discriminator's ẑ and probabilities for this window; healthy while it is empty.
+    /// One leg's discriminator's ẑ and probabilities for this window (its first 3 joints: a
+    /// discriminator for any leg goes through [`Self::estimate_robot`]); healthy while the
+    /// window is empty.
     pub fn estimate(&self, net: &Network) -> Result<(LegState, JointProbabilities), ControlError> {
         let Some(p) = self.probabilities(net)? else {
             return Ok((LegState::HEALTHY, HEALTHY_PROBABILITIES));
