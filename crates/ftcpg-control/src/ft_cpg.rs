@@ -152,7 +152,6 @@ impl FtCpg {
 
     /// Sets ẑ (and for a policy of any leg ẑ of every joint) and the shown probabilities.
     fn estimate_leg_state(&mut self) -> Result<(), ControlError> {
-        let leg_rows = 3 * self.leg.index()..3 * self.leg.index() + 3;
         match (&self.source, self.any_leg) {
             (LegStateSource::Oracle, any_leg) => {
                 self.probabilities = self.true_state.matrix();
@@ -168,7 +167,9 @@ impl FtCpg {
                 let (health, probabilities) = self.window.estimate_robot(net)?;
                 self.robot_estimate = health;
                 self.estimate = health.leg(self.leg);
-                self.probabilities.copy_from_slice(&probabilities[leg_rows]);
+                let first = 3 * self.leg.index();
+                self.probabilities
+                    .copy_from_slice(&probabilities[first..first + 3]);
             }
         }
         Ok(())
