@@ -1,7 +1,10 @@
-//! The models bundled into the playground: π^h, and π^f with the discriminator for the FL leg.
+//! The models bundled into the playground: π^h, and π^f with the discriminator for the FL leg;
+//! and the ones a server's models replace them with, of one leg or of any leg.
 
 use ftcpg_control::{DISCRIMINATOR_HISTORY, check_shape};
-use ftcpg_env::layout::{FAULT_ACTION_DIM, FAULT_OBS_DIM, HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM};
+use ftcpg_env::layout::{
+    ANY_LEG_FAULT_OBS_DIM, FAULT_ACTION_DIM, FAULT_OBS_DIM, HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM,
+};
 use ftcpg_nn::Network;
 use ftcpg_robot::Leg;
 
@@ -17,10 +20,11 @@ const DISCRIMINATOR_FL_NNEF: &[u8] =
 #[derive(Clone, Debug, Default)]
 pub struct Models {
     pub healthy: Option<Network>,
-    /// π^f and the leg it was trained for.
-    pub fault: Option<(Leg, Network)>,
-    /// The leg-state discriminator (10 × s^h → 3 × 3 logits) and its leg.
-    pub discriminator: Option<(Leg, Network)>,
+    /// π^f and the legs it was trained for.
+    pub fault: Option<(FaultScope, Network)>,
+    /// The leg-state discriminator (10 × s^h → 3 × 3 logits, or 12 × 3 for any leg) and its
+    /// legs.
+    pub discriminator: Option<(FaultScope, Network)>,
     /// Where each came from: "bundled" or the server's model name.
     pub names: ModelNames,
     /// One line per model that could not be loaded.
@@ -36,12 +40,41 @@ pub struct ModelNames {
     pub discriminator: String,
 }
 
+/// The faults a fault policy or discriminator was trained for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FaultScope {
+    /// One leg's, as in the paper (and through the sagittal mirror the other side's).
+    Leg(Leg),
+    /// Any leg's (beyond the paper): π^f sees the whole robot's Z, the discriminator names 12
+    /// joints.
+    AnyLeg,
+}
+
+impl FaultScope {
+    /// π^f's (inputs, outputs) and the discriminator's logits for this scope.
+    fn sizes(self) -> (usize, usize) {
+        match self {
+            FaultScope::Leg(_) => (FAULT_OBS_DIM, 9),
+            FaultScope::AnyLeg => (ANY_LEG_FAULT_OBS_DIM, 36),
+        }
+    }
+}
+
+impl std::fmt::Display for FaultScope {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            FaultScope::Leg(leg) => write!(f, "{leg}"),
+            FaultScope::AnyLeg => f.write_str("any leg"),
+        }
+    }
+}
+
 /// Which network a model replaces.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ModelRole {
     Healthy,
-    Fault(Leg),
-    Discriminator(Leg),
+    Fault(FaultScope),
+    Discriminator(FaultScope),
 }
 
 fn load(
@@ -100,8 +133,8 @@ impl Models {
         Models {
             healthy_summary: healthy.as_ref().and_then(|_| card_summary(HEALTHY_CARD)),
             healthy,
-            fault: fault.map(|n| (Leg::FrontLeft, n)),
-            discriminator: discriminator.map(|n| (Leg::FrontLeft, n)),
+            fault: fault.map(|n| (FaultScope::Leg(Leg::FrontLeft), n)),
+            discriminator: discriminator.map(|n| (FaultScope::Leg(Leg::FrontLeft), n)),
             names: ModelNames {
                 healthy: bundled(),
                 fault: bundled(),
@@ -121,27 +154,27 @@ impl Models {
                 self.healthy_summary = None;
                 self.names.healthy = name.to_owned();
             }
-            ModelRole::Fault(leg) => {
-                let n = checked(bytes, "fault policy", FAULT_OBS_DIM, FAULT_ACTION_DIM)?;
-                self.fault = Some((leg, n));
+            ModelRole::Fault(scope) => {
+                let n = checked(bytes, "fault policy", scope.sizes().0, FAULT_ACTION_DIM)?;
+                self.fault = Some((scope, n));
                 self.names.fault = name.to_owned();
             }
-            ModelRole::Discriminator(leg) => {
+            ModelRole::Discriminator(scope) => {
                 let n = checked(
                     bytes,
                     "discriminator",
                     DISCRIMINATOR_HISTORY * HEALTHY_OBS_DIM,
-                    9,
+                    scope.sizes().1,
                 )?;
-                self.discriminator = Some((leg, n));
+                self.discriminator = Some((scope, n));
                 self.names.discriminator = name.to_owned();
             }
         }
         Ok(())
     }
 
-    /// The leg FT-CPG protects: the fault policy's, when the discriminator is of that leg too.
-    pub fn ft_cpg_leg(&self) -> Option<Leg> {
+    /// What FT-CPG protects: the fault policy's scope, when the discriminator's is the same.
+    pub fn ft_cpg_scope(&self) -> Option<FaultScope> {
         match (&self.healthy, &self.fault, &self.discriminator) {
             (Some(_), Some((a, _)), Some((b, _))) if a == b => Some(*a),
             _ => None,
@@ -153,9 +186,10 @@ impl Models {
         Models::default()
     }
 
-    /// Whether FT-CPG can run: π^h, and π^f and a discriminator of the same leg.
+    /// Whether FT-CPG can run: π^h, and π^f and a discriminator of the same leg (or both of
+    /// any leg).
     pub fn has_ft_cpg(&self) -> bool {
-        self.ft_cpg_leg().is_some()
+        self.ft_cpg_scope().is_some()
     }
 }
 
@@ -188,6 +222,29 @@ fn card_summary(card: &str) -> Option<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use ftcpg_nn::{MlpWeights, write_nnef};
+
+    fn single_layer(inputs: usize, outputs: usize) -> Vec<u8> {
+        write_nnef(&MlpWeights::single_layer(inputs, 0.001, vec![0.0; outputs])).unwrap()
+    }
+
+    /// An untrained π^f for any leg (133 → 24).
+    fn any_leg_fault_nnef() -> Vec<u8> {
+        single_layer(ANY_LEG_FAULT_OBS_DIM, FAULT_ACTION_DIM)
+    }
+
+    /// A discriminator for any leg (730 → 36) that says every joint is healthy.
+    fn any_leg_discriminator_nnef() -> Vec<u8> {
+        let healthy = (0..36)
+            .map(|i| if i % 3 == 0 { 10.0 } else { 0.0 })
+            .collect();
+        write_nnef(&MlpWeights::single_layer(
+            DISCRIMINATOR_HISTORY * HEALTHY_OBS_DIM,
+            0.0,
+            healthy,
+        ))
+        .unwrap()
+    }
 
     #[test]
     fn every_bundled_model_loads() {
@@ -198,30 +255,54 @@ mod tests {
 
     #[test]
     fn installing_checks_sizes_and_legs() {
+        let hr = FaultScope::Leg(Leg::HindRight);
         let mut models = Models::bundled();
         let e = models
-            .install(ModelRole::Fault(Leg::HindRight), HEALTHY_NNEF, "x")
+            .install(ModelRole::Fault(hr), HEALTHY_NNEF, "x")
             .unwrap_err();
         assert!(e.contains("fault policy"), "{e}");
-        assert_eq!(models.ft_cpg_leg(), Some(Leg::FrontLeft));
+        assert_eq!(models.ft_cpg_scope(), Some(FaultScope::Leg(Leg::FrontLeft)));
         models
-            .install(ModelRole::Fault(Leg::HindRight), FAULT_FL_NNEF, "hr")
+            .install(ModelRole::Fault(hr), FAULT_FL_NNEF, "hr")
             .unwrap();
         assert_eq!(
-            models.ft_cpg_leg(),
+            models.ft_cpg_scope(),
             None,
             "a HR policy with the FL discriminator"
         );
         models
-            .install(
-                ModelRole::Discriminator(Leg::HindRight),
-                DISCRIMINATOR_FL_NNEF,
-                "hr-d",
-            )
+            .install(ModelRole::Discriminator(hr), DISCRIMINATOR_FL_NNEF, "hr-d")
             .unwrap();
-        assert_eq!(models.ft_cpg_leg(), Some(Leg::HindRight));
+        assert_eq!(models.ft_cpg_scope(), Some(hr));
         assert!(models.install(ModelRole::Healthy, b"junk", "junk").is_err());
         assert_eq!(models.names.healthy, "bundled");
+    }
+
+    #[test]
+    fn models_for_any_leg_need_their_own_sizes_and_each_other() {
+        let any = FaultScope::AnyLeg;
+        let mut models = Models::bundled();
+        for role in [ModelRole::Fault(any), ModelRole::Discriminator(any)] {
+            let one_leg = match role {
+                ModelRole::Fault(_) => FAULT_FL_NNEF,
+                _ => DISCRIMINATOR_FL_NNEF,
+            };
+            let e = models.install(role, one_leg, "x").unwrap_err();
+            assert!(e.contains("133") || e.contains("36"), "{e}");
+        }
+        assert_eq!(models.ft_cpg_scope(), Some(FaultScope::Leg(Leg::FrontLeft)));
+        models
+            .install(ModelRole::Fault(any), &any_leg_fault_nnef(), "any")
+            .unwrap();
+        assert_eq!(models.ft_cpg_scope(), None, "with one leg's discriminator");
+        models
+            .install(
+                ModelRole::Discriminator(any),
+                &any_leg_discriminator_nnef(),
+                "any-d",
+            )
+            .unwrap();
+        assert_eq!(models.ft_cpg_scope(), Some(any));
     }
 
     #[test]

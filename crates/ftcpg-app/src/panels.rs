@@ -6,6 +6,7 @@ use ftcpg_robot::{JointHealth, JointId, JointKind, Leg, LegState};
 use ftcpg_sim::TerrainKind;
 
 use crate::app::{MAX_COMMAND, PlaygroundApp, health_name};
+use crate::models::FaultScope;
 use crate::playground::ControllerChoice;
 use crate::scene::health_color;
 
@@ -172,7 +173,14 @@ pub fn left_panel(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
                     (p.leg_estimate(), p.guarded_leg())
                 {
                     ui.separator();
-                    if let Some(legs) = p.guardable_legs() {
+                    if p.models().ft_cpg_scope() == Some(FaultScope::AnyLeg) {
+                        ui.label(
+                            "FT-CPG guards every leg (one π^f for any leg); shown: the leg ẑ names",
+                        )
+                        .on_hover_text(
+                            "beyond the paper: its fault policy sees the whole robot's leg states",
+                        );
+                    } else if let Some(legs) = p.guardable_legs() {
                         ui.horizontal(|ui| {
                             ui.label("FT-CPG guards");
                             for l in legs {

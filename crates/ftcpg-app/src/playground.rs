@@ -10,7 +10,7 @@ use ftcpg_robot::{JointHealth, JointId, JointKind, Leg, LegState, RobotSpec};
 use ftcpg_sim::{SimConfig, Simulation, SplitMix64, TerrainKind};
 
 use crate::history::History;
-use crate::models::{ModelRole, Models};
+use crate::models::{FaultScope, ModelRole, Models};
 pub use crate::settings::{ControllerChoice, LabSettings, TickCost};
 
 /// Physics steps per controller update (200 Hz / 50 Hz).
@@ -147,14 +147,22 @@ impl Playground {
         }
     }
 
-    /// The legs FT-CPG can guard with the loaded models: theirs, and through the sagittal
-    /// mirror the same leg on the other side.
+    /// The legs FT-CPG can be set to guard with the loaded models of one leg: theirs, and
+    /// through the sagittal mirror the same leg on the other side. `None` without models, and
+    /// for models of any leg, which guard every leg at once.
     pub fn guardable_legs(&self) -> Option<[Leg; 2]> {
-        self.models.ft_cpg_leg().map(|l| [l, l.mirror()])
+        match self.models.ft_cpg_scope()? {
+            FaultScope::Leg(l) => Some([l, l.mirror()]),
+            FaultScope::AnyLeg => None,
+        }
     }
 
-    /// Which leg FT-CPG guards; a running FT-CPG restarts its CPG, the robot walks on.
+    /// Which leg FT-CPG guards; a running FT-CPG restarts its CPG, the robot walks on. Models
+    /// of any leg guard them all: nothing to set.
     pub fn set_guarded_leg(&mut self, leg: Leg) -> Result<(), String> {
+        if self.models.ft_cpg_scope() == Some(FaultScope::AnyLeg) {
+            return Ok(());
+        }
         let [trained, mirror] = self
             .guardable_legs()
             .ok_or("FT-CPG's models are not loaded")?;
@@ -204,11 +212,11 @@ impl Playground {
             ControllerChoice::FtCpg => {
                 let missing = "FT-CPG needs a healthy policy, and a fault policy and a discriminator of the same leg (see the README)";
                 let m = &self.models;
-                let trained = m.ft_cpg_leg().ok_or(missing)?;
-                let leg = if self.guard_mirrored {
-                    trained.mirror()
-                } else {
-                    trained
+                let (leg, mirrored) = match m.ft_cpg_scope().ok_or(missing)? {
+                    FaultScope::Leg(trained) if self.guard_mirrored => (trained.mirror(), true),
+                    FaultScope::Leg(trained) => (trained, false),
+                    // It shows the leg its ẑ names; FL until then.
+                    FaultScope::AnyLeg => (Leg::FrontLeft, false),
                 };
                 let (healthy, fault, discriminator) = match (&m.healthy, &m.fault, &m.discriminator)
                 {
@@ -221,7 +229,7 @@ impl Playground {
                     LegStateSource::Discriminator(discriminator),
                     leg,
                     FtCpgOptions {
-                        mirrored: self.guard_mirrored,
+                        mirrored,
                         ..FtCpgOptions::default()
                     },
                     CpgParams::default(),
@@ -284,9 +292,9 @@ impl Playground {
             }
             ModelRole::Healthy => ControllerChoice::Healthy,
             ModelRole::Fault(_) | ModelRole::Discriminator(_) if ft_cpg => ControllerChoice::FtCpg,
-            ModelRole::Fault(leg) | ModelRole::Discriminator(leg) => {
+            ModelRole::Fault(scope) | ModelRole::Discriminator(scope) => {
                 return Ok(format!(
-                    "{name} loaded; FT-CPG waits for the other {leg:?} model (fault policy and discriminator must be of one leg)"
+                    "{name} loaded; FT-CPG waits for the other {scope} model (fault policy and discriminator must be of one leg, or both of any leg)"
                 ));
             }
         };

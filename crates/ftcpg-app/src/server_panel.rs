@@ -6,7 +6,7 @@ use egui_plot::{Line, Plot, PlotPoints};
 use ftcpg_robot::Leg;
 
 use crate::app::PlaygroundApp;
-use crate::models::ModelRole;
+use crate::models::{FaultScope, ModelRole};
 use crate::server_client::{Connection, RemoteModel, lock};
 
 fn leg_of(name: Option<&str>) -> Option<Leg> {
@@ -23,8 +23,12 @@ fn leg_of(name: Option<&str>) -> Option<Leg> {
 pub fn role_of(model: &RemoteModel) -> Option<ModelRole> {
     match model.kind.as_str() {
         "healthy" | "baseline" => Some(ModelRole::Healthy),
-        "fault" => leg_of(model.leg.as_deref()).map(ModelRole::Fault),
-        "discriminator" => leg_of(model.leg.as_deref()).map(ModelRole::Discriminator),
+        "fault" => leg_of(model.leg.as_deref()).map(|l| ModelRole::Fault(FaultScope::Leg(l))),
+        "discriminator" => {
+            leg_of(model.leg.as_deref()).map(|l| ModelRole::Discriminator(FaultScope::Leg(l)))
+        }
+        "fault_any_leg" => Some(ModelRole::Fault(FaultScope::AnyLeg)),
+        "discriminator_any_leg" => Some(ModelRole::Discriminator(FaultScope::AnyLeg)),
         _ => None,
     }
 }

@@ -65,7 +65,8 @@ impl WebHandle {
         self.request(crate::hook::HookRequest::SetController(choice))
     }
 
-    /// Guards "FL", "FR", … with FT-CPG from the next frame (the models' leg or its mirror).
+    /// Guards "FL", "FR", … with FT-CPG from the next frame (the models' leg or its mirror;
+    /// models of any leg guard every leg, and this changes nothing).
     #[wasm_bindgen(js_name = setGuardedLeg)]
     pub fn set_guarded_leg(&self, leg: &str) -> Result<(), JsValue> {
         let leg: ftcpg_robot::Leg = leg

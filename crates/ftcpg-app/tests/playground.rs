@@ -1,13 +1,15 @@
 //! The playground's logic without a window: the bundled π^h walks where the keyboard says,
 //! FT-CPG names a faulty FL leg and walks on (and FR with the same models mirrored),
 //! faults take effect at once, the accumulator keeps physics on its fixed step, and the CPG
-//! lab retunes the open-loop gait.
+//! lab retunes the open-loop gait; models for any leg guard every leg.
 #![cfg(not(target_arch = "wasm32"))]
 
+use ftcpg_app::models::{FaultScope, ModelRole};
 use ftcpg_app::{ControllerChoice, Models, Playground};
 use ftcpg_cpg::Gait;
 use ftcpg_env::VelocityCommand;
-use ftcpg_robot::{JointHealth, JointId, Leg};
+use ftcpg_nn::{MlpWeights, write_nnef};
+use ftcpg_robot::{JointHealth, JointId, JointKind, Leg};
 
 fn run_seconds(p: &mut Playground, seconds: f64) {
     // 60 frames per second of wall clock, as a browser would call it.
@@ -201,4 +203,39 @@ fn measured_ticks_move_the_simulation_and_are_timed() {
     assert!(p.guarded_leg().is_some());
     let err = "ft_cpg".parse::<ControllerChoice>().unwrap_err();
     assert!(err.contains("ft-cpg, healthy or open-loop"), "{err}");
+}
+
+#[test]
+fn models_for_any_leg_guard_every_leg_and_show_the_leg_their_estimate_names() {
+    let mut p = Playground::new(Models::bundled());
+    let fault = write_nnef(&MlpWeights::single_layer(133, 0.001, vec![0.0; 24])).unwrap();
+    let waits = p
+        .install_model(ModelRole::Fault(FaultScope::AnyLeg), &fault, "any")
+        .unwrap();
+    assert!(
+        waits.contains("waits for the other any leg model"),
+        "{waits}"
+    );
+    // A discriminator that names HR's calf locked and every other joint healthy.
+    let calf = JointId::new(Leg::HindRight, JointKind::Calf);
+    let mut logits: Vec<f32> = (0..36)
+        .map(|i| if i % 3 == 0 { 20.0 } else { 0.0 })
+        .collect();
+    logits[3 * calf.index() + 1] = 60.0;
+    let disc = write_nnef(&MlpWeights::single_layer(730, 0.0, logits)).unwrap();
+    let drives = p
+        .install_model(ModelRole::Discriminator(FaultScope::AnyLeg), &disc, "any-d")
+        .unwrap();
+    assert!(drives.contains("driving with FT-CPG"), "{drives}");
+    assert_eq!(
+        p.guardable_legs(),
+        None,
+        "nothing to choose: every leg is guarded"
+    );
+    p.set_guarded_leg(Leg::FrontRight).unwrap();
+    run_seconds(&mut p, 0.2);
+    assert_eq!(p.guarded_leg(), Some(Leg::HindRight));
+    let (estimate, probabilities) = p.leg_estimate().unwrap();
+    assert_eq!(estimate.to_string(), "(0, 0, 1)");
+    assert!(probabilities[2][1] > 0.99, "{probabilities:?}");
 }

@@ -8,7 +8,7 @@ use ftcpg_env::layout::{
 use ftcpg_env::mirror::{mirror_command, mirror_joints, mirror_oscillators, mirror_sensors};
 use ftcpg_env::{CpgActuator, VelocityCommand};
 use ftcpg_nn::Network;
-use ftcpg_robot::{JointId, JointKind, Leg, LegState, NUM_JOINTS, RobotHealth, RobotSpec};
+use ftcpg_robot::{Leg, LegState, NUM_JOINTS, RobotHealth, RobotSpec};
 use ftcpg_sim::Sensors;
 
 use crate::estimate::{
@@ -56,12 +56,12 @@ pub struct FtCpg {
     fault: Network,
     source: LegStateSource,
     options: FtCpgOptions,
+    /// The leg whose ẑ is shown; for a policy of any leg it follows the fault ẑ names.
     leg: Leg,
     /// π^f was trained for any leg (s^f_any, 133 inputs): it sees the whole robot's Z.
     any_leg: bool,
     actuator: CpgActuator,
     true_health: RobotHealth,
-    true_state: LegState,
     /// ẑ of the controller's leg, and (for a policy of any leg) of every joint.
     estimate: LegState,
     robot_estimate: RobotHealth,
@@ -120,7 +120,6 @@ impl FtCpg {
             any_leg,
             actuator: CpgActuator::new(params, spec),
             true_health: RobotHealth::HEALTHY,
-            true_state: LegState::HEALTHY,
             estimate: LegState::HEALTHY,
             robot_estimate: RobotHealth::HEALTHY,
             probabilities: HEALTHY_PROBABILITIES,
@@ -146,19 +145,41 @@ impl FtCpg {
         (self.estimate, self.probabilities)
     }
 
+    /// The leg the controller guards; for a policy of any leg, which guards them all, the leg
+    /// the latest ẑ names most faulty joints on (it stays put while ẑ is all healthy).
     pub fn leg(&self) -> Leg {
         self.leg
+    }
+
+    /// Whether π^f was trained for any leg (it then acts on a fault of every leg).
+    pub fn guards_any_leg(&self) -> bool {
+        self.any_leg
+    }
+
+    /// ẑ of every joint: the controller's leg's ẑ, the others healthy, for a one-leg π^f.
+    pub fn robot_estimate(&self) -> RobotHealth {
+        if self.any_leg {
+            self.robot_estimate
+        } else {
+            let mut health = RobotHealth::HEALTHY;
+            health.set_leg(self.leg, self.estimate);
+            health
+        }
     }
 
     /// Sets ẑ (and for a policy of any leg ẑ of every joint) and the shown probabilities.
     fn estimate_leg_state(&mut self) -> Result<(), ControlError> {
         match (&self.source, self.any_leg) {
-            (LegStateSource::Oracle, any_leg) => {
-                self.probabilities = self.true_state.matrix();
-                self.estimate = self.true_state;
-                if any_leg {
-                    self.robot_estimate = self.true_health;
-                }
+            (LegStateSource::Oracle, false) => {
+                let state = self.true_health.leg(self.leg);
+                self.probabilities = state.matrix();
+                self.estimate = state;
+            }
+            (LegStateSource::Oracle, true) => {
+                self.robot_estimate = self.true_health;
+                self.leg = most_faulty_leg(&self.robot_estimate).unwrap_or(self.leg);
+                self.estimate = self.true_health.leg(self.leg);
+                self.probabilities = self.estimate.matrix();
             }
             (LegStateSource::Discriminator(net), false) => {
                 (self.estimate, self.probabilities) = self.window.estimate(net)?;
@@ -166,6 +187,7 @@ impl FtCpg {
             (LegStateSource::Discriminator(net), true) => {
                 let (health, probabilities) = self.window.estimate_robot(net)?;
                 self.robot_estimate = health;
+                self.leg = most_faulty_leg(&health).unwrap_or(self.leg);
                 self.estimate = health.leg(self.leg);
                 let first = 3 * self.leg.index();
                 self.probabilities
@@ -174,6 +196,22 @@ impl FtCpg {
         }
         Ok(())
     }
+}
+
+/// The leg with the most faulty joints in `health` (the first of equals); `None` if healthy.
+fn most_faulty_leg(health: &RobotHealth) -> Option<Leg> {
+    Leg::ALL
+        .into_iter()
+        .map(|leg| (health.leg(leg).num_faulty(), leg))
+        .filter(|(faulty, _)| *faulty > 0)
+        .fold(
+            None,
+            |best: Option<(usize, Leg)>, (faulty, leg)| match best {
+                Some((most, _)) if most >= faulty => best,
+                _ => Some((faulty, leg)),
+            },
+        )
+        .map(|(_, leg)| leg)
 }
 
 /// a^f ← (1 − mask) · a^f with mask = (ẑ == healthy), then the ablation switches.
@@ -213,7 +251,6 @@ impl Controller for FtCpg {
     }
 
     fn observe_faults(&mut self, health: RobotHealth) {
-        self.true_state = LegState(JointKind::ALL.map(|k| health.joint(JointId::new(self.leg, k))));
         self.true_health = health;
     }
 

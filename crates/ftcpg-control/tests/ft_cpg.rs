@@ -248,7 +248,16 @@ fn a_fault_policy_for_any_leg_acts_on_a_fault_of_any_leg_and_only_then() {
             HealthyCpg::new(net(73, vec![0.1; 12]), CpgParams::default(), &spec).unwrap();
         let same = run(&mut healthy, &mut a, 10) == run(&mut ft, &mut b, 10);
         assert_eq!(same, !acts);
-        // The controller's own leg (FL) shows healthy either way.
-        assert!(ft.estimate().0.is_healthy());
+        // The shown leg follows the fault ẑ names; with none it stays on FL.
+        let (shown, state) = if acts {
+            (Leg::HindRight, "(0, 0, 1)")
+        } else {
+            (Leg::FrontLeft, "(0, 0, 0)")
+        };
+        assert_eq!(
+            (ft.leg(), ft.estimate().0.to_string().as_str()),
+            (shown, state)
+        );
+        assert_eq!(ft.robot_estimate().num_faulty(), usize::from(acts));
     }
 }

@@ -56,18 +56,12 @@ fn resolve(
     Ok(path.to_string_lossy().into_owned())
 }
 
-/// Models for any leg (133-input π^f, 36-logit discriminator) are not among the kinds the
-/// registry holds yet.
-const ANY_LEG_REFUSED: &str = "env.faults = \"any_leg\" trains a model for any leg, which the server does not register yet: train it with `ftcpg train`";
-
 fn leg_name(faults: FaultSampling) -> Option<String> {
     match faults {
-        FaultSampling::None => None,
         FaultSampling::Leg(leg) => serde_json::to_value(leg)
             .ok()
             .and_then(|v| v.as_str().map(str::to_owned)),
-        // Refused before a name is needed.
-        FaultSampling::AnyLeg => None,
+        FaultSampling::None | FaultSampling::AnyLeg => None,
     }
 }
 
@@ -118,9 +112,11 @@ pub fn parse(
     };
     if DiscriminatorConfig::is_discriminator(text) {
         let config = DiscriminatorConfig::from_toml(text).map_err(|e| e.to_string())?;
-        if config.env.faults == FaultSampling::AnyLeg {
-            return Err(ANY_LEG_REFUSED.to_owned());
-        }
+        let (kind, fault_kind) = if config.env.faults == FaultSampling::AnyLeg {
+            (ModelKind::DiscriminatorAnyLeg, ModelKind::FaultAnyLeg)
+        } else {
+            (ModelKind::Discriminator, ModelKind::Fault)
+        };
         let healthy = resolve(
             "run.healthy_model",
             &config.run.healthy_model,
@@ -130,14 +126,14 @@ pub fn parse(
         let fault = resolve(
             "run.fault_model",
             &config.run.fault_model,
-            ModelKind::Fault,
+            fault_kind,
             lookup,
         )?;
         set("healthy_model", healthy);
         set("fault_model", fault);
         return Ok(JobSpec {
             name: config.run.name,
-            kind: ModelKind::Discriminator,
+            kind,
             leg: leg_name(config.env.faults),
             total_steps: config.discriminator.epochs as u64,
             resolved_toml: toml::to_string(&table).expect("tables serialise"),
@@ -147,20 +143,21 @@ pub fn parse(
     let kind = match config.env.faults {
         FaultSampling::None => ModelKind::Healthy,
         FaultSampling::Leg(_) => ModelKind::Fault,
-        FaultSampling::AnyLeg => return Err(ANY_LEG_REFUSED.to_owned()),
+        FaultSampling::AnyLeg => ModelKind::FaultAnyLeg,
     };
-    match (&config.run.healthy_model, kind) {
-        (Some(reference), ModelKind::Fault) => {
+    let phase_2 = matches!(kind, ModelKind::Fault | ModelKind::FaultAnyLeg);
+    match (&config.run.healthy_model, phase_2) {
+        (Some(reference), true) => {
             let path = resolve("run.healthy_model", reference, ModelKind::Healthy, lookup)?;
             set("healthy_model", path);
         }
-        (None, ModelKind::Fault) => {
+        (None, true) => {
             return Err("run.healthy_model: a fault policy trains on a frozen healthy policy; name one (e.g. \"models/healthy/policy.nnef.tar\")".into());
         }
-        (Some(_), _) => {
-            return Err("run.healthy_model: only phase 2 (env.faults = { leg = ... }) uses a healthy policy".into());
+        (Some(_), false) => {
+            return Err("run.healthy_model: only phase 2 (env.faults = { leg = ... } or \"any_leg\") uses a healthy policy".into());
         }
-        (None, _) => {}
+        (None, false) => {}
     }
     Ok(JobSpec {
         name: config.run.name,
@@ -180,6 +177,7 @@ mod tests {
         let kind = match name {
             "healthy" => ModelKind::Healthy,
             "fault_FL" => ModelKind::Fault,
+            "fault_any_leg" => ModelKind::FaultAnyLeg,
             _ => return None,
         };
         let (input_dim, output_dim) = kind.dims();
@@ -261,12 +259,35 @@ mod tests {
         let text = shipped("fault_FL.toml").replace("models/healthy/", "models/fault_FL/");
         let e = parse(&text, &lookup).unwrap_err();
         assert!(e.contains("not a healthy one"), "{e}");
-        for config in ["fault_any_leg.toml", "discriminator_any_leg.toml"] {
-            let e = parse(&shipped(config), &lookup).unwrap_err();
-            assert!(
-                e.contains("any_leg") && e.contains("ftcpg train"),
-                "{config}: {e}"
-            );
-        }
+        // A discriminator for any leg records with a π^f for any leg, not one leg's.
+        let text = shipped("discriminator_any_leg.toml").replace("fault_any_leg", "fault_FL");
+        let e = parse(&text, &lookup).unwrap_err();
+        assert!(
+            e.contains("run.fault_model") && e.contains("not a fault_any_leg one"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn configs_for_any_leg_train_models_of_their_own_kinds() {
+        let fault = parse(&shipped("fault_any_leg.toml"), &lookup).unwrap();
+        assert_eq!(
+            (fault.kind, fault.leg.as_deref()),
+            (ModelKind::FaultAnyLeg, None)
+        );
+        assert!(
+            fault
+                .resolved_toml
+                .contains("/data/models/healthy/policy.nnef.tar")
+        );
+        let disc = parse(&shipped("discriminator_any_leg.toml"), &lookup).unwrap();
+        assert_eq!(
+            (disc.kind, disc.leg.as_deref()),
+            (ModelKind::DiscriminatorAnyLeg, None)
+        );
+        assert!(
+            disc.resolved_toml
+                .contains("/data/models/fault_any_leg/policy.nnef.tar")
+        );
     }
 }

@@ -70,20 +70,44 @@ fn mean(values: impl Iterator<Item = f64>) -> Option<f64> {
     })
 }
 
-/// Survival and RMSE from the card's widest evaluation (most leg states; the latest of equals),
-/// accuracy from a discriminator's validation; absent figures stay `None`.
-pub fn figures_of(card: &Value) -> ModelFigures {
-    let mut figures = ModelFigures::default();
-    let widest = card["evaluations"].as_array().and_then(|all| {
+/// The evaluations the figures come from: the widest (most leg states; the latest of equals),
+/// or for a π^f of any leg the widest of each leg evaluated.
+fn widest_evaluations(card: &Value) -> Vec<&Value> {
+    let Some(all) = card["evaluations"].as_array() else {
+        return Vec::new();
+    };
+    let width = |e: &Value| e["report"]["states"].as_array().map_or(0, Vec::len);
+    let widest_of = |leg: Option<&str>| {
         all.iter()
             .enumerate()
-            .max_by_key(|(i, e)| (e["report"]["states"].as_array().map_or(0, Vec::len), *i))
+            .filter(|(_, e)| leg.is_none() || e["report"]["leg"].as_str() == leg)
+            .max_by_key(|(i, e)| (width(e), *i))
             .map(|(_, e)| e)
-    });
-    if let Some(last) = widest {
-        let states = last["report"]["states"].as_array();
-        let over =
-            |key: &str| states.and_then(|s| mean(s.iter().filter_map(|state| state[key].as_f64())));
+    };
+    if kind_of(card) == Some(ModelKind::FaultAnyLeg) {
+        ["FL", "FR", "HL", "HR"]
+            .into_iter()
+            .filter_map(|leg| widest_of(Some(leg)))
+            .collect()
+    } else {
+        widest_of(None).into_iter().collect()
+    }
+}
+
+/// Survival and RMSE over the states of the card's widest evaluation (for a π^f of any leg,
+/// over the widest of each leg), accuracy from a discriminator's validation; absent figures
+/// stay `None`.
+pub fn figures_of(card: &Value) -> ModelFigures {
+    let mut figures = ModelFigures::default();
+    let evaluations = widest_evaluations(card);
+    if let Some(last) = evaluations.last() {
+        let states = || {
+            evaluations
+                .iter()
+                .filter_map(|e| e["report"]["states"].as_array())
+                .flatten()
+        };
+        let over = |key: &str| mean(states().filter_map(|state| state[key].as_f64()));
         figures.survival_pct = over("survival_pct");
         figures.rmse_avg = over("rmse_avg");
         figures.command = last["command"].as_str().map(str::to_owned);
@@ -95,7 +119,8 @@ pub fn figures_of(card: &Value) -> ModelFigures {
     figures
 }
 
-/// The kind a card names (`ftcpg export` writes `healthy`, `fault` or `discriminator`).
+/// The kind a card names (`ftcpg export` writes `healthy`, `fault`, `discriminator`, or for any
+/// leg `fault_any_leg` and `discriminator_any_leg`).
 pub fn kind_of(card: &Value) -> Option<ModelKind> {
     card["kind"].as_str().and_then(ModelKind::parse)
 }
@@ -177,5 +202,32 @@ mod tests {
         let card: Value = serde_json::from_slice(&shipped("discriminator_FL", CARD_FILE)).unwrap();
         assert!(figures_of(&card).joint_accuracy.unwrap() > 0.95);
         assert_eq!(kind_of(&card), Some(ModelKind::Discriminator));
+    }
+
+    #[test]
+    fn figures_of_a_policy_for_any_leg_average_its_legs() {
+        let evaluation = |leg: &str, survival: &[f64]| {
+            let states: Vec<Value> = survival
+                .iter()
+                .map(|s| serde_json::json!({ "survival_pct": s, "rmse_avg": 0.2 }))
+                .collect();
+            serde_json::json!({ "command": format!("eval --leg {leg}"),
+                                "report": { "leg": leg, "states": states } })
+        };
+        let evaluations = vec![
+            evaluation("FL", &[100.0, 100.0]),
+            evaluation("FR", &[100.0, 90.0]),
+            // A narrower evaluation of FR does not replace the wider one.
+            evaluation("FR", &[0.0]),
+            evaluation("HL", &[80.0, 100.0]),
+            evaluation("HR", &[100.0, 100.0]),
+        ];
+        let mut card = serde_json::json!({ "kind": "fault_any_leg", "evaluations": evaluations });
+        let f = figures_of(&card);
+        assert_eq!(f.survival_pct, Some(96.25));
+        assert_eq!(f.command.as_deref(), Some("eval --leg HR"));
+        // One leg's π^f: its widest evaluation, the latest of equals.
+        card["kind"] = "fault".into();
+        assert_eq!(figures_of(&card).survival_pct, Some(100.0));
     }
 }

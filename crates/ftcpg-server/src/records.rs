@@ -16,14 +16,20 @@ pub enum ModelKind {
     Discriminator,
     /// Any other policy on s^h, for comparison (73 → 12).
     Baseline,
+    /// π^f for any leg (beyond the paper): s^f_any (133, the whole robot's Z) → 24.
+    FaultAnyLeg,
+    /// The discriminator for any leg: 10 × s^h (730) → 12 joints × 3 states (36).
+    DiscriminatorAnyLeg,
 }
 
 impl ModelKind {
-    pub const ALL: [ModelKind; 4] = [
+    pub const ALL: [ModelKind; 6] = [
         ModelKind::Healthy,
         ModelKind::Fault,
         ModelKind::Discriminator,
         ModelKind::Baseline,
+        ModelKind::FaultAnyLeg,
+        ModelKind::DiscriminatorAnyLeg,
     ];
 
     /// (inputs, outputs) of the network's [1, n] → [1, m] graph.
@@ -32,6 +38,8 @@ impl ModelKind {
             ModelKind::Healthy | ModelKind::Baseline => (73, 12),
             ModelKind::Fault => (106, 24),
             ModelKind::Discriminator => (730, 9),
+            ModelKind::FaultAnyLeg => (133, 24),
+            ModelKind::DiscriminatorAnyLeg => (730, 36),
         }
     }
 
@@ -41,6 +49,8 @@ impl ModelKind {
             ModelKind::Fault => "fault",
             ModelKind::Discriminator => "discriminator",
             ModelKind::Baseline => "baseline",
+            ModelKind::FaultAnyLeg => "fault_any_leg",
+            ModelKind::DiscriminatorAnyLeg => "discriminator_any_leg",
         }
     }
 
@@ -79,7 +89,8 @@ pub struct ModelRecord {
     pub id: String,
     pub name: String,
     pub kind: ModelKind,
-    /// FL, FR, HL or HR for fault policies and discriminators.
+    /// FL, FR, HL or HR for fault policies and discriminators of one leg; none for those of
+    /// any leg.
     pub leg: Option<String>,
     pub input_dim: usize,
     pub output_dim: usize,

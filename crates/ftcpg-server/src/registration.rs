@@ -57,8 +57,25 @@ pub(crate) async fn register(state: &Arc<ServerState>, job: &JobRecord) -> Resul
     .await?;
     let robots = state.options.eval_robots.max(1).to_string();
     let out_s = out.display().to_string();
-    let eval: Option<Vec<String>> = match job.kind {
-        ModelKind::Healthy | ModelKind::Baseline => Some(vec![
+    let ft_cpg_on = |leg: &str| -> Result<Vec<String>, String> {
+        let healthy = healthy_folder(state, id).ok_or("the job's config names no healthy model")?;
+        Ok(vec![
+            "eval".into(),
+            "--controller".into(),
+            "ft-cpg".into(),
+            "--model".into(),
+            healthy.display().to_string(),
+            "--fault-model".into(),
+            out_s.clone(),
+            "--oracle".into(),
+            "--leg".into(),
+            leg.into(),
+            "--states".into(),
+            "all".into(),
+        ])
+    };
+    let evals: Vec<Vec<String>> = match job.kind {
+        ModelKind::Healthy | ModelKind::Baseline => vec![vec![
             "eval".into(),
             "--controller".into(),
             "healthy".into(),
@@ -66,31 +83,18 @@ pub(crate) async fn register(state: &Arc<ServerState>, job: &JobRecord) -> Resul
             out_s.clone(),
             "--states".into(),
             "healthy".into(),
-        ]),
-        ModelKind::Fault => {
-            let healthy =
-                healthy_folder(state, id).ok_or("the job's config names no healthy model")?;
-            let leg = job.leg.clone().unwrap_or_else(|| "FL".into());
-            Some(vec![
-                "eval".into(),
-                "--controller".into(),
-                "ft-cpg".into(),
-                "--model".into(),
-                healthy.display().to_string(),
-                "--fault-model".into(),
-                out_s.clone(),
-                "--oracle".into(),
-                "--leg".into(),
-                leg,
-                "--states".into(),
-                "all".into(),
-            ])
-        }
+        ]],
+        ModelKind::Fault => vec![ft_cpg_on(job.leg.as_deref().unwrap_or("FL"))?],
+        // One evaluation per leg; the card's figures average them.
+        ModelKind::FaultAnyLeg => ["FL", "FR", "HL", "HR"]
+            .into_iter()
+            .map(ft_cpg_on)
+            .collect::<Result<_, _>>()?,
         // Its card already holds the validation figures of the last epoch.
-        ModelKind::Discriminator => None,
+        ModelKind::Discriminator | ModelKind::DiscriminatorAnyLeg => Vec::new(),
     };
-    if let Some(mut args) = eval {
-        args.extend(["--robots".into(), robots, "--update-card".into()]);
+    for mut args in evals {
+        args.extend(["--robots".into(), robots.clone(), "--update-card".into()]);
         run_step(state, id, args).await?;
     }
     let read = |file: &str| std::fs::read(out.join(file));

@@ -299,6 +299,18 @@ async fn uploads_need_the_token_and_are_validated_before_anything_is_stored() {
             "exists",
         ),
         (
+            "/api/models?kind=fault_any_leg&name=x".into(),
+            nnef.clone(),
+            StatusCode::UNPROCESSABLE_ENTITY,
+            "133 inputs to 24",
+        ),
+        (
+            "/api/models?kind=fault_any_leg&name=x&leg=FL".into(),
+            nnef.clone(),
+            StatusCode::BAD_REQUEST,
+            "serves every leg",
+        ),
+        (
             "/api/models?kind=healthy&name=x&format=pt".into(),
             nnef.clone(),
             StatusCode::BAD_REQUEST,
@@ -532,6 +544,7 @@ async fn presets_are_the_shipped_configs_with_their_kinds() {
     assert_eq!(find("healthy")["kind"], "healthy");
     assert_eq!(find("fault_FL")["kind"], "fault");
     assert_eq!(find("discriminator_FL")["kind"], "discriminator");
+    assert_eq!(find("fault_any_leg")["kind"], "fault_any_leg");
 }
 
 #[tokio::test]

@@ -176,7 +176,11 @@ fn export_discriminator(args: &ExportArgs) -> Result<()> {
     };
     let card = DiscriminatorCard {
         name: model_name(&args.out),
-        kind: "discriminator",
+        kind: if config.env.faults == FaultSampling::AnyLeg {
+            "discriminator_any_leg"
+        } else {
+            "discriminator"
+        },
         leg,
         input_dim: weights.input_dim(),
         output_dim: weights.output_dim(),

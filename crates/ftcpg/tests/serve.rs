@@ -1,6 +1,6 @@
 //! `ftcpg serve` on a real port: a seconds-long training job end to end through the API, its
 //! model loaded; the server killed (SIGKILL) during a job and restarted with nothing lost and
-//! the job resumable; a running job cancelled.
+//! the job resumable; a running job cancelled; jobs for any leg registered as their kinds.
 
 use std::io::{BufRead, BufReader, Read};
 use std::path::{Path, PathBuf};
@@ -296,4 +296,66 @@ fn a_job_trains_registers_survives_a_killed_server_and_resumes() {
     assert!(logs(&server, &cancelled).contains("interrupted at iteration"));
     let (_, models) = get(&format!("{}/api/models?kind=healthy", server.url));
     assert_eq!(models.as_array().unwrap().len(), 3, "{models}");
+}
+
+/// Polls a job until it succeeds; its registered model.
+fn model_of_finished(server: &ServerProcess, config: &str) -> Value {
+    let (status, job) = post(
+        &format!("{}/api/jobs", server.url),
+        &json!({ "config": config }),
+    );
+    assert_eq!(status, 201, "{job}");
+    let id = job["id"].as_str().unwrap();
+    let done = wait_for(server, id, "succeeded", succeeded);
+    let (status, model) = get(&format!(
+        "{}/api/models/{}",
+        server.url,
+        done["model_id"].as_str().unwrap()
+    ));
+    assert_eq!(status, 200, "{model}");
+    model
+}
+
+#[test]
+fn jobs_for_any_leg_register_their_own_kinds_evaluated_on_every_leg() {
+    let data = tempfile::tempdir().unwrap();
+    let server = ServerProcess::start(data.path());
+    let fault = model_of_finished(
+        &server,
+        "[run]\nname = \"any\"\nnum_envs = 2\niterations = 1\n\
+         healthy_model = \"models/healthy/policy.nnef.tar\"\n\
+         [ppo]\nhidden = [8]\nsteps_per_env = 4\nepochs = 1\nminibatches = 1\n\
+         [env]\nepisode_seconds = 0.1\nfaults = \"any_leg\"\n",
+    );
+    assert_eq!(
+        (fault["kind"].as_str(), fault["input_dim"].as_u64()),
+        (Some("fault_any_leg"), Some(133))
+    );
+    assert!(fault["leg"].is_null(), "{fault}");
+    let legs: Vec<&str> = fault["card"]["evaluations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["report"]["leg"].as_str().unwrap())
+        .collect();
+    assert_eq!(legs, ["FL", "FR", "HL", "HR"]);
+    assert!(fault["figures"]["survival_pct"].is_number(), "{fault}");
+
+    // Its discriminator names the policy by its registry name and records with it.
+    let disc = model_of_finished(
+        &server,
+        &format!(
+            "[run]\nname = \"any_d\"\nhealthy_model = \"models/healthy/policy.nnef.tar\"\n\
+             fault_model = \"{}\"\n\
+             [discriminator]\nnum_envs = 2\ntrain_steps = 40\nvalidation_steps = 20\nwidth = 8\n\
+             heads = 2\nfeed_forward = 8\nepochs = 1\nbatch_size = 16\non_policy_after_epochs = 0\n\
+             [env]\nepisode_seconds = 0.2\nfaults = \"any_leg\"\n",
+            fault["name"].as_str().unwrap()
+        ),
+    );
+    assert_eq!(
+        (disc["kind"].as_str(), disc["output_dim"].as_u64()),
+        (Some("discriminator_any_leg"), Some(36))
+    );
+    assert!(disc["figures"]["joint_accuracy"].is_number(), "{disc}");
 }

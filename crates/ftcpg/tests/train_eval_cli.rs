@@ -278,6 +278,7 @@ fn a_fault_policy_for_any_leg_exports_as_such_and_serves_every_leg_unmirrored() 
         serde_json::from_str(&std::fs::read_to_string(disc_out.join("card.json")).unwrap())
             .unwrap();
     assert_eq!(card["output_dim"], 36);
+    assert_eq!(card["kind"], "discriminator_any_leg");
     assert!(
         card["layout"].as_str().unwrap().contains("FL, FR, HL, HR"),
         "{card}"

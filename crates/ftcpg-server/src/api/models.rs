@@ -33,9 +33,8 @@ pub struct ListQuery {
 
 fn parse_kind(text: &str) -> Result<ModelKind, ApiError> {
     ModelKind::parse(text).ok_or_else(|| {
-        ApiError::bad_request(format!(
-            "kind {text:?} is not one of healthy, fault, discriminator, baseline"
-        ))
+        let kinds: Vec<&str> = ModelKind::ALL.iter().map(|k| k.as_str()).collect();
+        ApiError::bad_request(format!("kind {text:?} is not one of {}", kinds.join(", ")))
     })
 }
 
@@ -142,11 +141,12 @@ pub async fn download_onnx(
 #[derive(Debug, Deserialize, IntoParams)]
 #[serde(deny_unknown_fields)]
 pub struct UploadQuery {
-    /// healthy, fault, discriminator or baseline: fixes the sizes the model must have.
+    /// healthy, fault, discriminator, baseline, fault_any_leg or discriminator_any_leg: fixes
+    /// the sizes the model must have.
     pub kind: String,
     /// A new registry name: 1–64 of letters, digits, `_ - .`.
     pub name: String,
-    /// The leg of a fault policy or discriminator.
+    /// The leg of a fault policy or discriminator of one leg.
     pub leg: Option<String>,
     /// nnef or onnx (default: recognised from the bytes).
     pub format: Option<String>,
@@ -185,6 +185,17 @@ pub async fn upload(
     })?;
     let kind = parse_kind(&q.kind)?;
     let leg = q.leg.as_deref().map(parse_leg).transpose()?;
+    if leg.is_some()
+        && matches!(
+            kind,
+            ModelKind::FaultAnyLeg | ModelKind::DiscriminatorAnyLeg
+        )
+    {
+        return Err(ApiError::bad_request(format!(
+            "a {} model serves every leg: leave out leg",
+            kind.as_str()
+        )));
+    }
     if !is_valid_name(&q.name) {
         return Err(ApiError::bad_request(format!(
             "name {:?} must be 1–64 of letters, digits, `_`, `-`, `.` and not start with a dot",
