@@ -27,7 +27,8 @@ pub struct Snapshot {
     pub command: [f32; 3],
     /// FT-CPG's ẑ for the leg it guards (e.g. "(0, 2, 0)"), `null` under other controllers.
     pub leg_estimate: Option<String>,
-    /// The leg FT-CPG guards ("FL", …), `null` under other controllers.
+    /// The leg FT-CPG guards ("FL", …; with models for any leg, which guard them all, the leg
+    /// ẑ names), `null` under other controllers.
     pub guarded_leg: Option<String>,
     /// Models the page's server lists; `null` without a server (or before it answered).
     pub server_models: Option<usize>,

@@ -139,7 +139,8 @@ impl Playground {
         self.choice
     }
 
-    /// The leg the running FT-CPG guards: its models' leg, or mirrored the other side's.
+    /// The leg the running FT-CPG guards: its models' leg, or mirrored the other side's; with
+    /// models for any leg (which guard them all) the leg ẑ names.
     pub fn guarded_leg(&self) -> Option<Leg> {
         match &self.controller {
             Active::FtCpg(c) => Some(c.leg()),
@@ -158,10 +159,12 @@ impl Playground {
     }
 
     /// Which leg FT-CPG guards; a running FT-CPG restarts its CPG, the robot walks on. Models
-    /// of any leg guard them all: nothing to set.
+    /// of any leg guard them all: there is nothing to set, and the error says so.
     pub fn set_guarded_leg(&mut self, leg: Leg) -> Result<(), String> {
         if self.models.ft_cpg_scope() == Some(FaultScope::AnyLeg) {
-            return Ok(());
+            return Err(format!(
+                "the FT-CPG models are for any leg: they guard {leg} and every other leg at once"
+            ));
         }
         let [trained, mirror] = self
             .guardable_legs()
@@ -210,7 +213,7 @@ impl Playground {
     pub fn set_controller(&mut self, choice: ControllerChoice) -> Result<(), String> {
         let controller = match choice {
             ControllerChoice::FtCpg => {
-                let missing = "FT-CPG needs a healthy policy, and a fault policy and a discriminator of the same leg (see the README)";
+                let missing = "FT-CPG needs a healthy policy, and a fault policy and a discriminator of the same leg or both of any leg (see the README)";
                 let m = &self.models;
                 let (leg, mirrored) = match m.ft_cpg_scope().ok_or(missing)? {
                     FaultScope::Leg(trained) if self.guard_mirrored => (trained.mirror(), true),

@@ -7,8 +7,9 @@ use ftcpg_cpg::{CpgParams, Gait, Modulation};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ControllerChoice {
-    /// FT-CPG for faults of one leg (FL as bundled; any leg with a server's models): π^h + π^f
-    /// masked by the discriminator's ẑ.
+    /// FT-CPG: π^h + π^f masked by the discriminator's ẑ, for faults of one leg (FL as
+    /// bundled, FR through the mirror; another leg with a server's models) or, with a server's
+    /// models for any leg, of every leg.
     FtCpg,
     /// π^h driving the CPG (needs the bundled healthy model).
     Healthy,

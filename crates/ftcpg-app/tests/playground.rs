@@ -232,10 +232,18 @@ fn models_for_any_leg_guard_every_leg_and_show_the_leg_their_estimate_names() {
         None,
         "nothing to choose: every leg is guarded"
     );
-    p.set_guarded_leg(Leg::FrontRight).unwrap();
+    let e = p.set_guarded_leg(Leg::FrontRight).unwrap_err();
+    assert!(e.contains("every other leg"), "{e}");
+    assert_eq!(p.guarded_leg(), Some(Leg::FrontLeft), "until ẑ names a leg");
     run_seconds(&mut p, 0.2);
     assert_eq!(p.guarded_leg(), Some(Leg::HindRight));
     let (estimate, probabilities) = p.leg_estimate().unwrap();
     assert_eq!(estimate.to_string(), "(0, 0, 1)");
     assert!(probabilities[2][1] > 0.99, "{probabilities:?}");
+    p.reset();
+    assert_eq!(
+        p.guarded_leg(),
+        Some(Leg::FrontLeft),
+        "a reset shows FL again"
+    );
 }

@@ -58,6 +58,8 @@ pub struct FtCpg {
     options: FtCpgOptions,
     /// The leg whose ẑ is shown; for a policy of any leg it follows the fault ẑ names.
     leg: Leg,
+    /// The leg it was made for: a policy of any leg shows it again after a reset.
+    first_leg: Leg,
     /// π^f was trained for any leg (s^f_any, 133 inputs): it sees the whole robot's Z.
     any_leg: bool,
     actuator: CpgActuator,
@@ -117,6 +119,7 @@ impl FtCpg {
             source,
             options,
             leg,
+            first_leg: leg,
             any_leg,
             actuator: CpgActuator::new(params, spec),
             true_health: RobotHealth::HEALTHY,
@@ -149,11 +152,6 @@ impl FtCpg {
     /// the latest ẑ names most faulty joints on (it stays put while ẑ is all healthy).
     pub fn leg(&self) -> Leg {
         self.leg
-    }
-
-    /// Whether π^f was trained for any leg (it then acts on a fault of every leg).
-    pub fn guards_any_leg(&self) -> bool {
-        self.any_leg
     }
 
     /// ẑ of every joint: the controller's leg's ẑ, the others healthy, for a one-leg π^f.
@@ -245,6 +243,7 @@ impl Controller for FtCpg {
         self.actuator.reset();
         self.show_cpg();
         self.window.clear();
+        self.leg = self.first_leg;
         self.estimate = LegState::HEALTHY;
         self.robot_estimate = RobotHealth::HEALTHY;
         self.probabilities = HEALTHY_PROBABILITIES;

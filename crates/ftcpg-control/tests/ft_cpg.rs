@@ -224,6 +224,13 @@ fn a_fault_policy_for_any_leg_acts_on_a_fault_of_any_leg_and_only_then() {
     a.set_joint_health(calf, JointHealth::Locked);
     b.set_joint_health(calf, JointHealth::Locked);
     assert_ne!(run(&mut healthy, &mut a, 5), run(&mut ft, &mut b, 5));
+    // With the true state too, the shown leg follows the fault, and a reset brings FL back.
+    assert_eq!(
+        (ft.leg(), ft.estimate().0.to_string().as_str()),
+        (Leg::HindRight, "(0, 0, 1)")
+    );
+    ft.reset();
+    assert_eq!(ft.leg(), Leg::FrontLeft);
 
     // Its discriminator names all 12 joints; one leg's 9 logits are refused.
     let err = any_leg(LegStateSource::Discriminator(net(730, vec![0.0; 9])))

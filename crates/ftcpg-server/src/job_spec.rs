@@ -123,18 +123,28 @@ pub fn parse(
             ModelKind::Healthy,
             lookup,
         )?;
+        let leg = leg_name(config.env.faults);
         let fault = resolve(
             "run.fault_model",
             &config.run.fault_model,
             fault_kind,
             lookup,
         )?;
+        if let Some((model, _)) = lookup(model_name(&config.run.fault_model))
+            && let (Some(theirs), Some(ours)) = (&model.leg, &leg)
+            && theirs != ours
+        {
+            return Err(format!(
+                "run.fault_model = {:?}: that fault policy is for {theirs}, and env.faults records {ours}",
+                config.run.fault_model
+            ));
+        }
         set("healthy_model", healthy);
         set("fault_model", fault);
         return Ok(JobSpec {
             name: config.run.name,
             kind,
-            leg: leg_name(config.env.faults),
+            leg,
             total_steps: config.discriminator.epochs as u64,
             resolved_toml: toml::to_string(&table).expect("tables serialise"),
         });
@@ -185,7 +195,7 @@ mod tests {
             id: "m_0123456789abcdef".into(),
             name: name.into(),
             kind,
-            leg: None,
+            leg: (kind == ModelKind::Fault).then(|| "FL".to_owned()),
             input_dim,
             output_dim,
             source: ModelSource::Shipped,
@@ -259,6 +269,13 @@ mod tests {
         let text = shipped("fault_FL.toml").replace("models/healthy/", "models/fault_FL/");
         let e = parse(&text, &lookup).unwrap_err();
         assert!(e.contains("not a healthy one"), "{e}");
+        // A discriminator records with a π^f of its own leg.
+        let text = shipped("discriminator_FL.toml").replace("\"FL\"", "\"HR\"");
+        let e = parse(&text, &lookup).unwrap_err();
+        assert!(
+            e.contains("run.fault_model") && e.contains("for FL") && e.contains("records HR"),
+            "{e}"
+        );
         // A discriminator for any leg records with a π^f for any leg, not one leg's.
         let text = shipped("discriminator_any_leg.toml").replace("fault_any_leg", "fault_FL");
         let e = parse(&text, &lookup).unwrap_err();

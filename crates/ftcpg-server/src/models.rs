@@ -95,8 +95,9 @@ fn widest_evaluations(card: &Value) -> Vec<&Value> {
 }
 
 /// Survival and RMSE over the states of the card's widest evaluation (for a π^f of any leg,
-/// over the widest of each leg), accuracy from a discriminator's validation; absent figures
-/// stay `None`.
+/// over the states of each leg's widest, pooled: the mean of the legs when each has the same
+/// states, as the server's `--states all` gives), accuracy from a discriminator's validation;
+/// absent figures stay `None`.
 pub fn figures_of(card: &Value) -> ModelFigures {
     let mut figures = ModelFigures::default();
     let evaluations = widest_evaluations(card);

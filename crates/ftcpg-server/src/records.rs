@@ -43,6 +43,11 @@ impl ModelKind {
         }
     }
 
+    /// Whether a model of this kind is of one leg (FL, FR, HL or HR) and so names it.
+    pub fn has_leg(self) -> bool {
+        matches!(self, ModelKind::Fault | ModelKind::Discriminator)
+    }
+
     pub fn as_str(self) -> &'static str {
         match self {
             ModelKind::Healthy => "healthy",
@@ -79,7 +84,8 @@ pub struct ModelFigures {
     pub rmse_avg: Option<f64>,
     /// Mean per-joint accuracy on settled validation windows, 0–1 (discriminators).
     pub joint_accuracy: Option<f64>,
-    /// The command that produced the figures.
+    /// The command that produced the figures (for a π^f of any leg, evaluated once per leg,
+    /// the last of the four).
     pub command: Option<String>,
 }
 

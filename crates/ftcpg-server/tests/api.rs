@@ -250,7 +250,7 @@ async fn uploads_need_the_token_and_are_validated_before_anything_is_stored() {
     );
     let cases: Vec<(String, Vec<u8>, StatusCode, &str)> = vec![
         (
-            "/api/models?kind=fault&name=x".into(),
+            "/api/models?kind=fault&leg=FL&name=x".into(),
             nnef.clone(),
             StatusCode::UNPROCESSABLE_ENTITY,
             "106 inputs to 24",
@@ -308,7 +308,19 @@ async fn uploads_need_the_token_and_are_validated_before_anything_is_stored() {
             "/api/models?kind=fault_any_leg&name=x&leg=FL".into(),
             nnef.clone(),
             StatusCode::BAD_REQUEST,
-            "serves every leg",
+            "leave out leg",
+        ),
+        (
+            "/api/models?kind=healthy&name=x&leg=FL".into(),
+            nnef.clone(),
+            StatusCode::BAD_REQUEST,
+            "leave out leg",
+        ),
+        (
+            "/api/models?kind=discriminator&name=x".into(),
+            nnef.clone(),
+            StatusCode::BAD_REQUEST,
+            "name it with leg=",
         ),
         (
             "/api/models?kind=healthy&name=x&format=pt".into(),
@@ -373,6 +385,39 @@ async fn uploads_need_the_token_and_are_validated_before_anything_is_stored() {
         f.get(&format!("/api/models/{id}/onnx")).await.status,
         StatusCode::OK
     );
+}
+
+#[tokio::test]
+async fn models_for_any_leg_upload_without_a_leg_and_list_by_kind() {
+    let f = fixture();
+    let single_layer = |inputs: usize, outputs: usize| {
+        ftcpg_nn::write_nnef(&ftcpg_nn::MlpWeights::single_layer(
+            inputs,
+            0.001,
+            vec![0.0; outputs],
+        ))
+        .unwrap()
+    };
+    for (kind, inputs, outputs) in [
+        ("fault_any_leg", 133, 24),
+        ("discriminator_any_leg", 730, 36),
+    ] {
+        let uri = format!("/api/models?kind={kind}&name={kind}_mine");
+        let octet = "application/octet-stream";
+        let a = f
+            .post(&uri, Some(TOKEN), octet, single_layer(inputs, outputs))
+            .await;
+        assert_eq!(a.status, StatusCode::CREATED, "{kind}: {}", a.error());
+        let record = a.json();
+        assert_eq!(record["kind"], kind);
+        assert!(record["leg"].is_null(), "{record}");
+        assert_eq!(
+            (record["input_dim"].as_u64(), record["output_dim"].as_u64()),
+            (Some(inputs as u64), Some(outputs as u64))
+        );
+        let listed = f.get(&format!("/api/models?kind={kind}")).await.json();
+        assert_eq!(listed.as_array().unwrap().len(), 1, "{listed}");
+    }
 }
 
 #[tokio::test]

@@ -339,7 +339,18 @@ fn jobs_for_any_leg_register_their_own_kinds_evaluated_on_every_leg() {
         .map(|e| e["report"]["leg"].as_str().unwrap())
         .collect();
     assert_eq!(legs, ["FL", "FR", "HL", "HR"]);
-    assert!(fault["figures"]["survival_pct"].is_number(), "{fault}");
+    // The figures are the mean over all four legs' states, not the last leg's.
+    let survival: Vec<f64> = fault["card"]["evaluations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|e| e["report"]["states"].as_array().unwrap())
+        .map(|state| state["survival_pct"].as_f64().unwrap())
+        .collect();
+    assert_eq!(survival.len(), 4 * 27);
+    let mean = survival.iter().sum::<f64>() / survival.len() as f64;
+    let figure = fault["figures"]["survival_pct"].as_f64().unwrap();
+    assert!((figure - mean).abs() < 1e-6, "{figure} against {mean}");
 
     // Its discriminator names the policy by its registry name and records with it.
     let disc = model_of_finished(

@@ -44,7 +44,8 @@ pub struct NewJob {
 pub struct Preset {
     /// The file name without `.toml`.
     pub name: String,
-    /// What it trains, when the server can tell: healthy, fault or discriminator.
+    /// What it trains, when the server can tell: healthy, fault, discriminator, fault_any_leg
+    /// or discriminator_any_leg.
     pub kind: Option<String>,
     pub config: String,
 }

@@ -25,7 +25,7 @@ const LEGS: [&str; 4] = ["FL", "FR", "HL", "HR"];
 #[derive(Debug, Deserialize, IntoParams)]
 #[serde(deny_unknown_fields)]
 pub struct ListQuery {
-    /// healthy, fault, discriminator or baseline.
+    /// healthy, fault, discriminator, baseline, fault_any_leg or discriminator_any_leg.
     pub kind: Option<String>,
     /// FL, FR, HL or HR.
     pub leg: Option<String>,
@@ -185,16 +185,20 @@ pub async fn upload(
     })?;
     let kind = parse_kind(&q.kind)?;
     let leg = q.leg.as_deref().map(parse_leg).transpose()?;
-    if leg.is_some()
-        && matches!(
-            kind,
-            ModelKind::FaultAnyLeg | ModelKind::DiscriminatorAnyLeg
-        )
-    {
-        return Err(ApiError::bad_request(format!(
-            "a {} model serves every leg: leave out leg",
-            kind.as_str()
-        )));
+    match (kind.has_leg(), &leg) {
+        (true, None) => {
+            return Err(ApiError::bad_request(format!(
+                "a {} model is of one leg: name it with leg=FL, FR, HL or HR",
+                kind.as_str()
+            )));
+        }
+        (false, Some(_)) => {
+            return Err(ApiError::bad_request(format!(
+                "a {} model is of no one leg: leave out leg",
+                kind.as_str()
+            )));
+        }
+        _ => {}
     }
     if !is_valid_name(&q.name) {
         return Err(ApiError::bad_request(format!(
