@@ -109,6 +109,26 @@ try {
   if (s.controller !== "FT-CPG") fail(`loading the server's healthy model switched to ${s.controller}`);
   console.log(`e2e: loaded the server's "healthy" model: ${s.server_message}`);
 
+  // Beyond the paper: the shipped pair for any leg drives FT-CPG on every leg at once.
+  for (const name of ["fault_any_leg", "discriminator_any_leg"]) {
+    await page.evaluate((n) => window.ftcpg.loadServerModel(n), name);
+    await page.waitForFunction((n) => window.ftcpg.state().model_names.includes(n), name,
+      { timeout: 30_000 }).catch(async () => fail(`${name} did not load: ${(await state()).server_message}`));
+  }
+  s = await state();
+  if (s.controller !== "FT-CPG" || !s.guarded_leg) {
+    fail(`the pair for any leg left ${s.controller} guarding ${s.guarded_leg}: ${s.server_message}`);
+  }
+  await page.evaluate(() => {
+    window.ftcpg.setJointHealth("FL_calf", "healthy");
+    window.ftcpg.setJointHealth("HR_thigh", "power");
+  });
+  await page.waitForTimeout(3000);
+  s = await state();
+  // What ẑ names depends on the frames the page got: logged, not asserted.
+  console.log(`e2e: the pair for any leg drives FT-CPG; 3 s after an HR thigh power loss it shows ` +
+    `${s.guarded_leg} ${s.leg_estimate}, ${s.fallen ? "fallen" : "standing"}`);
+
   await page.waitForTimeout(500);
   const png = await page.screenshot({ path: screenshotPath });
   // Not blank: the screenshot has many distinct colours (sky, ground, robot, panels).

@@ -167,7 +167,13 @@ async fn shipped_models_are_listed_filtered_and_downloadable() {
         .iter()
         .map(|m| m["name"].as_str().unwrap())
         .collect();
-    for name in ["healthy", "fault_FL", "discriminator_FL"] {
+    for name in [
+        "healthy",
+        "fault_FL",
+        "discriminator_FL",
+        "fault_any_leg",
+        "discriminator_any_leg",
+    ] {
         assert!(names.contains(&name), "{names:?}");
     }
     let faults = f.get("/api/models?kind=fault&leg=FL").await.json();
@@ -416,7 +422,12 @@ async fn models_for_any_leg_upload_without_a_leg_and_list_by_kind() {
             (Some(inputs as u64), Some(outputs as u64))
         );
         let listed = f.get(&format!("/api/models?kind={kind}")).await.json();
-        assert_eq!(listed.as_array().unwrap().len(), 1, "{listed}");
+        let listed = listed.as_array().unwrap();
+        assert!(listed.iter().all(|m| m["kind"] == kind), "{listed:?}");
+        assert!(
+            listed.iter().any(|m| m["name"] == format!("{kind}_mine")),
+            "{listed:?}"
+        );
     }
 }
 
@@ -590,6 +601,11 @@ async fn presets_are_the_shipped_configs_with_their_kinds() {
     assert_eq!(find("fault_FL")["kind"], "fault");
     assert_eq!(find("discriminator_FL")["kind"], "discriminator");
     assert_eq!(find("fault_any_leg")["kind"], "fault_any_leg");
+    // Its fault_model, models/fault_any_leg, is shipped.
+    assert_eq!(
+        find("discriminator_any_leg")["kind"],
+        "discriminator_any_leg"
+    );
 }
 
 #[tokio::test]
