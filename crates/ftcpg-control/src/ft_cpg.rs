@@ -198,18 +198,12 @@ impl FtCpg {
 
 /// The leg with the most faulty joints in `health` (the first of equals); `None` if healthy.
 fn most_faulty_leg(health: &RobotHealth) -> Option<Leg> {
+    // `max_by_key` keeps the last of equals: walk the legs backwards to keep the first.
     Leg::ALL
         .into_iter()
-        .map(|leg| (health.leg(leg).num_faulty(), leg))
-        .filter(|(faulty, _)| *faulty > 0)
-        .fold(
-            None,
-            |best: Option<(usize, Leg)>, (faulty, leg)| match best {
-                Some((most, _)) if most >= faulty => best,
-                _ => Some((faulty, leg)),
-            },
-        )
-        .map(|(_, leg)| leg)
+        .rev()
+        .filter(|leg| health.leg(*leg).num_faulty() > 0)
+        .max_by_key(|leg| health.leg(*leg).num_faulty())
 }
 
 /// a^f ← (1 − mask) · a^f with mask = (ẑ == healthy), then the ablation switches.

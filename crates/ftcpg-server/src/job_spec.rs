@@ -40,6 +40,16 @@ fn resolve(
     want: ModelKind,
     lookup: &dyn Fn(&str) -> Option<(ModelRecord, PathBuf)>,
 ) -> Result<String, String> {
+    resolve_model(key, reference, want, lookup).map(|(_, path)| path)
+}
+
+/// The record and NNEF path of the registry model `reference` names, if it is of kind `want`.
+fn resolve_model(
+    key: &str,
+    reference: &str,
+    want: ModelKind,
+    lookup: &dyn Fn(&str) -> Option<(ModelRecord, PathBuf)>,
+) -> Result<(ModelRecord, String), String> {
     let name = model_name(reference);
     let Some((model, path)) = lookup(name) else {
         return Err(format!(
@@ -53,7 +63,7 @@ fn resolve(
             want.as_str()
         ));
     }
-    Ok(path.to_string_lossy().into_owned())
+    Ok((model, path.to_string_lossy().into_owned()))
 }
 
 fn leg_name(faults: FaultSampling) -> Option<String> {
@@ -124,14 +134,13 @@ pub fn parse(
             lookup,
         )?;
         let leg = leg_name(config.env.faults);
-        let fault = resolve(
+        let (model, fault) = resolve_model(
             "run.fault_model",
             &config.run.fault_model,
             fault_kind,
             lookup,
         )?;
-        if let Some((model, _)) = lookup(model_name(&config.run.fault_model))
-            && let (Some(theirs), Some(ours)) = (&model.leg, &leg)
+        if let (Some(theirs), Some(ours)) = (&model.leg, &leg)
             && theirs != ours
         {
             return Err(format!(
