@@ -128,6 +128,16 @@ try {
   // What ẑ names depends on the frames the page got: logged, not asserted.
   console.log(`e2e: the pair for any leg drives FT-CPG; 3 s after an HR thigh power loss it shows ` +
     `${s.guarded_leg} ${s.leg_estimate}, ${s.fallen ? "fallen" : "standing"}`);
+  // Back to the FL pair and the locked FL calf, as the rest of the test expects.
+  await page.evaluate(() => {
+    window.ftcpg.setJointHealth("HR_thigh", "healthy");
+    window.ftcpg.setJointHealth("FL_calf", "lock");
+  });
+  for (const name of ["fault_FL", "discriminator_FL"]) {
+    await page.evaluate((n) => window.ftcpg.loadServerModel(n), name);
+    await page.waitForFunction((n) => window.ftcpg.state().model_names.includes(n), name,
+      { timeout: 30_000 }).catch(async () => fail(`${name} did not load: ${(await state()).server_message}`));
+  }
 
   await page.waitForTimeout(500);
   const png = await page.screenshot({ path: screenshotPath });
