@@ -10,8 +10,8 @@ use ftcpg_nn::{MlpWeights, write_nnef};
 use ftcpg_robot::LegState;
 use ftcpg_sim::SplitMix64;
 use ftcpg_train::discriminator::data::{Walkers, record};
+use ftcpg_train::discriminator::recording::ON_POLICY_TRAIN_FILE;
 use ftcpg_train::discriminator::report::cross_entropy;
-use ftcpg_train::discriminator::run::ON_POLICY_TRAIN_FILE;
 use ftcpg_train::discriminator::{
     DISCRIMINATOR_CHECKPOINT_FILE, DiscriminatorConfig, DiscriminatorRun,
 };

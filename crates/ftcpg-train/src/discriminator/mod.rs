@@ -5,6 +5,7 @@
 pub mod config;
 pub mod data;
 mod legacy;
+pub mod recording;
 pub mod report;
 pub mod run;
 

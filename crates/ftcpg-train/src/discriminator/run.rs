@@ -8,25 +8,23 @@ use std::time::Instant;
 
 use ftcpg_control::DISCRIMINATOR_HISTORY;
 use ftcpg_env::FaultSampling;
-use ftcpg_env::layout::{FAULT_ACTION_DIM, HEALTHY_OBS_DIM};
-use ftcpg_nn::Network;
+use ftcpg_env::layout::HEALTHY_OBS_DIM;
 use ftcpg_robot::{Leg, NUM_JOINTS};
 use ftcpg_sim::SplitMix64;
 use serde::{Deserialize, Serialize};
 
 use super::config::DiscriminatorConfig;
-use super::data::{Estimator, LegStateData, Walkers, record};
+use super::data::LegStateData;
+use super::recording::{
+    ON_POLICY_TRAIN_FILE, ON_POLICY_VALIDATION_FILE, TRAIN_DATA_FILE, VALIDATION_DATA_FILE,
+    io_error, load_walkers, read_error, recorded_data,
+};
 use super::report::{CLASSES, DiscriminatorReport, JOINTS, cross_entropy, predicted_health};
 use crate::checkpoint::write_atomic;
 use crate::nn::{Adam, Encoder, EncoderCache, EncoderShape, Normalizer, clip_grad_norm};
-use crate::phase::{PhaseError, load_healthy_policy};
 use crate::runner::{CONFIG_FILE, METRICS_FILE, StopReason, TrainError};
 
 pub const DISCRIMINATOR_CHECKPOINT_FILE: &str = "discriminator.bin";
-pub const TRAIN_DATA_FILE: &str = "train_data.bin";
-pub const VALIDATION_DATA_FILE: &str = "validation_data.bin";
-pub const ON_POLICY_TRAIN_FILE: &str = "on_policy_train_data.bin";
-pub const ON_POLICY_VALIDATION_FILE: &str = "on_policy_validation_data.bin";
 /// 2: reports hold one accuracy per joint named (3 or 12); 1 is read by [`super::legacy`].
 pub(super) const FORMAT_VERSION: u32 = 2;
 
@@ -71,88 +69,6 @@ fn labels(data: &LegStateData, steps: &[usize]) -> Vec<u8> {
         data.push_labels(i, &mut out);
     }
     out
-}
-
-fn read_error(path: &Path) -> impl Fn(std::io::Error) -> TrainError + '_ {
-    move |source| TrainError::Read {
-        path: path.display().to_string(),
-        source,
-    }
-}
-
-fn io_error(path: &Path) -> impl Fn(std::io::Error) -> TrainError + '_ {
-    move |source| TrainError::Io {
-        path: path.display().to_string(),
-        source,
-    }
-}
-
-fn load_walkers(config: &DiscriminatorConfig) -> Result<Walkers, TrainError> {
-    let read = |path: &str| std::fs::read(path).map_err(read_error(Path::new(path)));
-    let healthy =
-        load_healthy_policy(&read(&config.run.healthy_model)?, &config.run.healthy_model)?;
-    let path = &config.run.fault_model;
-    let fault = Network::from_nnef(&read(path)?).map_err(|e| PhaseError::FaultPolicy {
-        path: path.clone(),
-        reason: e.to_string(),
-    })?;
-    let inputs = config.env.faults.fault_obs_dim();
-    if (fault.input_dim(), fault.output_dim()) != (inputs, FAULT_ACTION_DIM) {
-        return Err(PhaseError::FaultPolicy {
-            path: path.clone(),
-            reason: format!(
-                "maps {} → {}, but π^f for {:?} maps {inputs} → {FAULT_ACTION_DIM}",
-                fault.input_dim(),
-                fault.output_dim(),
-                config.env.faults
-            ),
-        }
-        .into());
-    }
-    Ok(Walkers { healthy, fault })
-}
-
-/// The recorded data of a run folder, recording it (deterministically) if it is missing.
-fn data(
-    config: &DiscriminatorConfig,
-    dir: &Path,
-    file: &str,
-    steps: usize,
-    seed: u64,
-    estimator: Option<Estimator>,
-    progress: &mut dyn FnMut(&str),
-) -> Result<LegStateData, TrainError> {
-    let path = dir.join(file);
-    if let Ok(bytes) = std::fs::read(&path) {
-        let cached = bincode::deserialize::<LegStateData>(&bytes)
-            .ok()
-            .or_else(|| match config.env.faults {
-                FaultSampling::Leg(leg) => super::legacy::recording(&bytes, leg),
-                FaultSampling::None | FaultSampling::AnyLeg => None,
-            });
-        match cached {
-            Some(data) if data.len() >= steps => return Ok(data),
-            // Recorded again, deterministically: say so, as it takes minutes.
-            _ => progress(&format!(
-                "{} is not a recording of {steps} steps this build reads: recording it again",
-                path.display()
-            )),
-        }
-    }
-    let walkers = load_walkers(config)?;
-    let d = &config.discriminator;
-    let data = record(
-        config.env,
-        &walkers,
-        d.num_envs,
-        steps,
-        d.sudden_fraction,
-        seed,
-        estimator,
-    )?;
-    let bytes = bincode::serialize(&data).expect("data serialises");
-    write_atomic(&path, &bytes).map_err(io_error(&path))?;
-    Ok(data)
 }
 
 #[derive(Debug)]
@@ -298,7 +214,7 @@ impl DiscriminatorRun {
             "recording {} training and {} validation steps",
             d.train_steps, d.validation_steps
         ));
-        let mut train = data(
+        let mut train = recorded_data(
             &self.config,
             &self.dir,
             TRAIN_DATA_FILE,
@@ -307,7 +223,7 @@ impl DiscriminatorRun {
             None,
             &mut progress,
         )?;
-        let mut validation = data(
+        let mut validation = recorded_data(
             &self.config,
             &self.dir,
             VALIDATION_DATA_FILE,
@@ -354,7 +270,7 @@ impl DiscriminatorRun {
                     predicted_health(&encoder.forward(&x, 1, None), leg)
                 };
                 let seed = self.config.run.seed.wrapping_add(0x0F0F_0F0F);
-                let extra = data(
+                let extra = recorded_data(
                     &self.config,
                     &self.dir,
                     ON_POLICY_TRAIN_FILE,
@@ -364,7 +280,7 @@ impl DiscriminatorRun {
                     &mut progress,
                 )?;
                 train.append(extra);
-                let extra = data(
+                let extra = recorded_data(
                     &self.config,
                     &self.dir,
                     ON_POLICY_VALIDATION_FILE,

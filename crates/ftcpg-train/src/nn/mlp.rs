@@ -1,6 +1,7 @@
 //! A multilayer perceptron (linear → ELU → … → linear) with flat parameters and an analytic
 //! backward pass.
 
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::matmul::{MatRef, matmul};
@@ -24,6 +25,21 @@ pub struct MlpCache {
 
 pub fn elu(x: f32) -> f32 {
     if x > 0.0 { x } else { libm::expm1f(x) }
+}
+
+/// Values per task when [`elu_in_place`] splits a layer across the cores.
+const ELU_CHUNK: usize = 4096;
+
+/// ELU over a layer's outputs. `expm1f` ran on the calling thread alone for about a seventh of
+/// a training iteration's CPU time while the other core idled; elementwise work gives the same
+/// bits however it is split.
+fn elu_in_place(y: &mut [f32]) {
+    if y.len() >= 2 * ELU_CHUNK {
+        y.par_chunks_mut(ELU_CHUNK)
+            .for_each(|c| c.iter_mut().for_each(|v| *v = elu(*v)));
+    } else {
+        y.iter_mut().for_each(|v| *v = elu(*v));
+    }
 }
 
 impl Mlp {
@@ -97,7 +113,7 @@ impl Mlp {
                 true,
             );
             if l + 1 < self.num_layers() {
-                y.iter_mut().for_each(|v| *v = elu(*v));
+                elu_in_place(&mut y);
             }
             if let Some(c) = cache.as_deref_mut() {
                 c.inputs.push(std::mem::replace(&mut h, y));
@@ -161,6 +177,23 @@ mod tests {
             .zip(c)
             .map(|(o, c)| (*o as f64) * (*c as f64))
             .sum()
+    }
+
+    #[test]
+    fn elu_split_across_cores_gives_the_serial_bits() {
+        let mut rng = SplitMix64::new(3);
+        let x: Vec<f32> = (0..5 * ELU_CHUNK + 17)
+            .map(|_| rng.range(-4.0, 4.0))
+            .collect();
+        let mut split = x.clone();
+        elu_in_place(&mut split);
+        let serial: Vec<f32> = x.iter().map(|v| elu(*v)).collect();
+        assert!(
+            split
+                .iter()
+                .zip(&serial)
+                .all(|(a, b)| a.to_bits() == b.to_bits())
+        );
     }
 
     #[test]

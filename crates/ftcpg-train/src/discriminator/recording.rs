@@ -1,0 +1,101 @@
+//! The recorded walking a discriminator learns from: the walkers that make it and the files
+//! that cache it in a run folder (recorded deterministically, so a lost file is recorded again).
+
+use std::path::Path;
+
+use ftcpg_env::FaultSampling;
+use ftcpg_env::layout::FAULT_ACTION_DIM;
+use ftcpg_nn::Network;
+
+use super::config::DiscriminatorConfig;
+use super::data::{Estimator, LegStateData, Walkers, record};
+use crate::checkpoint::write_atomic;
+use crate::phase::{PhaseError, load_healthy_policy};
+use crate::runner::TrainError;
+
+pub const TRAIN_DATA_FILE: &str = "train_data.bin";
+pub const VALIDATION_DATA_FILE: &str = "validation_data.bin";
+pub const ON_POLICY_TRAIN_FILE: &str = "on_policy_train_data.bin";
+pub const ON_POLICY_VALIDATION_FILE: &str = "on_policy_validation_data.bin";
+
+pub(super) fn read_error(path: &Path) -> impl Fn(std::io::Error) -> TrainError + '_ {
+    move |source| TrainError::Read {
+        path: path.display().to_string(),
+        source,
+    }
+}
+
+pub(super) fn io_error(path: &Path) -> impl Fn(std::io::Error) -> TrainError + '_ {
+    move |source| TrainError::Io {
+        path: path.display().to_string(),
+        source,
+    }
+}
+
+pub(super) fn load_walkers(config: &DiscriminatorConfig) -> Result<Walkers, TrainError> {
+    let read = |path: &str| std::fs::read(path).map_err(read_error(Path::new(path)));
+    let healthy =
+        load_healthy_policy(&read(&config.run.healthy_model)?, &config.run.healthy_model)?;
+    let path = &config.run.fault_model;
+    let fault = Network::from_nnef(&read(path)?).map_err(|e| PhaseError::FaultPolicy {
+        path: path.clone(),
+        reason: e.to_string(),
+    })?;
+    let inputs = config.env.faults.fault_obs_dim();
+    if (fault.input_dim(), fault.output_dim()) != (inputs, FAULT_ACTION_DIM) {
+        return Err(PhaseError::FaultPolicy {
+            path: path.clone(),
+            reason: format!(
+                "maps {} → {}, but π^f for {:?} maps {inputs} → {FAULT_ACTION_DIM}",
+                fault.input_dim(),
+                fault.output_dim(),
+                config.env.faults
+            ),
+        }
+        .into());
+    }
+    Ok(Walkers { healthy, fault })
+}
+
+/// The recorded data of a run folder, recording it (deterministically) if it is missing.
+pub(super) fn recorded_data(
+    config: &DiscriminatorConfig,
+    dir: &Path,
+    file: &str,
+    steps: usize,
+    seed: u64,
+    estimator: Option<Estimator>,
+    progress: &mut dyn FnMut(&str),
+) -> Result<LegStateData, TrainError> {
+    let path = dir.join(file);
+    if let Ok(bytes) = std::fs::read(&path) {
+        let cached = bincode::deserialize::<LegStateData>(&bytes)
+            .ok()
+            .or_else(|| match config.env.faults {
+                FaultSampling::Leg(leg) => super::legacy::recording(&bytes, leg),
+                FaultSampling::None | FaultSampling::AnyLeg => None,
+            });
+        match cached {
+            Some(data) if data.len() >= steps => return Ok(data),
+            // Recorded again, deterministically: say so, as it takes minutes.
+            _ => progress(&format!(
+                "{} is not a recording of {steps} steps this build reads: recording it again",
+                path.display()
+            )),
+        }
+    }
+    let walkers = load_walkers(config)?;
+    let d = &config.discriminator;
+    let data = record(
+        config.env,
+        &walkers,
+        d.num_envs,
+        steps,
+        d.sudden_fraction,
+        seed,
+        estimator,
+    )?;
+    let bytes = bincode::serialize(&data).expect("data serialises");
+    write_atomic(&path, &bytes).map_err(io_error(&path))?;
+    Ok(data)
+}
