@@ -29,16 +29,58 @@ pub fn elu(x: f32) -> f32 {
 
 /// Values per task when [`elu_in_place`] splits a layer across the cores.
 const ELU_CHUNK: usize = 4096;
+/// Layers smaller than this stay on one thread: the 256-robot forward of a rollout step
+/// (65 536 values) measured no faster split, a 1 536-row learning minibatch did.
+const SPLIT_AT: usize = 1 << 17;
 
 /// ELU over a layer's outputs. `expm1f` ran on the calling thread alone for about a seventh of
 /// a training iteration's CPU time while the other core idled; elementwise work gives the same
 /// bits however it is split.
 fn elu_in_place(y: &mut [f32]) {
-    if y.len() >= 2 * ELU_CHUNK {
+    if y.len() >= SPLIT_AT {
         y.par_chunks_mut(ELU_CHUNK)
             .for_each(|c| c.iter_mut().for_each(|v| *v = elu(*v)));
     } else {
         y.iter_mut().for_each(|v| *v = elu(*v));
+    }
+}
+
+/// ∂/∂z of the ELU given its output y = ELU(z): 1 where y > 0, else y + 1.
+fn elu_backward_in_place(d: &mut [f32], y: &[f32]) {
+    let apply = |d: &mut [f32], y: &[f32]| {
+        for (d, y) in d.iter_mut().zip(y) {
+            if *y <= 0.0 {
+                *d *= y + 1.0;
+            }
+        }
+    };
+    if d.len() >= SPLIT_AT {
+        d.par_chunks_mut(ELU_CHUNK)
+            .zip(y.par_chunks(ELU_CHUNK))
+            .for_each(|(d, y)| apply(d, y));
+    } else {
+        apply(d, y);
+    }
+}
+
+/// sums[j] += Σ_rows m[row][j]. Large batches split by columns, each column still summed
+/// row by row in order, so the bits do not depend on the split.
+fn add_column_sums(m: &[f32], sums: &mut [f32]) {
+    let width = sums.len();
+    let add = |first: usize, sums: &mut [f32]| {
+        for row in m.chunks_exact(width) {
+            for (s, v) in sums.iter_mut().zip(&row[first..]) {
+                *s += v;
+            }
+        }
+    };
+    const COLUMNS: usize = 32;
+    if m.len() >= SPLIT_AT && width >= 2 * COLUMNS {
+        sums.par_chunks_mut(COLUMNS)
+            .enumerate()
+            .for_each(|(i, s)| add(i * COLUMNS, s));
+    } else {
+        add(0, sums);
     }
 }
 
@@ -140,11 +182,7 @@ impl Mlp {
                 MatRef::new(input, batch, fan_in),
                 true,
             );
-            for row in delta.chunks_exact(fan_out) {
-                for (g, d) in grad[b..b + fan_out].iter_mut().zip(row) {
-                    *g += d;
-                }
-            }
+            add_column_sums(&delta, &mut grad[b..b + fan_out]);
             let mut d_in = vec![0.0; batch * fan_in];
             matmul(
                 &mut d_in,
@@ -153,12 +191,7 @@ impl Mlp {
                 false,
             );
             if l > 0 {
-                // The input of layer l is ELU(z) = y; dELU/dz is 1 where y > 0, else y + 1.
-                for (d, y) in d_in.iter_mut().zip(input) {
-                    if *y <= 0.0 {
-                        *d *= y + 1.0;
-                    }
-                }
+                elu_backward_in_place(&mut d_in, input);
             }
             delta = d_in;
         }
@@ -182,7 +215,7 @@ mod tests {
     #[test]
     fn elu_split_across_cores_gives_the_serial_bits() {
         let mut rng = SplitMix64::new(3);
-        let x: Vec<f32> = (0..5 * ELU_CHUNK + 17)
+        let x: Vec<f32> = (0..SPLIT_AT + 17)
             .map(|_| rng.range(-4.0, 4.0))
             .collect();
         let mut split = x.clone();
@@ -191,6 +224,40 @@ mod tests {
         assert!(
             split
                 .iter()
+                .zip(&serial)
+                .all(|(a, b)| a.to_bits() == b.to_bits())
+        );
+    }
+
+    #[test]
+    fn backward_pieces_split_across_cores_give_the_serial_bits() {
+        let mut rng = SplitMix64::new(5);
+        let (rows, width) = (1400, 96);
+        let m: Vec<f32> = (0..rows * width).map(|_| rng.range(-3.0, 3.0)).collect();
+        let mut split = vec![0.5; width];
+        add_column_sums(&m, &mut split);
+        let mut serial = vec![0.5f32; width];
+        for row in m.chunks_exact(width) {
+            for (s, v) in serial.iter_mut().zip(row) {
+                *s += v;
+            }
+        }
+        assert!(
+            split
+                .iter()
+                .zip(&serial)
+                .all(|(a, b)| a.to_bits() == b.to_bits())
+        );
+
+        let y: Vec<f32> = m.iter().map(|v| elu(*v)).collect();
+        let mut d = vec![1.5; m.len()];
+        elu_backward_in_place(&mut d, &y);
+        let serial: Vec<f32> = y
+            .iter()
+            .map(|y| if *y <= 0.0 { 1.5 * (y + 1.0) } else { 1.5 })
+            .collect();
+        assert!(
+            d.iter()
                 .zip(&serial)
                 .all(|(a, b)| a.to_bits() == b.to_bits())
         );
