@@ -9,6 +9,7 @@ use ftcpg_nn::Network;
 
 use super::config::DiscriminatorConfig;
 use super::data::{Estimator, LegStateData, Walkers, record};
+use super::run::{io_error, read_error};
 use crate::checkpoint::write_atomic;
 use crate::phase::{PhaseError, load_healthy_policy};
 use crate::runner::TrainError;
@@ -17,20 +18,6 @@ pub const TRAIN_DATA_FILE: &str = "train_data.bin";
 pub const VALIDATION_DATA_FILE: &str = "validation_data.bin";
 pub const ON_POLICY_TRAIN_FILE: &str = "on_policy_train_data.bin";
 pub const ON_POLICY_VALIDATION_FILE: &str = "on_policy_validation_data.bin";
-
-pub(super) fn read_error(path: &Path) -> impl Fn(std::io::Error) -> TrainError + '_ {
-    move |source| TrainError::Read {
-        path: path.display().to_string(),
-        source,
-    }
-}
-
-pub(super) fn io_error(path: &Path) -> impl Fn(std::io::Error) -> TrainError + '_ {
-    move |source| TrainError::Io {
-        path: path.display().to_string(),
-        source,
-    }
-}
 
 pub(super) fn load_walkers(config: &DiscriminatorConfig) -> Result<Walkers, TrainError> {
     let read = |path: &str| std::fs::read(path).map_err(read_error(Path::new(path)));

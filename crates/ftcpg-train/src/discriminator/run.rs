@@ -17,7 +17,7 @@ use super::config::DiscriminatorConfig;
 use super::data::LegStateData;
 use super::recording::{
     ON_POLICY_TRAIN_FILE, ON_POLICY_VALIDATION_FILE, TRAIN_DATA_FILE, VALIDATION_DATA_FILE,
-    io_error, load_walkers, read_error, recorded_data,
+    load_walkers, recorded_data,
 };
 use super::report::{CLASSES, DiscriminatorReport, JOINTS, cross_entropy, predicted_health};
 use crate::checkpoint::write_atomic;
@@ -69,6 +69,20 @@ fn labels(data: &LegStateData, steps: &[usize]) -> Vec<u8> {
         data.push_labels(i, &mut out);
     }
     out
+}
+
+pub(super) fn read_error(path: &Path) -> impl Fn(std::io::Error) -> TrainError + '_ {
+    move |source| TrainError::Read {
+        path: path.display().to_string(),
+        source,
+    }
+}
+
+pub(super) fn io_error(path: &Path) -> impl Fn(std::io::Error) -> TrainError + '_ {
+    move |source| TrainError::Io {
+        path: path.display().to_string(),
+        source,
+    }
 }
 
 #[derive(Debug)]

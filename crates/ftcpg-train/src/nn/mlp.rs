@@ -33,8 +33,8 @@ const ELU_CHUNK: usize = 4096;
 /// (65 536 values) measured no faster split, a 1 536-row learning minibatch did.
 const SPLIT_AT: usize = 1 << 17;
 
-/// ELU over a layer's outputs. `expm1f` ran on the calling thread alone for about a seventh of
-/// a training iteration's CPU time while the other core idled; elementwise work gives the same
+/// ELU over a layer's outputs. `expm1f` ran on the calling thread alone for about 7 % of a
+/// training iteration's CPU time while the other core idled; elementwise work gives the same
 /// bits however it is split.
 fn elu_in_place(y: &mut [f32]) {
     if y.len() >= SPLIT_AT {
@@ -215,9 +215,7 @@ mod tests {
     #[test]
     fn elu_split_across_cores_gives_the_serial_bits() {
         let mut rng = SplitMix64::new(3);
-        let x: Vec<f32> = (0..SPLIT_AT + 17)
-            .map(|_| rng.range(-4.0, 4.0))
-            .collect();
+        let x: Vec<f32> = (0..SPLIT_AT + 17).map(|_| rng.range(-4.0, 4.0)).collect();
         let mut split = x.clone();
         elu_in_place(&mut split);
         let serial: Vec<f32> = x.iter().map(|v| elu(*v)).collect();
@@ -232,7 +230,7 @@ mod tests {
     #[test]
     fn backward_pieces_split_across_cores_give_the_serial_bits() {
         let mut rng = SplitMix64::new(5);
-        let (rows, width) = (1400, 96);
+        let (rows, width) = (1400, 100);
         let m: Vec<f32> = (0..rows * width).map(|_| rng.range(-3.0, 3.0)).collect();
         let mut split = vec![0.5; width];
         add_column_sums(&m, &mut split);
