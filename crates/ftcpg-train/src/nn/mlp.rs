@@ -27,61 +27,63 @@ pub fn elu(x: f32) -> f32 {
     if x > 0.0 { x } else { libm::expm1f(x) }
 }
 
-/// Values per task when [`elu_in_place`] splits a layer across the cores.
-const ELU_CHUNK: usize = 4096;
+/// Values per task when a layer's elementwise work is split across the cores.
+const CHUNK: usize = 4096;
 /// Layers smaller than this stay on one thread: the 256-robot forward of a rollout step
 /// (65 536 values) measured no faster split, a 1 536-row learning minibatch did.
 const SPLIT_AT: usize = 1 << 17;
+
+/// `f(chunk, offset of its first value)` over `values` in chunks of `chunk`, on every core when
+/// `split`, else once over all of them on this thread.
+fn for_each_chunk(
+    values: &mut [f32],
+    chunk: usize,
+    split: bool,
+    f: impl Fn(&mut [f32], usize) + Sync,
+) {
+    if split {
+        values
+            .par_chunks_mut(chunk)
+            .enumerate()
+            .for_each(|(i, c)| f(c, i * chunk));
+    } else {
+        f(values, 0);
+    }
+}
 
 /// ELU over a layer's outputs. `expm1f` ran on the calling thread alone for about 7 % of a
 /// training iteration's CPU time while the other core idled; elementwise work gives the same
 /// bits however it is split.
 fn elu_in_place(y: &mut [f32]) {
-    if y.len() >= SPLIT_AT {
-        y.par_chunks_mut(ELU_CHUNK)
-            .for_each(|c| c.iter_mut().for_each(|v| *v = elu(*v)));
-    } else {
-        y.iter_mut().for_each(|v| *v = elu(*v));
-    }
+    for_each_chunk(y, CHUNK, y.len() >= SPLIT_AT, |c, _| {
+        c.iter_mut().for_each(|v| *v = elu(*v));
+    });
 }
 
 /// ∂/∂z of the ELU given its output y = ELU(z): 1 where y > 0, else y + 1.
 fn elu_backward_in_place(d: &mut [f32], y: &[f32]) {
-    let apply = |d: &mut [f32], y: &[f32]| {
-        for (d, y) in d.iter_mut().zip(y) {
+    for_each_chunk(d, CHUNK, d.len() >= SPLIT_AT, |c, first| {
+        for (d, y) in c.iter_mut().zip(&y[first..]) {
             if *y <= 0.0 {
                 *d *= y + 1.0;
             }
         }
-    };
-    if d.len() >= SPLIT_AT {
-        d.par_chunks_mut(ELU_CHUNK)
-            .zip(y.par_chunks(ELU_CHUNK))
-            .for_each(|(d, y)| apply(d, y));
-    } else {
-        apply(d, y);
-    }
+    });
 }
 
 /// sums[j] += Σ_rows m[row][j]. Large batches split by columns, each column still summed
 /// row by row in order, so the bits do not depend on the split.
 fn add_column_sums(m: &[f32], sums: &mut [f32]) {
+    const COLUMNS: usize = 32;
     let width = sums.len();
-    let add = |first: usize, sums: &mut [f32]| {
+    let split = m.len() >= SPLIT_AT && width >= 2 * COLUMNS;
+    for_each_chunk(sums, COLUMNS, split, |sums, first| {
         for row in m.chunks_exact(width) {
             for (s, v) in sums.iter_mut().zip(&row[first..]) {
                 *s += v;
             }
         }
-    };
-    const COLUMNS: usize = 32;
-    if m.len() >= SPLIT_AT && width >= 2 * COLUMNS {
-        sums.par_chunks_mut(COLUMNS)
-            .enumerate()
-            .for_each(|(i, s)| add(i * COLUMNS, s));
-    } else {
-        add(0, sums);
-    }
+    });
 }
 
 impl Mlp {
@@ -212,6 +214,10 @@ mod tests {
             .sum()
     }
 
+    fn same_bits(a: &[f32], b: &[f32]) -> bool {
+        a.len() == b.len() && a.iter().zip(b).all(|(a, b)| a.to_bits() == b.to_bits())
+    }
+
     #[test]
     fn elu_split_across_cores_gives_the_serial_bits() {
         let mut rng = SplitMix64::new(3);
@@ -219,12 +225,7 @@ mod tests {
         let mut split = x.clone();
         elu_in_place(&mut split);
         let serial: Vec<f32> = x.iter().map(|v| elu(*v)).collect();
-        assert!(
-            split
-                .iter()
-                .zip(&serial)
-                .all(|(a, b)| a.to_bits() == b.to_bits())
-        );
+        assert!(same_bits(&split, &serial));
     }
 
     #[test]
@@ -240,12 +241,7 @@ mod tests {
                 *s += v;
             }
         }
-        assert!(
-            split
-                .iter()
-                .zip(&serial)
-                .all(|(a, b)| a.to_bits() == b.to_bits())
-        );
+        assert!(same_bits(&split, &serial));
 
         let y: Vec<f32> = m.iter().map(|v| elu(*v)).collect();
         let mut d = vec![1.5; m.len()];
@@ -254,11 +250,7 @@ mod tests {
             .iter()
             .map(|y| if *y <= 0.0 { 1.5 * (y + 1.0) } else { 1.5 })
             .collect();
-        assert!(
-            d.iter()
-                .zip(&serial)
-                .all(|(a, b)| a.to_bits() == b.to_bits())
-        );
+        assert!(same_bits(&d, &serial));
     }
 
     #[test]
