@@ -170,6 +170,11 @@ try {
   await page.waitForFunction(() => window.ftcpg.state().job.model_name, null, { timeout: 30_000 });
   const trained = (await state()).job.model_name;
   console.log(`e2e: the page's job ${s.job.id} succeeded (${s.job.metrics} metrics events), registered ${trained}`);
+  // A robot still limping on the locked FL calf may fall under a 2-iteration π^h whatever
+  // the load did; from a fresh, healthy stand the check is about the load alone.
+  await page.evaluate(() => window.ftcpg.reset());
+  await page.waitForFunction(() => window.ftcpg.state().joints.every((j) => j.health === "healthy"),
+    null, { timeout: 10_000 });
   await page.evaluate(() => window.ftcpg.loadJobModel());
   await page.waitForFunction((n) => window.ftcpg.state().model_names[0] === n, trained, { timeout: 30_000 });
   await page.waitForTimeout(1000);

@@ -41,6 +41,11 @@ impl WebHandle {
             .map_err(|e| JsValue::from_str(&e))
     }
 
+    /// A new episode from the next frame: standing, every joint healthy, command zero (R).
+    pub fn reset(&self) -> Result<(), JsValue> {
+        self.request(crate::hook::HookRequest::Reset)
+    }
+
     /// Downloads the server's model `name` and drives with it (see `state().model_names`).
     #[wasm_bindgen(js_name = loadServerModel)]
     pub fn load_server_model(&self, name: &str) -> Result<(), JsValue> {
