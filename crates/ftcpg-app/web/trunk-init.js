@@ -19,6 +19,7 @@ export default function initializer() {
           const handle = await window.wasmBindings.start("ftcpg-canvas");
           window.ftcpg = {
             state: () => JSON.parse(handle.state()),
+            reset: () => handle.reset(),
             setJointHealth: (joint, state) => handle.setJointHealth(joint, state),
             loadServerModel: (name) => handle.loadServerModel(name),
             startJob: (token, preset, iterations) => handle.startJob(token, preset, iterations),
