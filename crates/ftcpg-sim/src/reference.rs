@@ -54,5 +54,6 @@ pub fn determinism_digest(steps: u64) -> u64 {
 pub const DETERMINISM_STEPS: u64 = 1000;
 
 /// The digest [`determinism_digest`] gives after [`DETERMINISM_STEPS`], natively and in wasm.
-/// A change to the model, solver settings or rapier version changes it: re-pin it on purpose.
-pub const DETERMINISM_DIGEST: u64 = 0x7a2e_08f2_f75e_1953;
+/// A change to the model, terrain, solver settings or rapier version changes it: re-pin it on
+/// purpose.
+pub const DETERMINISM_DIGEST: u64 = 0xc995_cde0_6e50_374f;

@@ -78,12 +78,7 @@ impl Terrain {
                 let coord = |i: usize| -0.5 * EXTENT + i as f32 * CELL;
                 // parry lays heightfields on the local x-z plane, y up, rows along z. Turning
                 // it +90° about x sends local y to world z and local z to world −y.
-                let mut heights = vec![0.0; n * n];
-                for col in 0..n {
-                    for row in 0..n {
-                        heights[row + col * n] = self.height(coord(col), -coord(row));
-                    }
-                }
+                let heights = self.grid_heights(n, coord);
                 let extent = (n - 1) as f32 * CELL;
                 ColliderBuilder::heightfield(
                     Array2::new(n, n, heights),
@@ -93,11 +88,59 @@ impl Terrain {
             }
         }
     }
+
+    /// `height` on the n × n grid, column-major as parry wants it: (x, y) = (coord(col),
+    /// −coord(row)) at `row + col · n`. Each wave's sin(k·(x, y) + phase) splits into
+    /// sin a · cos b + cos a · sin b with a along x and b along y, so a grid costs 4n sines
+    /// per wave, not n²: every episode builds one (301², ≈ 17 ms of CPU the direct way).
+    fn grid_heights(&self, n: usize, coord: impl Fn(usize) -> f32) -> Vec<f32> {
+        let mut heights = vec![0.0; n * n];
+        for w in &self.waves {
+            let along_x: Vec<(f32, f32)> = (0..n)
+                .map(|col| {
+                    let a = w.k[0] * coord(col);
+                    (w.amplitude * libm::sinf(a), w.amplitude * libm::cosf(a))
+                })
+                .collect();
+            let along_y: Vec<(f32, f32)> = (0..n)
+                .map(|row| {
+                    let b = w.k[1] * -coord(row) + w.phase;
+                    (libm::sinf(b), libm::cosf(b))
+                })
+                .collect();
+            for (col, &(sin_a, cos_a)) in along_x.iter().enumerate() {
+                let column = &mut heights[col * n..(col + 1) * n];
+                for (h, &(sin_b, cos_b)) in column.iter_mut().zip(&along_y) {
+                    *h += sin_a * cos_b + cos_a * sin_b;
+                }
+            }
+        }
+        heights
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_collider_grid_matches_the_height_function() {
+        let t = Terrain::new(TerrainKind::PAPER_ROUGH, 5);
+        let n = 41;
+        let coord = |i: usize| -2.0 + i as f32 * CELL;
+        let grid = t.grid_heights(n, coord);
+        for col in 0..n {
+            for row in 0..n {
+                let direct = t.height(coord(col), -coord(row));
+                let d = (grid[row + col * n] - direct).abs();
+                assert!(
+                    d < 1e-6,
+                    "({col}, {row}): {} vs {direct}",
+                    grid[row + col * n]
+                );
+            }
+        }
+    }
 
     #[test]
     fn rough_terrain_stays_within_its_bound_and_depends_on_the_seed() {
