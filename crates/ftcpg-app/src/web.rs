@@ -21,13 +21,10 @@ impl std::fmt::Debug for WebHandle {
 
 #[wasm_bindgen]
 impl WebHandle {
-    /// The last frame as JSON: time, base pose, command, controller, joints with health and
-    /// on-page position.
-    pub fn state(&self) -> String {
-        self.hook
-            .lock()
-            .map(|h| h.state_json())
-            .unwrap_or_else(|_| "{\"error\":\"the app stopped\"}".into())
+    /// The last frame: time, base pose, command, controller, joints with health and on-page
+    /// position. An object, so the page can publish this handle itself as `window.ftcpg`.
+    pub fn state(&self) -> JsValue {
+        js_sys::JSON::parse(&self.state_json()).unwrap_or_else(|e| e)
     }
 
     /// Sets a joint's health ("FL_calf", "healthy" | "lock" | "power") from the next frame.
@@ -100,6 +97,14 @@ impl WebHandle {
 }
 
 impl WebHandle {
+    /// [`Self::state`] as JSON text.
+    pub fn state_json(&self) -> String {
+        self.hook
+            .lock()
+            .map(|h| h.state_json())
+            .unwrap_or_else(|_| "{\"error\":\"the app stopped\"}".into())
+    }
+
     fn request(&self, request: crate::hook::HookRequest) -> Result<(), JsValue> {
         self.hook
             .lock()

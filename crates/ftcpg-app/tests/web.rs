@@ -20,7 +20,7 @@ async fn sleep_ms(ms: i32) {
 }
 
 fn state(handle: &ftcpg_app::web::WebHandle) -> serde_json::Value {
-    serde_json::from_str(&handle.state()).expect("state() is JSON")
+    serde_json::from_str(&handle.state_json()).expect("state_json() is JSON")
 }
 
 #[wasm_bindgen_test]
@@ -44,7 +44,7 @@ async fn the_app_runs_and_takes_faults() {
         assert!(
             waited < 60_000,
             "the simulation did not advance: {}",
-            handle.state()
+            handle.state_json()
         );
         sleep_ms(100).await;
         waited += 100;
@@ -73,7 +73,7 @@ async fn the_app_runs_and_takes_faults() {
         assert!(
             waited < 10_000,
             "the fault did not take effect: {}",
-            handle.state()
+            handle.state_json()
         );
         sleep_ms(50).await;
         waited += 50;

@@ -17,18 +17,8 @@ export default function initializer() {
       addEventListener("TrunkApplicationStarted", async () => {
         try {
           const handle = await window.wasmBindings.start("ftcpg-canvas");
-          window.ftcpg = {
-            state: () => JSON.parse(handle.state()),
-            reset: () => handle.reset(),
-            setJointHealth: (joint, state) => handle.setJointHealth(joint, state),
-            loadServerModel: (name) => handle.loadServerModel(name),
-            startJob: (token, preset, iterations) => handle.startJob(token, preset, iterations),
-            loadJobModel: () => handle.loadJobModel(),
-            setController: (name) => handle.setController(name),
-            setGuardedLeg: (leg) => handle.setGuardedLeg(leg),
-            measureTicks: (ticks) => handle.measureTicks(ticks),
-            panicMessage: () => handle.panicMessage(),
-          };
+          // The test hook, as in index.html.
+          window.ftcpg = handle;
           status()?.remove();
           document.getElementById("ftcpg-canvas").focus();
         } catch (e) {

@@ -2,11 +2,9 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Normalised values are clipped to ±this, so a rare spike cannot dominate a layer.
+/// Normalised values are clipped to ±this, so a rare spike cannot dominate a layer (a feature
+/// that barely varies, such as a contact that is always on, maps its spikes to ±this).
 pub const CLIP: f32 = 5.0;
-/// Added to the standard deviation: features that barely vary (a contact that is always on,
-/// a first batch of zero actions) are not blown up by 1/std.
-pub const STD_EPS: f64 = 1e-2;
 
 /// Per-feature running mean and variance (Chan et al.'s parallel update).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -60,7 +58,7 @@ impl Normalizer {
         (self.mean.iter().map(|m| *m as f32).collect(), inv_std)
     }
 
-    /// Normalises rows in place: clip((x − mean) / (std + eps), ±CLIP).
+    /// Normalises rows in place: clip((x − mean) / √(var + 10⁻⁸), ±CLIP).
     pub fn apply(&self, rows: &mut [f32]) {
         let (mean, inv_std) = self.affine();
         for row in rows.chunks_exact_mut(self.dim()) {
