@@ -2,12 +2,12 @@
 
 use crate::config::{ConfigError, TrainConfig};
 
-/// What a resumed run may change: how long it trains, what it is shown, its step size (to
-/// fine-tune with smaller steps) and how many samples an iteration collects and learns from
-/// in how many minibatches (to fine-tune with less noisy gradients), the penalty for a fall,
-/// and whether robots see the discriminator's estimate; not its networks, its discounting
-/// (γ, λ), its epochs or its other rewards.
-pub const AMENDABLE: [&str; 12] = [
+/// What a resumed run may change: how long it trains, what it is shown, its step sizes (to
+/// fine-tune with smaller steps; the critic's own) and how many samples an iteration collects
+/// and learns from in how many minibatches (to fine-tune with less noisy gradients), the
+/// penalty for a fall, and whether robots see the discriminator's estimate; not its networks,
+/// its discounting (γ, λ), its epochs or its other rewards.
+pub const AMENDABLE: [&str; 13] = [
     "run.iterations",
     "run.num_envs",
     "ppo.steps_per_env",
@@ -18,6 +18,7 @@ pub const AMENDABLE: [&str; 12] = [
     "ppo.learning_rate",
     "ppo.schedule",
     "ppo.desired_kl",
+    "critic",
     "env.rewards.termination",
     "estimated_leg_state",
 ];

@@ -40,12 +40,23 @@ impl Default for RunConfig {
     }
 }
 
+/// `[critic]`: the value network's own step size. rsl_rl gives actor and critic one; here the
+/// adaptive schedule, driven by the actor's KL alone, holds it at its floor through a run.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CriticConfig {
+    /// Fixed Adam step size of the critic; the actor keeps `ppo.learning_rate` and its schedule.
+    pub learning_rate: f32,
+}
+
 /// The whole training config, as in `configs/*.toml`.
 #[derive(Clone, Debug, PartialEq, Default, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct TrainConfig {
     pub run: RunConfig,
     pub ppo: PpoConfig,
+    /// Without it the critic takes the actor's step size.
+    pub critic: Option<CriticConfig>,
     pub env: EnvConfig,
     /// Phase 2 only: draw leg states by recent fall rate instead of 1:1:1.
     pub curriculum: Option<CurriculumConfig>,
@@ -73,6 +84,8 @@ pub enum ConfigError {
         value: String,
         reason: &'static str,
     },
+    #[error("bad config: critic.learning_rate = {0}: must be within 1e-7–1")]
+    Critic(f32),
     #[error("bad config: curriculum.{name} = {value}: {reason}")]
     Curriculum {
         name: &'static str,
@@ -132,6 +145,12 @@ impl TrainConfig {
     pub fn validate(&self) -> Result<(), ConfigError> {
         self.env.validate()?;
         self.ppo.validate()?;
+        if let Some(critic) = self.critic {
+            let lr = critic.learning_rate;
+            if !(lr.is_finite() && (1e-7..=1.0).contains(&lr)) {
+                return Err(ConfigError::Critic(lr));
+            }
+        }
         if let Some(curriculum) = &self.curriculum {
             if self.env.faults == ftcpg_env::FaultSampling::None {
                 return Err(ConfigError::Curriculum {
@@ -266,6 +285,10 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(err.contains("single_axis_min_fraction"), "{err}");
+        let err = TrainConfig::from_toml("[critic]\nlearning_rate = 0.0\n")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("critic.learning_rate"), "{err}");
         let err = TrainConfig::from_toml("[estimated_leg_state]\ndiscriminator = \"d.tar\"\n")
             .unwrap_err()
             .to_string();
@@ -284,7 +307,11 @@ mod tests {
 
     #[test]
     fn configs_round_trip_through_toml() {
-        let c = TrainConfig::default();
+        let mut c = TrainConfig::default();
+        assert_eq!(TrainConfig::from_toml(&c.to_toml()).unwrap(), c);
+        c.critic = Some(CriticConfig {
+            learning_rate: 1e-4,
+        });
         assert_eq!(TrainConfig::from_toml(&c.to_toml()).unwrap(), c);
     }
 }

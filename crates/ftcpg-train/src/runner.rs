@@ -139,7 +139,8 @@ impl Run {
             crate::checkpoint::write_atomic(&dir.join(DISCRIMINATOR_FILE), &bytes).map_err(io)?;
         }
         let (obs_dim, act_dim) = phase.dims();
-        let ppo = Ppo::new(config.ppo.clone(), obs_dim, act_dim, config.run.seed);
+        let mut ppo = Ppo::new(config.ppo.clone(), obs_dim, act_dim, config.run.seed);
+        ppo.critic_learning_rate = config.critic.map(|c| c.learning_rate);
         Ok(Self {
             curriculum: config
                 .curriculum
@@ -200,6 +201,7 @@ impl Run {
             ppo.learning_rate = config.ppo.learning_rate;
         }
         ppo.config = config.ppo.clone();
+        ppo.critic_learning_rate = config.critic.map(|c| c.learning_rate);
         Ok(Self {
             config,
             dir: dir.to_path_buf(),

@@ -122,3 +122,30 @@ fn ppo_learns_to_reach_a_target() {
         "ends {final_distance} from the target"
     );
 }
+
+#[test]
+fn a_critic_step_size_moves_the_critic_alone() {
+    // Without gradient clipping nothing couples the two networks' updates within an iteration.
+    let config = PpoConfig {
+        hidden: vec![16],
+        max_grad_norm: 1e6,
+        ..PpoConfig::default()
+    };
+    let mut shared = Ppo::new(config.clone(), 4, 2, 1);
+    let mut own = Ppo::new(config, 4, 2, 1);
+    own.critic_learning_rate = Some(1e-1);
+    let start = shared.model.critic.params.clone();
+    shared.iterate(&mut PointMass::new(16));
+    own.iterate(&mut PointMass::new(16));
+    assert_eq!(own.model.actor.params, shared.model.actor.params);
+    assert_eq!(own.model.log_std, shared.model.log_std);
+    let moved = |p: &[f32]| -> f32 { p.iter().zip(&start).map(|(a, b)| (a - b).abs()).sum() };
+    let (by_own, by_shared) = (
+        moved(&own.model.critic.params),
+        moved(&shared.model.critic.params),
+    );
+    assert!(
+        by_own > 5.0 * by_shared,
+        "critic moved {by_own} with its own step size, {by_shared} with the actor's"
+    );
+}

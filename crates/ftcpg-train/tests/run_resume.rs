@@ -3,7 +3,7 @@
 use std::sync::atomic::AtomicBool;
 
 use ftcpg_train::checkpoint::Checkpoint;
-use ftcpg_train::config::TrainConfig;
+use ftcpg_train::config::{CriticConfig, TrainConfig};
 use ftcpg_train::ppo::Schedule;
 use ftcpg_train::runner::{CHECKPOINT_FILE, METRICS_FILE, Run, StopReason};
 
@@ -89,6 +89,21 @@ fn a_resumed_run_fine_tunes_with_an_amended_step_size() {
     let again = Run::resume(&dir).unwrap();
     assert_eq!(again.ppo.config.schedule, Schedule::Fixed);
     assert_eq!(again.ppo.learning_rate, 5e-6);
+    assert_eq!(again.ppo.critic_learning_rate, None);
+
+    // The critic's own step size is not in the checkpoint; the config brings it back.
+    let mut critic = fine.clone();
+    critic.run.iterations = 4;
+    critic.critic = Some(CriticConfig {
+        learning_rate: 1e-4,
+    });
+    let mut resumed = Run::resume_amended(&dir, &critic).unwrap();
+    assert_eq!(resumed.ppo.critic_learning_rate, Some(1e-4));
+    resumed.train(None, &stop, |_, _| {}).unwrap();
+    assert_eq!(
+        Run::resume(&dir).unwrap().ppo.critic_learning_rate,
+        Some(1e-4)
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

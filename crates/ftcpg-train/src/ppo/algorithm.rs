@@ -21,6 +21,10 @@ pub struct Ppo {
     pub normalizer: Normalizer,
     pub adam: [Adam; 3],
     pub learning_rate: f32,
+    /// The critic's fixed step size (`[critic]`), else the actor's. Not in checkpoints, which
+    /// predate it: the run's config sets it at every start and resume.
+    #[serde(skip)]
+    pub critic_learning_rate: Option<f32>,
     pub rng_state: u64,
     pub iteration: u64,
     pub samples: u64,
@@ -78,6 +82,7 @@ impl Ppo {
             config,
             model,
             adam,
+            critic_learning_rate: None,
             rng_state: rng.state(),
             iteration: 0,
             samples: 0,
@@ -229,7 +234,8 @@ impl Ppo {
                 );
                 let lr = self.learning_rate;
                 self.adam[0].step(&mut self.model.actor.params, &g.actor, lr);
-                self.adam[1].step(&mut self.model.critic.params, &g.critic, lr);
+                let critic_lr = self.critic_learning_rate.unwrap_or(lr);
+                self.adam[1].step(&mut self.model.critic.params, &g.critic, critic_lr);
                 self.adam[2].step(&mut self.model.log_std, &g.log_std, lr);
                 sum.loss += stats.loss;
                 sum.surrogate += stats.surrogate;
