@@ -115,12 +115,27 @@ impl ActorCritic {
 
     /// The PPO loss on one minibatch and its gradient with respect to every parameter.
     pub fn ppo_loss(&self, b: &PpoBatch, c: &LossCoefficients) -> (LossStats, Gradients) {
+        // Actor and critic share no parameters, so their passes run side by side: a learning
+        // minibatch's products are too small for `gemm` to keep both cores busy on one network.
+        let ((mut stats, actor, log_std), (value, critic)) =
+            rayon::join(|| self.policy_loss(b, c), || self.value_loss(b, c));
+        stats.value = value;
+        stats.loss = stats.surrogate + c.value * stats.value - c.entropy * stats.entropy;
+        let grads = Gradients {
+            actor,
+            critic,
+            log_std,
+        };
+        (stats, grads)
+    }
+
+    /// The clipped surrogate, entropy and KL terms, and the actor's and log-std's gradients.
+    fn policy_loss(&self, b: &PpoBatch, c: &LossCoefficients) -> (LossStats, Vec<f32>, Vec<f32>) {
         let d = self.act_dim();
         let n = b.returns.len();
         let nf = n as f32;
-        let (mut actor_cache, mut critic_cache) = (MlpCache::default(), MlpCache::default());
-        let mean = self.actor.forward(b.obs, n, Some(&mut actor_cache));
-        let values = self.critic.forward(b.obs, n, Some(&mut critic_cache));
+        let mut cache = MlpCache::default();
+        let mean = self.actor.forward(b.obs, n, Some(&mut cache));
         let log_prob = self.log_prob(&mean, b.actions);
         let inv_var: Vec<f32> = self.log_std.iter().map(|s| libm::expf(-2.0 * s)).collect();
 
@@ -130,7 +145,6 @@ impl ActorCritic {
         };
         let mut d_mean = vec![0.0; n * d];
         let mut d_log_std = vec![0.0; d];
-        let mut d_value = vec![0.0; n];
         for k in 0..n {
             let ratio = libm::expf(log_prob[k] - b.old_log_prob[k]);
             let adv = b.advantages[k];
@@ -153,25 +167,6 @@ impl ActorCritic {
                 d_log_std[i] += d_logp * (diff * diff * inv_var[i] - 1.0);
             }
 
-            let (v, v_old, ret) = (values[k], b.old_values[k], b.returns[k]);
-            let plain = (v - ret) * (v - ret);
-            let dv = if c.clipped_value_loss {
-                let v_clip = v_old + (v - v_old).clamp(-c.clip, c.clip);
-                let clipped_sq = (v_clip - ret) * (v_clip - ret);
-                stats.value += plain.max(clipped_sq) / nf;
-                if plain >= clipped_sq {
-                    2.0 * (v - ret)
-                } else if (v - v_old).abs() < c.clip {
-                    2.0 * (v_clip - ret)
-                } else {
-                    0.0
-                }
-            } else {
-                stats.value += plain / nf;
-                2.0 * (v - ret)
-            };
-            d_value[k] = c.value * dv / nf;
-
             // KL(old ‖ new) of diagonal Gaussians.
             let mut kl = 0.0;
             for i in 0..d {
@@ -184,17 +179,42 @@ impl ActorCritic {
         for g in &mut d_log_std {
             *g -= c.entropy;
         }
-        stats.loss = stats.surrogate + c.value * stats.value - c.entropy * stats.entropy;
+        let mut grad = vec![0.0; self.actor.params.len()];
+        self.actor.backward(&cache, &d_mean, &mut grad);
+        (stats, grad, d_log_std)
+    }
 
-        let mut grads = Gradients {
-            actor: vec![0.0; self.actor.params.len()],
-            critic: vec![0.0; self.critic.params.len()],
-            log_std: d_log_std,
-        };
-        self.actor.backward(&actor_cache, &d_mean, &mut grads.actor);
-        self.critic
-            .backward(&critic_cache, &d_value, &mut grads.critic);
-        (stats, grads)
+    /// The (optionally clipped) value loss and the critic's gradient.
+    fn value_loss(&self, b: &PpoBatch, c: &LossCoefficients) -> (f32, Vec<f32>) {
+        let n = b.returns.len();
+        let nf = n as f32;
+        let mut cache = MlpCache::default();
+        let values = self.critic.forward(b.obs, n, Some(&mut cache));
+        let mut loss = 0.0;
+        let mut d_value = vec![0.0; n];
+        for k in 0..n {
+            let (v, v_old, ret) = (values[k], b.old_values[k], b.returns[k]);
+            let plain = (v - ret) * (v - ret);
+            let dv = if c.clipped_value_loss {
+                let v_clip = v_old + (v - v_old).clamp(-c.clip, c.clip);
+                let clipped_sq = (v_clip - ret) * (v_clip - ret);
+                loss += plain.max(clipped_sq) / nf;
+                if plain >= clipped_sq {
+                    2.0 * (v - ret)
+                } else if (v - v_old).abs() < c.clip {
+                    2.0 * (v_clip - ret)
+                } else {
+                    0.0
+                }
+            } else {
+                loss += plain / nf;
+                2.0 * (v - ret)
+            };
+            d_value[k] = c.value * dv / nf;
+        }
+        let mut grad = vec![0.0; self.critic.params.len()];
+        self.critic.backward(&cache, &d_value, &mut grad);
+        (loss, grad)
     }
 }
 

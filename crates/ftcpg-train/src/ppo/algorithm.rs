@@ -112,8 +112,8 @@ impl Ppo {
             env.observe(&mut obs);
             self.normalizer.update(&obs);
             self.normalizer.apply(&mut obs);
-            let mean = self.model.mean(&obs, n);
-            let values = self.model.value(&obs, n);
+            let (mean, values) =
+                rayon::join(|| self.model.mean(&obs, n), || self.model.value(&obs, n));
             let actions: Vec<f32> = mean
                 .iter()
                 .enumerate()
