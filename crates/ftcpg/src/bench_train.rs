@@ -2,17 +2,18 @@
 
 use std::path::PathBuf;
 
-use anyhow::{Result, bail};
+use anyhow::{Context, Result, bail};
 use clap::Args;
 use ftcpg_env::VecEnv;
 use ftcpg_train::config::TrainConfig;
-use ftcpg_train::phase::Phase;
-use ftcpg_train::ppo::Ppo;
+use ftcpg_train::phase::{FaultPhaseEnv, Phase, load_healthy_policy};
+use ftcpg_train::ppo::{Ppo, VecEnvironment};
 use serde::Serialize;
 
 #[derive(Args, Debug, Clone)]
 pub struct TrainBenchOptions {
-    /// Training config whose env, network and batch are measured (phase 1 only).
+    /// Training config whose env, network and batch are measured (phase 1, or phase 2 with the
+    /// frozen π^h its `run.healthy_model` names).
     #[arg(long, default_value = "configs/healthy.toml")]
     pub config: PathBuf,
     /// Timed iterations, after one warm-up iteration.
@@ -52,19 +53,31 @@ pub fn run_train_bench(opts: &TrainBenchOptions) -> Result<()> {
         config.run.num_envs = n;
         config.validate()?;
     }
-    if Phase::of(&config) != Phase::Healthy {
-        bail!("bench train measures phase-1 configs (env.faults = \"none\")");
-    }
     if opts.iterations == 0 {
         bail!("--iterations must be at least 1");
     }
-    let (obs_dim, act_dim) = Phase::Healthy.dims();
+    let phase = Phase::of(&config);
+    let (obs_dim, act_dim) = phase.dims();
     let mut ppo = Ppo::new(config.ppo.clone(), obs_dim, act_dim, config.run.seed);
-    let mut envs = VecEnv::new(config.env, config.run.num_envs, config.run.seed)?;
-    ppo.iterate(&mut envs);
+    let envs = VecEnv::new(config.env, config.run.num_envs, config.run.seed)?;
+    let mut envs: Box<dyn VecEnvironment> = match phase {
+        Phase::Healthy => Box::new(envs),
+        // Phase 2 as training runs it: π^f learns on top of the frozen π^h, leg states 1:1:1.
+        Phase::Fault | Phase::AnyLegFault => {
+            let path = config
+                .run
+                .healthy_model
+                .as_deref()
+                .context("a phase-2 config names run.healthy_model")?;
+            let bytes = std::fs::read(path).with_context(|| format!("cannot read {path}"))?;
+            let healthy = load_healthy_policy(&bytes, path)?;
+            Box::new(FaultPhaseEnv::new(envs, healthy, None))
+        }
+    };
+    ppo.iterate(envs.as_mut());
     let (mut collect, mut learn) = (0.0, 0.0);
     for _ in 0..opts.iterations {
-        let stats = ppo.iterate(&mut envs);
+        let stats = ppo.iterate(envs.as_mut());
         collect += stats.collect_seconds;
         learn += stats.learn_seconds;
     }

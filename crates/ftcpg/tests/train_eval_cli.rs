@@ -338,3 +338,38 @@ fn a_discriminator_run_of_the_first_format_still_exports() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn bench_train_measures_a_phase_two_config_with_its_frozen_healthy_policy() {
+    let dir = std::env::temp_dir().join(format!("ftcpg-bench-train-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let healthy = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../models/healthy/policy.nnef.tar"
+    );
+    let config = dir.join("fault.toml");
+    std::fs::write(
+        &config,
+        format!(
+            "[run]\nnum_envs = 2\nhealthy_model = \"{healthy}\"\n[ppo]\nhidden = [16]\nsteps_per_env = 4\nepochs = 1\nminibatches = 1\n[env]\nfaults = {{ leg = \"HR\" }}\n"
+        ),
+    )
+    .unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_ftcpg"))
+        .args(["bench", "train", "--iterations", "1", "--json", "--config"])
+        .arg(&config)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(report["samples_per_iteration"], 8, "{report}");
+    assert!(report["samples_per_second"].as_f64().unwrap() > 0.0);
+
+    let missing = dir.join("no_healthy.toml");
+    std::fs::write(&missing, "[env]\nfaults = { leg = \"HR\" }\n").unwrap();
+    let (code, err) = ftcpg(&["bench", "train", "--config", missing.to_str().unwrap()]);
+    assert_ne!(code, 0);
+    assert!(err.contains("healthy_model"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
