@@ -202,13 +202,19 @@ impl Run {
         }
         ppo.config = config.ppo.clone();
         ppo.critic_learning_rate = config.critic.map(|c| c.learning_rate);
-        Ok(Self {
+        let run = Self {
             config,
             dir: dir.to_path_buf(),
             ppo,
             prior_seconds: checkpoint.wall_seconds,
             curriculum,
-        })
+        };
+        if amended.is_some() {
+            // The checkpoint carries the config a plain resume reads: amend it now, so a chunk
+            // stopped before its first save does not fall back to the old one.
+            run.save(run.prior_seconds)?;
+        }
+        Ok(run)
     }
 
     pub fn save(&self, wall_seconds: f64) -> Result<(), TrainError> {

@@ -93,13 +93,17 @@ fn a_resumed_run_fine_tunes_with_an_amended_step_size() {
 
     // The critic's own step size is not in the checkpoint; the config brings it back.
     let mut critic = fine.clone();
-    critic.run.iterations = 4;
     critic.critic = Some(CriticConfig {
         learning_rate: 1e-4,
     });
-    let mut resumed = Run::resume_amended(&dir, &critic).unwrap();
-    assert_eq!(resumed.ppo.critic_learning_rate, Some(1e-4));
-    resumed.train(None, &stop, |_, _| {}).unwrap();
+    assert_eq!(
+        Run::resume_amended(&dir, &critic)
+            .unwrap()
+            .ppo
+            .critic_learning_rate,
+        Some(1e-4)
+    );
+    // Amended and stopped before training a step: a plain resume still has the amendment.
     assert_eq!(
         Run::resume(&dir).unwrap().ppo.critic_learning_rate,
         Some(1e-4)
