@@ -206,6 +206,20 @@ pub fn test() -> Result<()> {
     ];
     run("cargo", &clippy)?;
     let (passed, failed) = cargo_test(&["test", "--workspace"])?;
+    // The vendored rapier3d (vendor/README.md) is outside the workspace: its patch's tests and
+    // the multibody tests around them.
+    let (vendored, _) = cargo_test(&[
+        "test",
+        "--manifest-path",
+        "vendor/rapier3d/Cargo.toml",
+        "--target-dir",
+        "target/vendor",
+        "--lib",
+        "--features",
+        "enhanced-determinism",
+        "multibody",
+    ])?;
+    let passed = passed + vendored;
     wasm_check()?;
     // The playground itself is not on the deterministic path, so ordinary clippy rules.
     run(

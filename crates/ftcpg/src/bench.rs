@@ -28,6 +28,8 @@ pub struct SimBenchOptions {
 
 #[derive(Debug, Serialize)]
 pub struct SimBenchReport {
+    /// The CPU the figures come from: they move by 2× or more between machines of one kind.
+    pub cpu_model: String,
     pub threads: usize,
     pub solver_iterations_baseline: usize,
     pub solver_iterations_chosen: usize,
@@ -46,6 +48,19 @@ pub struct SimBenchReport {
     /// Largest deviation of a locked FL calf from its lock angle during 5 s of trotting, rad.
     pub chosen_lock_deviation_rad: f64,
     pub baseline_lock_deviation_rad: f64,
+}
+
+/// The CPU's model name as the OS reports it (`/proc/cpuinfo` on Linux), or "unknown".
+pub fn cpu_model() -> String {
+    std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|info| {
+            info.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split_once(':'))
+                .map(|(_, name)| name.trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown".to_string())
 }
 
 fn time_steps(config: SimConfig, steps: u64) -> f64 {
@@ -101,6 +116,7 @@ pub fn measure(opts: &SimBenchOptions) -> SimBenchReport {
     }
     let (base, ours, par) = (median(base), median(ours), median(par));
     SimBenchReport {
+        cpu_model: cpu_model(),
         threads,
         solver_iterations_baseline: baseline.solver_iterations,
         solver_iterations_chosen: chosen.solver_iterations,
@@ -123,8 +139,8 @@ pub fn run_sim_bench(opts: &SimBenchOptions) -> Result<()> {
         return Ok(());
     }
     println!(
-        "one Go1, reference trot, 5 ms steps, median of {} x {} steps",
-        opts.repeats, opts.steps
+        "one Go1, reference trot, 5 ms steps, median of {} x {} steps, on {}",
+        opts.repeats, opts.steps, r.cpu_model
     );
     println!(
         "  rapier defaults ({} iterations): {:8.1} us/step  {:8.0} steps/s   lock drift {:.2} mrad",

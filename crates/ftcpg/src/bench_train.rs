@@ -30,6 +30,8 @@ pub struct TrainBenchOptions {
 #[derive(Debug, Serialize)]
 pub struct TrainBenchReport {
     pub config: String,
+    /// The CPU the figures come from: they move by 2× or more between machines of one kind.
+    pub cpu_model: String,
     pub threads: usize,
     pub num_envs: usize,
     pub hidden: Vec<usize>,
@@ -85,6 +87,7 @@ pub fn run_train_bench(opts: &TrainBenchOptions) -> Result<()> {
     let samples = (samples_per_iteration * opts.iterations) as f64;
     let report = TrainBenchReport {
         config: opts.config.display().to_string(),
+        cpu_model: crate::bench::cpu_model(),
         threads: rayon::current_num_threads(),
         num_envs: config.run.num_envs,
         hidden: config.ppo.hidden.clone(),
@@ -102,8 +105,14 @@ pub fn run_train_bench(opts: &TrainBenchOptions) -> Result<()> {
     } else {
         let r = &report;
         println!(
-            "{} ({} envs, hidden {:?}, {} samples per iteration, {} threads, {} iterations)",
-            r.config, r.num_envs, r.hidden, r.samples_per_iteration, r.threads, r.iterations
+            "{} ({} envs, hidden {:?}, {} samples per iteration, {} threads, {} iterations) on {}",
+            r.config,
+            r.num_envs,
+            r.hidden,
+            r.samples_per_iteration,
+            r.threads,
+            r.iterations,
+            r.cpu_model
         );
         println!(
             "  collection {:8.0} samples/s  ({:4.1} % of an iteration)",

@@ -365,6 +365,10 @@ fn bench_train_measures_a_phase_two_config_with_its_frozen_healthy_policy() {
     let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(report["samples_per_iteration"], 8, "{report}");
     assert!(report["samples_per_second"].as_f64().unwrap() > 0.0);
+    assert!(
+        !report["cpu_model"].as_str().unwrap().is_empty(),
+        "{report}"
+    );
 
     let missing = dir.join("no_healthy.toml");
     std::fs::write(&missing, "[env]\nfaults = { leg = \"HR\" }\n").unwrap();
