@@ -1,47 +1,47 @@
 #!/usr/bin/env bash
-# Where a phase-2 iteration's CPU time goes: perf (cpu-clock, DWARF call graphs) over
-# `ftcpg bench train --config configs/fault_HR.toml`, then each part's inclusive share of all
-# samples (both cores) as JSON.
+# Where a phase-2 training iteration's CPU time goes: perf (cpu-clock) over
+# `ftcpg bench train --config configs/fault_HR.toml`, each sample charged to the function it
+# was in (self time; both cores), summed by part. Prints JSON: per part, the percentage of all
+# samples and its largest functions.
 #
 #   docs/benchmarks/profile.sh FTCPG_BINARY [ITERATIONS]
 set -euo pipefail
-bin=$1 iterations=${2:-3}
+bin=$1 iterations=${2:-6}
 data=$(mktemp)
-perf record -q -e cpu-clock -F 400 --call-graph dwarf,16384 -o "$data" \
+perf record -q -e cpu-clock -F 2000 -o "$data" \
   "$bin" bench train --config configs/fault_HR.toml --iterations "$iterations" > /dev/null 2>&1
-perf report -i "$data" --children --sort symbol --stdio -g none 2>/dev/null |
+perf report -i "$data" --no-children --sort symbol --stdio 2>/dev/null |
   python3 -c '
 import json, re, sys
-parts = {
-  "physics step (Simulation::step)": "ftcpg_sim::simulation::Simulation::step",
-  "  rapier step": "rapier3d::pipeline::physics_world::PhysicsWorld::step",
-  "    multibody mass matrix + Coriolis (update_mass_matrix)": "Multibody::update_mass_matrix",
-  "    LU factorisations (LU::new)": "nalgebra::linalg::lu::LU<T,R,C>::new",
-  "    LU solves (LU::solve_mut)": "nalgebra::linalg::lu::LU<T,D,D>::solve_mut",
-  "    generalized accelerations (update_acceleration)": "Multibody::update_acceleration",
-  "    forward kinematics + body Jacobians": "Multibody::forward_kinematics",
-  "    contact constraints (generate, M^-1 J per row)": "GenericContactConstraintBuilder::generate",
-  "    joint-limit constraints": "MultibodyJoint::velocity_constraints",
-  "    velocity solver iterations (solve_pass)": "staged_island_solver::solve::solve_pass",
-  "    collision detection (narrow phase)": "NarrowPhase>::compute_contacts",
-  "episode resets (Simulation::reset, terrain)": "ftcpg_sim::simulation::Simulation::reset",
-  "frozen pi^h forward (ftcpg-nn)": "ftcpg_nn::runtime::Network::run",
-  "MLP forward (rollout pi^f + learning)": "ftcpg_train::nn::mlp::Mlp::forward",
-  "MLP backward (learning)": "ftcpg_train::nn::mlp::Mlp::backward",
-  "PPO policy loss (actor fwd+bwd)": "ActorCritic::policy_loss",
-  "PPO value loss (critic fwd+bwd)": "ActorCritic::value_loss",
-  "matrix products (gemm crate)": "gemm_f32::gemm::f32::fma::gemm_basic",
-  "ELU (libm::expm1f)": "libm::math::expm1f::expm1f",
-  "malloc": "_int_malloc",
-}
-rows = {}
+# The first pattern a function matches names its part.
+parts = [
+  ("physics: multibody mass matrix and Coriolis terms", r"quadform|update_mass_matrix|_on_columns"),
+  ("physics: LU factorisation", r"lu::LU<T,R,C>::new"),
+  ("physics: LU solves (M^-1 J per constraint row, accelerations)", r"lu::LU<T,D,D>::solve_mut"),
+  ("physics: forward kinematics, Jacobians, velocities, accelerations", r"Multibody::|MultibodyJoint::|multibody_joint"),
+  ("physics: collision detection (parry3d, narrow and broad phase)", r"parry3d|narrow_phase|broad_phase|contact_clustering|contact_manifold|HeightField"),
+  ("physics: constraint solver (contacts, joints)", r"rapier3d::dynamics::solver|constraint"),
+  ("physics: other rapier", r"rapier3d"),
+  ("episode resets: terrain heightfield", r"Terrain::|sinf|cosf"),
+  ("networks: frozen pi^h forward (ftcpg-nn)", r"ftcpg_nn"),
+  ("learning and rollout: matrix products (gemm)", r"gemm"),
+  ("learning and rollout: ELU (libm::expm1f)", r"expm1f"),
+  ("learning: rest of ftcpg-train", r"ftcpg_train"),
+  ("env, CPG, controller (ftcpg-env, -cpg, -sim, -robot)", r"ftcpg_env|ftcpg_cpg|ftcpg_sim|ftcpg_robot|ftcpg_control"),
+  ("allocation and copies (malloc, free, memmove, memset)", r"malloc|free|memmove|memset|memcpy|_int_|realloc"),
+  ("rayon and closures", r"rayon|call_mut|FnMut|FnOnce"),
+  ("kernel", r"^\[k\]"),
+]
+totals, tops = {}, {}
 for line in sys.stdin:
-    m = re.match(r"\s+([0-9.]+)%\s+([0-9.]+)%\s+\[\.\]\s+(.*)", line)
+    m = re.match(r"\s+([0-9.]+)%\s+(\[[.k]\])\s+(.*?)\s*$", line)
     if not m: continue
-    children, sym = float(m.group(1)), m.group(3)
-    for name, pat in parts.items():
-        if pat in sym and "inlined" not in sym and name not in rows:
-            rows[name] = children
-print(json.dumps({name: rows.get(name) for name in parts}, indent=1))
+    share, kind, sym = float(m.group(1)), m.group(2), m.group(3)
+    name = next((n for n, p in parts if re.search(p, kind + " " + sym if p.startswith("^") else sym)), "other")
+    totals[name] = totals.get(name, 0.0) + share
+    tops.setdefault(name, []).append((share, sym[:90]))
+order = [n for n, _ in parts] + ["other"]
+print(json.dumps({n: {"percent": round(totals[n], 2), "largest": [f"{s:.2f} {f}" for s, f in sorted(tops[n], reverse=True)[:3]]}
+                  for n in order if n in totals}, indent=1))
 '
 rm -f "$data"
