@@ -7,6 +7,7 @@
 //! faults give the same [`Simulation::digest`] natively and in wasm.
 
 mod config;
+mod contacts;
 mod digest;
 mod faults;
 mod model;

@@ -56,4 +56,4 @@ pub const DETERMINISM_STEPS: u64 = 1000;
 /// The digest [`determinism_digest`] gives after [`DETERMINISM_STEPS`], natively and in wasm.
 /// A change to the model, terrain, solver settings or rapier version changes it: re-pin it on
 /// purpose.
-pub const DETERMINISM_DIGEST: u64 = 0xc995_cde0_6e50_374f;
+pub const DETERMINISM_DIGEST: u64 = 0x36ab_8f1c_c47c_f2dd;

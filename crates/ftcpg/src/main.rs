@@ -17,6 +17,10 @@ use ftcpg::walk::{WalkSpec, run_walk};
 use ftcpg_cpg::{CpgParams, Gait, Modulation};
 use ftcpg_sim::{FaultEvent, SimConfig, TerrainKind};
 
+/// The allocator of the binary (training, evaluation, the server); see `Cargo.toml`.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 #[derive(Parser, Debug)]
 #[command(
     name = "ftcpg",
