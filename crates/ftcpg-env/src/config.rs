@@ -241,6 +241,22 @@ impl EnvConfig {
                 );
             }
         }
+        // Every reset scales the PD gains by a draw of motor_strength: the range's ends must
+        // still give a simulation that validates, or a reset would fail mid-run.
+        for strength in r.motor_strength {
+            let drawn = SimConfig {
+                kp: self.sim.kp * strength,
+                kd: self.sim.kd * strength,
+                ..self.sim
+            };
+            if drawn.validate().is_err() {
+                return range(
+                    "randomization.motor_strength",
+                    format!("[{}, {}]", r.motor_strength[0], r.motor_strength[1]),
+                    "scales sim.kp or sim.kd beyond the simulation's limits (kp 0–500, kd 0–20)",
+                );
+            }
+        }
         Ok(())
     }
 }

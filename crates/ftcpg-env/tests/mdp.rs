@@ -171,6 +171,19 @@ fn bad_settings_are_rejected_with_their_name() {
 }
 
 #[test]
+fn motor_strength_that_would_push_the_gains_past_the_simulations_limits_is_refused() {
+    // Regression: kp = 400 is valid and so is a strength of 1.5, but their product is not,
+    // and the first reset that drew it panicked instead of the config being refused.
+    let mut c = EnvConfig::default();
+    c.sim.kp = 400.0;
+    c.randomization.motor_strength = [1.0, 1.5];
+    let error = LocomotionEnv::new(c, 0).unwrap_err().to_string();
+    assert!(error.contains("randomization.motor_strength"), "{error}");
+    c.randomization.motor_strength = [1.0, 1.25];
+    assert!(LocomotionEnv::new(c, 0).is_ok());
+}
+
+#[test]
 fn any_leg_sampling_draws_every_leg_and_reports_the_whole_robot_in_z() {
     let mut config = flat();
     config.faults = FaultSampling::AnyLeg;
