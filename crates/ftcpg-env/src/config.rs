@@ -222,6 +222,27 @@ impl EnvConfig {
                 "must be positive",
             );
         }
+        let w = &self.rewards;
+        if !(w.tracking_sigma.is_finite() && w.tracking_sigma > 0.0) {
+            return range(
+                "rewards.tracking_sigma",
+                w.tracking_sigma.to_string(),
+                "must be positive (it divides the squared tracking error)",
+            );
+        }
+        for (name, v) in [
+            ("rewards.tracking_vx", w.tracking_vx),
+            ("rewards.tracking_vy", w.tracking_vy),
+            ("rewards.tracking_yaw_rate", w.tracking_yaw_rate),
+            ("rewards.vertical_velocity", w.vertical_velocity),
+            ("rewards.roll_pitch_rate", w.roll_pitch_rate),
+            ("rewards.power", w.power),
+            ("rewards.termination", w.termination),
+        ] {
+            if !v.is_finite() {
+                return range(name, v.to_string(), "must be a finite number");
+            }
+        }
         let r = &self.randomization;
         for (name, [lo, hi], min, max) in [
             ("randomization.friction", r.friction, 0.05, 3.0),

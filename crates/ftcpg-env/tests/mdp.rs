@@ -184,6 +184,20 @@ fn motor_strength_that_would_push_the_gains_past_the_simulations_limits_is_refus
 }
 
 #[test]
+fn reward_scales_that_would_make_the_reward_nan_are_refused_by_name() {
+    // Regression: [env.rewards] was not checked, so tracking_sigma = 0 (a division by zero in
+    // every tracking term) or a NaN scale trained on NaN rewards.
+    let mut c = EnvConfig::default();
+    c.rewards.tracking_sigma = 0.0;
+    let error = LocomotionEnv::new(c, 0).unwrap_err().to_string();
+    assert!(error.contains("rewards.tracking_sigma"), "{error}");
+    let mut c = EnvConfig::default();
+    c.rewards.power = f32::NAN;
+    let error = LocomotionEnv::new(c, 0).unwrap_err().to_string();
+    assert!(error.contains("rewards.power"), "{error}");
+}
+
+#[test]
 fn any_leg_sampling_draws_every_leg_and_reports_the_whole_robot_in_z() {
     let mut config = flat();
     config.faults = FaultSampling::AnyLeg;
