@@ -76,7 +76,7 @@ mod tests {
     use ftcpg_sim::SplitMix64;
 
     #[test]
-    fn tract_runs_the_exported_policy_like_the_trainer() {
+    fn the_interpreter_runs_the_exported_policy_like_the_trainer() {
         let mut ppo = Ppo::new(
             PpoConfig {
                 hidden: vec![64, 32],
@@ -99,18 +99,18 @@ mod tests {
         let mut worst: f32 = 0.0;
         for _ in 0..50 {
             let mut x: Vec<f32> = (0..73).map(|_| rng.range(-20.0, 20.0)).collect();
-            let tract = net.run(&x).unwrap();
+            let interpreted = net.run(&x).unwrap();
             ppo.normalizer.apply(&mut x);
             let trainer = ppo.model.mean(&x, 1);
-            for (a, b) in trainer.iter().zip(&tract) {
+            for (a, b) in trainer.iter().zip(&interpreted) {
                 worst = worst.max((a - b).abs());
             }
         }
-        assert!(worst < 1e-5, "trainer and tract differ by {worst}");
+        assert!(worst < 1e-5, "trainer and interpreter differ by {worst}");
     }
 
     #[test]
-    fn tract_runs_the_exported_discriminator_like_the_trainer() {
+    fn the_interpreter_runs_the_exported_discriminator_like_the_trainer() {
         use crate::nn::{Encoder, EncoderShape};
         let shape = EncoderShape {
             steps: 10,
@@ -138,18 +138,18 @@ mod tests {
         let mut worst: f32 = 0.0;
         for _ in 0..20 {
             let window: Vec<f32> = (0..730).map(|_| rng.range(-8.0, 8.0)).collect();
-            let tract = net.run(&window).unwrap();
+            let interpreted = net.run(&window).unwrap();
             let reference = weights.forward(&window);
             let mut x = window.clone();
             norm.apply(&mut x);
             let trainer = encoder.forward(&x, 1, None);
-            for ((a, b), c) in trainer.iter().zip(&tract).zip(&reference) {
+            for ((a, b), c) in trainer.iter().zip(&interpreted).zip(&reference) {
                 worst = worst.max((a - b).abs()).max((a - c).abs());
             }
         }
         assert!(
             worst < 1e-4,
-            "trainer, reference and tract differ by {worst}"
+            "trainer, reference and interpreter differ by {worst}"
         );
     }
 }
