@@ -320,13 +320,14 @@ impl Simulation {
         };
     }
 
-    /// Solver contact points in the world now (a diagnostic of contact cost).
+    /// Contact points the constraint solver gets this step (a diagnostic of contact cost: each
+    /// is a normal and two friction rows).
     pub fn num_contacts(&self) -> usize {
         self.world
             .narrow_phase
             .contact_pairs()
-            .flat_map(|p| p.manifolds())
-            .map(|m| m.data.num_active_contacts())
+            .flat_map(|p| p.solver_manifolds())
+            .map(|m| m.data.solver_contacts.len())
             .sum()
     }
 

@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{sim, stand};
+use common::{DT, sim, stand, trot};
 use ftcpg_robot::Leg;
 use ftcpg_sim::TerrainKind;
 
@@ -68,4 +68,34 @@ fn simulated_feet_sit_where_forward_kinematics_puts_them() {
             );
         }
     }
+}
+
+#[test]
+fn a_trotting_robot_hands_the_solver_about_one_contact_per_touching_ball_on_rough_ground() {
+    // Regression for the contact cost: parry made one manifold per heightfield triangle within
+    // reach of a foot, 15.3 solver points per step over this trot against 4.6 on flat ground.
+    // One contact per ball (`contacts.rs`) brings rough ground to flat ground's count.
+    let mean_contacts = |terrain| {
+        let mut sim = sim(terrain, 3);
+        let mut gait = trot();
+        let mut total = 0;
+        for _ in 0..200 {
+            sim.step(&gait.step(DT));
+        }
+        for _ in 0..1800 {
+            sim.step(&gait.step(DT));
+            total += sim.num_contacts();
+        }
+        total as f64 / 1800.0
+    };
+    let (flat, rough) = (
+        mean_contacts(TerrainKind::Flat),
+        mean_contacts(TerrainKind::PAPER_ROUGH),
+    );
+    eprintln!("solver contact points per step: flat {flat:.2}, rough {rough:.2}");
+    assert!(flat <= 6.0, "flat ground: {flat:.2} points per step");
+    assert!(
+        rough <= 1.25 * flat,
+        "rough ground: {rough:.2} points per step, flat {flat:.2}"
+    );
 }
