@@ -3,8 +3,8 @@
 //! parry gives a ball on a heightfield one manifold per triangle within reach (ball radius
 //! plus the 2 cm prediction distance), and rapier's clustering merges only those whose normals
 //! agree within ≈ 5°, which on the rough terrain they rarely do: a trotting Go1 handed the
-//! solver ≈ 15 contact points per step where its feet touch at ≈ 4.6 (measured with the
-//! reference trot). A ball touches a smooth surface at one point, so
+//! solver ≈ 15 contact points per step where its feet touch at ≈ 4.6 (the open-loop trot of
+//! `tests/sensing.rs`, which pins the count). A ball touches a smooth surface at one point, so
 //! [`BallOnHeightfield`] keeps only the triangle contact of least signed distance, computed by
 //! parry's own ball–triangle manifold with the heightfield's pseudo-normals. Each contact
 //! point costs the multibody an `M⁻¹·J` solve per constraint row, so this cuts the solver's

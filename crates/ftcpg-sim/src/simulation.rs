@@ -1,7 +1,7 @@
 //! One rapier world with one Go1: PD actuation, faults, stepping, sensing.
 
 use ftcpg_robot::{JointHealth, JointId, Leg, NUM_JOINTS, RobotHealth, RobotSpec};
-use rapier3d::parry::query::QueryDispatcher as _;
+use rapier3d::parry::query::{DefaultQueryDispatcher, QueryDispatcher as _};
 use rapier3d::prelude::*;
 
 use crate::config::{SimConfig, SimConfigError};
@@ -91,9 +91,8 @@ impl Simulation {
         terrain: &Terrain,
     ) -> (PhysicsWorld, ColliderHandle, RobotModel) {
         let mut world = PhysicsWorld::new();
-        world.narrow_phase = NarrowPhase::with_query_dispatcher(
-            BallOnHeightfield.chain(rapier3d::parry::query::DefaultQueryDispatcher),
-        );
+        world.narrow_phase =
+            NarrowPhase::with_query_dispatcher(BallOnHeightfield.chain(DefaultQueryDispatcher));
         world.gravity = Vector::new(0.0, 0.0, -9.81);
         world.integration_parameters.dt = config.dt;
         world.integration_parameters.num_solver_iterations = config.solver_iterations;
