@@ -84,6 +84,13 @@ pub enum ConfigError {
         value: String,
         reason: &'static str,
     },
+    /// A discriminator config's key, named in full (`discriminator.heads`, `env.faults`).
+    #[error("bad config: {key} = {value}: {reason}")]
+    Discriminator {
+        key: &'static str,
+        value: String,
+        reason: &'static str,
+    },
     #[error("bad config: critic.learning_rate = {0}: must be within 1e-7–1")]
     Critic(f32),
     #[error("bad config: curriculum.{name} = {value}: {reason}")]
@@ -229,21 +236,26 @@ impl TrainConfig {
             }
             _ => {}
         }
-        let safe = !run.name.is_empty()
-            && run.name.len() <= 64
-            && run
-                .name
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
-            && !run.name.starts_with('.');
-        if !safe {
-            return bad(
-                "name",
-                format!("'{}'", run.name),
-                "use 1–64 of A–Z a–z 0–9 - _ . (not starting with .)",
-            );
-        }
+        check_run_name(&run.name)
+    }
+}
+
+/// `run.name` names the run's folder under `runs/`, so it must stay one plain file name.
+pub(crate) fn check_run_name(name: &str) -> Result<(), ConfigError> {
+    let safe = !name.is_empty()
+        && name.len() <= 64
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
+        && !name.starts_with('.');
+    if safe {
         Ok(())
+    } else {
+        Err(ConfigError::Run {
+            name: "name",
+            value: format!("'{name}'"),
+            reason: "use 1–64 of A–Z a–z 0–9 - _ . (not starting with .)",
+        })
     }
 }
 

@@ -4,7 +4,7 @@
 use ftcpg_env::{EnvConfig, FaultSampling};
 use serde::{Deserialize, Serialize};
 
-use crate::config::ConfigError;
+use crate::config::{ConfigError, check_run_name};
 
 /// Which run this is and which frozen policies walk the robot while data is recorded.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -86,9 +86,9 @@ pub struct DiscriminatorConfig {
     pub env: EnvConfig,
 }
 
-fn bad(name: &'static str, value: &str, reason: &'static str) -> ConfigError {
-    ConfigError::Run {
-        name,
+fn bad(key: &'static str, value: &str, reason: &'static str) -> ConfigError {
+    ConfigError::Discriminator {
+        key,
         value: value.to_owned(),
         reason,
     }
@@ -112,6 +112,7 @@ impl DiscriminatorConfig {
     }
 
     pub fn validate(&self) -> Result<(), ConfigError> {
+        check_run_name(&self.run.name)?;
         self.env.validate()?;
         if self.env.faults == FaultSampling::None {
             return Err(bad(
@@ -158,10 +159,16 @@ impl DiscriminatorConfig {
                 "must be below epochs; with it, on_policy_train_steps and on_policy_validation_steps need at least num_envs each",
             ),
             (
+                "discriminator.width",
+                d.width.to_string(),
+                (1..=1024).contains(&d.width),
+                "must be within 1–1024",
+            ),
+            (
                 "discriminator.heads",
                 d.heads.to_string(),
-                d.heads > 0 && d.width > 0 && d.width.is_multiple_of(d.heads) && d.width <= 1024,
-                "the width (≤ 1024) must divide into the heads",
+                d.heads > 0 && d.width.is_multiple_of(d.heads),
+                "must divide the width",
             ),
             (
                 "discriminator.feed_forward",
@@ -227,5 +234,32 @@ mod tests {
         assert!(!DiscriminatorConfig::is_discriminator(
             "[run]\nname = \"x\"\n"
         ));
+    }
+
+    /// Regression: the errors said `run.discriminator.heads`, a width out of range was reported
+    /// as a bad `heads`, and `run.name` was not checked, so `name = "../x"` put the run's folder
+    /// outside `runs/`.
+    #[test]
+    fn discriminator_errors_name_the_full_key_and_the_run_name_is_checked() {
+        let base = "[discriminator]\n[env]\nfaults = { leg = \"FL\" }\n";
+        let error = |text: String| {
+            DiscriminatorConfig::from_toml(&text)
+                .unwrap_err()
+                .to_string()
+        };
+        let err = error(base.replace("[discriminator]", "[discriminator]\nheads = 5"));
+        assert!(
+            err.starts_with("bad config: discriminator.heads = 5:"),
+            "{err}"
+        );
+        let err = error(base.replace("[discriminator]", "[discriminator]\nwidth = 2048"));
+        assert!(
+            err.starts_with("bad config: discriminator.width = 2048:"),
+            "{err}"
+        );
+        let err = error(format!("[run]\nname = \"../x\"\n{base}"));
+        assert!(err.starts_with("bad config: run.name = '../x':"), "{err}");
+        let err = error("[discriminator]\n".into());
+        assert!(err.starts_with("bad config: env.faults = none:"), "{err}");
     }
 }
