@@ -4,11 +4,16 @@
 # was in (self time; both cores), summed by part. Prints JSON: per part, the percentage of all
 # samples and its largest functions.
 #
-#   docs/benchmarks/profile.sh FTCPG_BINARY [ITERATIONS]
+#   docs/benchmarks/profile.sh FTCPG_BINARY [ITERATIONS] [SKIP_MS]
+#
+# SKIP_MS (default 0) starts sampling that many milliseconds after launch, so that the set-up
+# (256 environments built, the first iteration) is left out as `bench train`'s figures leave it
+# out: with it, a 6-iteration profile charged several percent to building terrains and to page
+# faults that a training run pays once.
 set -euo pipefail
-bin=$1 iterations=${2:-6}
+bin=$1 iterations=${2:-6} skip_ms=${3:-0}
 data=$(mktemp)
-perf record -q -e cpu-clock -F 2000 -o "$data" \
+perf record -q -e cpu-clock -F 2000 -D "$skip_ms" -o "$data" \
   "$bin" bench train --config configs/fault_HR.toml --iterations "$iterations" > /dev/null 2>&1
 perf report -i "$data" --no-children --sort symbol --stdio 2>/dev/null |
   python3 -c '
