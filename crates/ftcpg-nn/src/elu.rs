@@ -119,6 +119,8 @@ pub fn elu_in_place(values: &mut [f32]) {
     elu_in_place_portable(values);
 }
 
+/// The loop every path runs; inlined into each, so each compiles it for its own target.
+#[inline(always)]
 fn elu_in_place_portable(values: &mut [f32]) {
     for v in values {
         *v = elu(*v);
@@ -128,17 +130,13 @@ fn elu_in_place_portable(values: &mut [f32]) {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 fn elu_in_place_avx512(values: &mut [f32]) {
-    for v in values {
-        *v = elu(*v);
-    }
+    elu_in_place_portable(values);
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn elu_in_place_avx2(values: &mut [f32]) {
-    for v in values {
-        *v = elu(*v);
-    }
+    elu_in_place_portable(values);
 }
 
 #[cfg(test)]
