@@ -147,13 +147,18 @@ mod tests {
         if x > 0.0 { x } else { libm::expm1f(x) }
     }
 
-    fn check(x: f32) {
-        let (got, want) = (elu(x), reference(x));
+    /// `got`, computed for `x` by `path`, has expm1f's bits (any NaN for a NaN).
+    fn assert_expm1f_bits(path: &str, x: f32, got: f32) {
+        let want = reference(x);
         assert!(
             got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()),
-            "elu({x:e} = {:#010x}) = {got:e}, expm1f gives {want:e}",
+            "{path}({x:e} = {:#010x}) = {got:e}, expm1f gives {want:e}",
             x.to_bits()
         );
+    }
+
+    fn check(x: f32) {
+        assert_expm1f_bits("elu", x, elu(x));
     }
 
     #[test]
@@ -206,11 +211,7 @@ mod tests {
             for (low, got) in chunk.iter().enumerate() {
                 let x = f32::from_bits(high << 16 | low as u32);
                 check(x);
-                let want = reference(x);
-                assert!(
-                    got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()),
-                    "elu_in_place({x:e}) = {got:e}, expm1f gives {want:e}"
-                );
+                assert_expm1f_bits("elu_in_place", x, *got);
             }
         }
     }
@@ -229,12 +230,8 @@ mod tests {
         ]);
         let mut values: Vec<f32> = bits.iter().map(|&b| f32::from_bits(b)).collect();
         path(&mut values);
-        for (&b, got) in bits.iter().zip(&values) {
-            let want = reference(f32::from_bits(b));
-            assert!(
-                got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()),
-                "elu({b:#010x}) = {got:e} on this path, expm1f gives {want:e}"
-            );
+        for (&b, &got) in bits.iter().zip(&values) {
+            assert_expm1f_bits("this path of elu_in_place", f32::from_bits(b), got);
         }
     }
 
