@@ -42,6 +42,9 @@ impl RemoteModel {
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 pub struct Preset {
     pub name: String,
+    /// One line on what it trains (a server without a preset list has none).
+    #[serde(default)]
+    pub description: Option<String>,
     pub kind: Option<String>,
     pub config: String,
 }

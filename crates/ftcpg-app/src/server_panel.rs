@@ -123,14 +123,23 @@ fn online(app: &mut PlaygroundApp, ui: &mut egui::Ui, ctx: &egui::Context) {
     let selected = presets
         .get(app.server.preset)
         .map_or("none", |p| p.name.as_str());
+    let about = presets
+        .get(app.server.preset)
+        .and_then(|p| p.description.clone());
     egui::ComboBox::from_label("preset")
         .selected_text(selected)
         .show_ui(ui, |ui| {
             for (i, p) in presets.iter().enumerate() {
                 let label = format!("{} ({})", p.name, p.kind.as_deref().unwrap_or("?"));
-                ui.selectable_value(&mut app.server.preset, i, label);
+                let item = ui.selectable_value(&mut app.server.preset, i, label);
+                if let Some(description) = &p.description {
+                    item.on_hover_text(description);
+                }
             }
         });
+    if let Some(about) = about {
+        ui.label(RichText::new(about).small().weak());
+    }
     ui.horizontal(|ui| {
         ui.add(
             egui::DragValue::new(&mut app.server.iterations)

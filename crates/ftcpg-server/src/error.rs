@@ -69,9 +69,21 @@ impl ApiError {
     }
 }
 
+impl ApiError {
+    /// A failure of the server itself: the detail (paths, database errors) goes to the log,
+    /// the client gets a generic message.
+    pub fn internal(what: &str, detail: impl std::fmt::Display) -> Self {
+        tracing::error!(error = %detail, "{what}");
+        Self::new(
+            StatusCode::INTERNAL_SERVER_ERROR,
+            format!("internal error: {what} (the server's log has the detail)"),
+        )
+    }
+}
+
 impl From<StoreError> for ApiError {
     fn from(e: StoreError) -> Self {
-        Self::new(StatusCode::INTERNAL_SERVER_ERROR, e.to_string())
+        Self::internal("the data folder or database failed", e)
     }
 }
 
@@ -84,5 +96,25 @@ impl IntoResponse for ApiError {
             }),
         )
             .into_response()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_server_failure_answers_without_its_detail() {
+        let e = ApiError::from(StoreError::Io {
+            path: "/home/someone/.local/share/ftcpg/models/x/card.json".into(),
+            source: std::io::Error::other("disk on fire"),
+        });
+        assert_eq!(e.status, StatusCode::INTERNAL_SERVER_ERROR);
+        assert!(
+            !e.message.contains("/home") && !e.message.contains("disk on fire"),
+            "{}",
+            e.message
+        );
+        assert!(e.message.contains("log"), "{}", e.message);
     }
 }

@@ -7,6 +7,7 @@ mod db;
 mod error;
 mod job_spec;
 mod models;
+mod presets;
 mod progress;
 mod records;
 mod registration;

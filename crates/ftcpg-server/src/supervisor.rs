@@ -136,7 +136,7 @@ fn set_status(state: &ServerState, log: &EventLog, id: &str, f: impl FnOnce(&mut
             }
         }
         Ok(None) => {}
-        Err(e) => eprintln!("ftcpg serve: cannot record job {id}: {e}"),
+        Err(e) => tracing::error!(job = %id, error = %e, "cannot record the job's status"),
     }
 }
 
@@ -200,7 +200,9 @@ async fn run_job(state: &Arc<ServerState>, job: JobRecord) {
                 let points = tail(&metrics, &mut offset, job.total_steps).await;
                 if let Some(last) = points.last() {
                     step = last.step;
-                    let _ = state.store.update_job(&id, |j| j.step = step);
+                    if let Err(e) = state.store.update_job(&id, |j| j.step = step) {
+                        tracing::warn!(job = %id, error = %e, "cannot record the job's step");
+                    }
                 }
                 for p in &points {
                     log.push_metrics(p);
@@ -212,10 +214,12 @@ async fn run_job(state: &Arc<ServerState>, job: JobRecord) {
         step = p.step;
         log.push_metrics(&p);
     }
-    let _ = state.store.update_job(&id, |j| {
+    if let Err(e) = state.store.update_job(&id, |j| {
         j.step = step;
         j.pid = None;
-    });
+    }) {
+        tracing::warn!(job = %id, error = %e, "cannot record the job's last step");
+    }
     let finished = |status: JobStatus, error: Option<String>| {
         move |j: &mut JobRecord| {
             j.status = status;

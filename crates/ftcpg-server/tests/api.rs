@@ -606,6 +606,29 @@ async fn presets_are_the_shipped_configs_with_their_kinds() {
         find("discriminator_any_leg")["kind"],
         "discriminator_any_leg"
     );
+    // The curated list (configs/presets.toml), in its order: no variants for resuming a run,
+    // no experiments.
+    let names: Vec<&str> = presets
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names.first(), Some(&"healthy-quick"), "{names:?}");
+    assert!(
+        !names
+            .iter()
+            .any(|n| n.contains("penalty") || n.contains("fast"))
+    );
+    assert!(find("healthy")["description"].is_string());
+    // An overlay comes complete, so that it can be sent back as a job's config.
+    let quick = find("healthy-quick");
+    let config = quick["config"].as_str().unwrap();
+    assert!(
+        !config.contains("extends") && config.contains("[ppo]"),
+        "{config}"
+    );
+    assert_eq!(quick["kind"], "healthy");
 }
 
 #[tokio::test]

@@ -74,6 +74,9 @@ pub enum ConfigError {
     },
     #[error("bad config: {0}")]
     Toml(String),
+    /// A config's `extends` could not be resolved (or text that is not a file named a base).
+    #[error("bad config: {0}")]
+    Extends(String),
     #[error("bad config: {0}")]
     Env(#[from] EnvConfigError),
     #[error("bad config: {0}")]
@@ -114,7 +117,7 @@ pub enum ConfigError {
 }
 
 /// toml's message with its position, on one line (its own Display draws a snippet).
-fn one_line(text: &str, e: &toml::de::Error) -> String {
+pub(crate) fn one_line(text: &str, e: &toml::de::Error) -> String {
     let message = e.message().trim().replace('\n', " ");
     match e.span() {
         Some(span) => {
@@ -131,18 +134,17 @@ fn one_line(text: &str, e: &toml::de::Error) -> String {
 impl TrainConfig {
     /// Parses and validates TOML text; unknown keys are errors that name the key.
     pub fn from_toml(text: &str) -> Result<Self, ConfigError> {
-        let config: TrainConfig =
-            toml::from_str(text).map_err(|e| ConfigError::Toml(one_line(text, &e)))?;
+        let config: TrainConfig = toml::from_str(text).map_err(|e| {
+            crate::config_file::extends_needs_a_file(text)
+                .unwrap_or_else(|| ConfigError::Toml(one_line(text, &e)))
+        })?;
         config.validate()?;
         Ok(config)
     }
 
+    /// Reads a config file, resolving `extends` ([`crate::config_file::read_config`]).
     pub fn load(path: &Path) -> Result<Self, ConfigError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Read {
-            path: path.display().to_string(),
-            source,
-        })?;
-        Self::from_toml(&text)
+        Self::from_toml(&crate::config_file::read_config(path)?)
     }
 
     pub fn to_toml(&self) -> String {

@@ -4,6 +4,7 @@ pub mod amend;
 pub mod average;
 pub mod checkpoint;
 pub mod config;
+pub mod config_file;
 pub mod curriculum;
 pub mod discriminator;
 pub mod estimated;

@@ -229,6 +229,14 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    // Logs (the server's above all) go to stderr; RUST_LOG=tower_http=debug adds every request.
+    tracing_subscriber::fmt()
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_default_env()
+                .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info")),
+        )
+        .with_writer(std::io::stderr)
+        .init();
     let result = match &cli.command {
         Command::Walk(args) => walk(args),
         Command::Train(args) => train(args),

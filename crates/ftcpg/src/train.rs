@@ -8,6 +8,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use ftcpg_train::config::TrainConfig;
+use ftcpg_train::config_file::read_config;
 use ftcpg_train::discriminator::{
     DISCRIMINATOR_CHECKPOINT_FILE, DiscriminatorConfig, DiscriminatorRun,
 };
@@ -113,9 +114,7 @@ fn train_discriminator(args: &TrainArgs) -> Result<()> {
         (Some(dir), None) => DiscriminatorRun::resume(dir)
             .with_context(|| format!("cannot resume {}", dir.display()))?,
         (None, Some(path)) => {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("cannot read config {}", path.display()))?;
-            let config = DiscriminatorConfig::from_toml(&text)?;
+            let config = DiscriminatorConfig::load(path)?;
             let dir = args
                 .out
                 .clone()
@@ -149,7 +148,7 @@ fn is_discriminator(args: &TrainArgs) -> bool {
     match (&args.resume, &args.config) {
         (Some(dir), _) => dir.join(DISCRIMINATOR_CHECKPOINT_FILE).exists(),
         (None, Some(path)) => {
-            std::fs::read_to_string(path).is_ok_and(|t| DiscriminatorConfig::is_discriminator(&t))
+            read_config(path).is_ok_and(|t| DiscriminatorConfig::is_discriminator(&t))
         }
         _ => false,
     }

@@ -44,37 +44,42 @@ pub struct NewJob {
 pub struct Preset {
     /// The file name without `.toml`.
     pub name: String,
+    /// What it is for, in one line (from the folder's `presets.toml`).
+    pub description: Option<String>,
     /// What it trains, when the server can tell: healthy, fault, discriminator, fault_any_leg
     /// or discriminator_any_leg.
     pub kind: Option<String>,
     pub config: String,
 }
 
-/// The config presets this server offers (the repository's `configs/`).
-#[utoipa::path(get, path = "/api/presets", responses((status = 200, body = Vec<Preset>)))]
-pub async fn presets(State(state): State<AppState>) -> Json<Vec<Preset>> {
-    let Some(dir) = &state.options.configs_dir else {
-        return Json(Vec::new());
+/// The config presets this server offers: those its configs folder's `presets.toml` lists,
+/// each complete (`extends` resolved), so that it can be sent back as a job's config.
+#[utoipa::path(get, path = "/api/presets", responses((status = 200, body = Vec<Preset>),
+    (status = 500, body = ErrorBody)))]
+pub async fn presets(State(state): State<AppState>) -> Result<Json<Vec<Preset>>, ApiError> {
+    let Some(dir) = state.options.configs_dir.clone() else {
+        return Ok(Json(Vec::new()));
     };
-    let mut files: Vec<_> = std::fs::read_dir(dir)
-        .map(|entries| entries.filter_map(|e| e.ok().map(|e| e.path())).collect())
-        .unwrap_or_default();
-    files.sort();
+    let files = tokio::task::spawn_blocking(move || crate::presets::read_presets(&dir))
+        .await
+        .map_err(|e| ApiError::internal("reading the presets stopped", e))?;
     let lookup = lookup(&state);
-    Json(
+    Ok(Json(
         files
             .into_iter()
-            .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-            .filter_map(|p| {
-                let config = std::fs::read_to_string(&p).ok()?;
-                let name = p.file_stem()?.to_str()?.to_owned();
-                let kind = job_spec::parse(&config, &lookup)
+            .map(|p| {
+                let kind = job_spec::parse(&p.config, &lookup)
                     .ok()
                     .map(|s| s.kind.as_str().to_owned());
-                Some(Preset { name, kind, config })
+                Preset {
+                    name: p.name,
+                    description: p.description,
+                    kind,
+                    config: p.config,
+                }
             })
             .collect(),
-    )
+    ))
 }
 
 type Lookup = Box<dyn Fn(&str) -> Option<(crate::records::ModelRecord, std::path::PathBuf)> + Send>;

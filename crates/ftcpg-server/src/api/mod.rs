@@ -67,7 +67,9 @@ pub fn router(state: AppState, own_origins: &[String]) -> Router {
             )
         }),
     };
-    app.layer(cors(&state, own_origins)).with_state(state)
+    app.layer(cors(&state, own_origins))
+        .layer(tower_http::trace::TraceLayer::new_for_http())
+        .with_state(state)
 }
 
 /// Cross-origin calls only from the listed origins (the server's own is added by `serve`).

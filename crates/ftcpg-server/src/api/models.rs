@@ -103,10 +103,7 @@ async fn download(
     }
     let path = state.store.model_file(id, file);
     let bytes = tokio::fs::read(&path).await.map_err(|e| {
-        ApiError::new(
-            StatusCode::INTERNAL_SERVER_ERROR,
-            format!("cannot read the model: {e}"),
-        )
+        ApiError::internal("cannot read the model", format!("{}: {e}", path.display()))
     })?;
     let disposition = format!("attachment; filename=\"{}-{file}\"", record.name);
     Ok((
@@ -241,7 +238,7 @@ pub async fn upload(
             }
         })
         .await
-        .map_err(|e| ApiError::new(StatusCode::INTERNAL_SERVER_ERROR, e.to_string()))?;
+        .map_err(|e| ApiError::internal("the upload check stopped", e))?;
     let (nnef, onnx_bytes) = checked.map_err(ApiError::unprocessable)?;
     let (input_dim, output_dim) = kind.dims();
     let mut files = vec![json!(["nnef", NNEF_FILE])];

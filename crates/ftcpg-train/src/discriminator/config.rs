@@ -101,10 +101,17 @@ impl DiscriminatorConfig {
     }
 
     pub fn from_toml(text: &str) -> Result<Self, ConfigError> {
-        let config: Self = toml::from_str(text)
-            .map_err(|e| ConfigError::Toml(e.message().trim().replace('\n', " ")))?;
+        let config: Self = toml::from_str(text).map_err(|e| {
+            crate::config_file::extends_needs_a_file(text)
+                .unwrap_or_else(|| ConfigError::Toml(crate::config::one_line(text, &e)))
+        })?;
         config.validate()?;
         Ok(config)
+    }
+
+    /// Reads a config file, resolving `extends` ([`crate::config_file::read_config`]).
+    pub fn load(path: &std::path::Path) -> Result<Self, ConfigError> {
+        Self::from_toml(&crate::config_file::read_config(path)?)
     }
 
     pub fn to_toml(&self) -> String {
