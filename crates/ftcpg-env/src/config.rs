@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::command::CommandRanges;
 use crate::reward::RewardScales;
+use crate::sudden::SuddenFaults;
 
 /// Which joints fail at each episode start.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -113,6 +114,8 @@ pub struct EnvConfig {
     pub rewards: RewardScales,
     pub randomization: Randomization,
     pub faults: FaultSampling,
+    /// Phase 2, beyond the paper: a share of episodes get their leg state mid-episode.
+    pub sudden_faults: Option<SuddenFaults>,
 }
 
 impl Default for EnvConfig {
@@ -129,6 +132,7 @@ impl Default for EnvConfig {
             rewards: RewardScales::default(),
             randomization: Randomization::default(),
             faults: FaultSampling::None,
+            sudden_faults: None,
         }
     }
 }
@@ -221,6 +225,16 @@ impl EnvConfig {
                 c.resample_seconds.to_string(),
                 "must be positive",
             );
+        }
+        if let Some(sudden) = &self.sudden_faults {
+            if self.faults == FaultSampling::None {
+                return range(
+                    "sudden_faults",
+                    format!("share {}", sudden.share),
+                    "needs phase 2 (faults names a leg or any_leg)",
+                );
+            }
+            sudden.validate(self.episode_seconds)?;
         }
         let w = &self.rewards;
         if !(w.tracking_sigma.is_finite() && w.tracking_sigma > 0.0) {

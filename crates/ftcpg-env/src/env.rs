@@ -13,6 +13,7 @@ use crate::layout::{
     ANY_LEG_FAULT_OBS_DIM, FAULT_ACTION_DIM, FAULT_OBS_DIM, HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM,
 };
 use crate::reward::RewardTerms;
+use crate::sudden::PendingFault;
 
 /// What one policy step produced.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -38,6 +39,8 @@ pub struct LocomotionEnv {
     command: VelocityCommand,
     fault_leg: Option<Leg>,
     leg_state_weights: Option<Vec<f32>>,
+    /// `[env.sudden_faults]`: the episode's drawn fault, until it strikes.
+    pending: Option<PendingFault>,
     steps: u32,
 }
 
@@ -56,6 +59,7 @@ impl LocomotionEnv {
             command: VelocityCommand::default(),
             fault_leg: None,
             leg_state_weights: None,
+            pending: None,
             steps: 0,
         };
         env.reset();
@@ -97,9 +101,31 @@ impl LocomotionEnv {
                 Some(LegState::COUNT * leg + state)
             }
         };
+        self.pending = None;
         if let Some((leg, state)) = case.and_then(|c| faults.case_leg_state(c)) {
-            self.set_leg_state(leg, state);
+            // Only a config with sudden faults draws their numbers: other runs keep their bits.
+            self.pending = self
+                .config
+                .sudden_faults
+                .and_then(|s| s.draw(&mut self.rng, leg, state, self.config.policy_dt()));
+            let now = if self.pending.is_some() {
+                LegState::HEALTHY
+            } else {
+                state
+            };
+            self.apply_leg_state(leg, now);
         }
+    }
+
+    /// The fault this episode drew that has not struck yet (`[env.sudden_faults]`).
+    pub fn pending_fault(&self) -> Option<PendingFault> {
+        self.pending
+    }
+
+    /// The leg state this episode drew, struck or still pending: what the curriculum and the
+    /// episode statistics count an episode under.
+    pub fn episode_leg_state(&self) -> LegState {
+        self.pending.map_or_else(|| self.leg_state(), |p| p.state)
     }
 
     /// Phase 2: draw the fault case of later episodes in proportion to `weights` (one per
@@ -146,8 +172,14 @@ impl LocomotionEnv {
         self.command = command;
     }
 
-    /// Sets one leg's joints now; the leg becomes the one whose state s^f reports.
+    /// Sets one leg's joints now; the leg becomes the one whose state s^f reports. A fault
+    /// still pending (`[env.sudden_faults]`) is dropped: the caller decides the leg from here.
     pub fn set_leg_state(&mut self, leg: Leg, state: LegState) {
+        self.pending = None;
+        self.apply_leg_state(leg, state);
+    }
+
+    fn apply_leg_state(&mut self, leg: Leg, state: LegState) {
         for (kind, health) in JointKind::ALL.into_iter().zip(state.0) {
             self.sim.set_joint_health(JointId::new(leg, kind), health);
         }
@@ -210,6 +242,19 @@ impl LocomotionEnv {
         fault: Option<&[f32; FAULT_ACTION_DIM]>,
     ) -> StepOutcome {
         let cfg = self.config;
+        // The policy chose this step's a^f seeing a healthy leg: masked, as the controller
+        // masks it while ẑ says healthy, even when the fault strikes now.
+        let fault = if self.pending.is_some() {
+            fault.map(|_| &[0.0; FAULT_ACTION_DIM])
+        } else {
+            fault
+        };
+        if let Some(p) = self.pending
+            && self.steps >= p.at_step
+        {
+            self.apply_leg_state(p.leg, p.state);
+            self.pending = None;
+        }
         self.actuator.set_actions(healthy, fault);
         let mut power = 0.0;
         for _ in 0..cfg.decimation {
@@ -318,5 +363,66 @@ mod tests {
             })
             .collect();
         assert!(seen.len() > 10, "{seen:?}");
+    }
+
+    fn residual(env: &LocomotionEnv) -> f32 {
+        let plan = env.actuator().plan();
+        plan.fault
+            .as_ref()
+            .unwrap()
+            .residual
+            .iter()
+            .map(|r| r.abs())
+            .sum()
+    }
+
+    #[test]
+    fn a_sudden_fault_strikes_at_its_step_and_masks_the_fault_policy_until_then() {
+        let config = EnvConfig {
+            faults: FaultSampling::Leg(Leg::HindRight),
+            sudden_faults: Some(crate::SuddenFaults {
+                share: 1.0,
+                onset_seconds: [0.1, 0.1],
+            }),
+            ..EnvConfig::default()
+        };
+        config.validate().unwrap();
+        let mut env = LocomotionEnv::new(config, 3).unwrap();
+        let mut only = [0.0; LegState::COUNT];
+        only[26] = 1.0;
+        env.set_leg_state_weights(Some(&only));
+        env.reset();
+        let pending = env.pending_fault().unwrap();
+        assert_eq!((pending.at_step, pending.leg), (5, Leg::HindRight));
+        assert_eq!(env.leg_state(), LegState::HEALTHY);
+        assert_eq!(env.episode_leg_state().index(), 26);
+        assert_eq!(env.fault_leg(), Some(Leg::HindRight));
+        let (healthy, fault) = ([0.0; HEALTHY_ACTION_DIM], [1.0; FAULT_ACTION_DIM]);
+        for _ in 0..5 {
+            env.step(&healthy, Some(&fault));
+            assert_eq!(env.leg_state(), LegState::HEALTHY);
+            assert_eq!(residual(&env), 0.0);
+        }
+        // The sixth step strikes; its a^f was chosen on a healthy leg, so it is still masked.
+        env.step(&healthy, Some(&fault));
+        assert_eq!(env.leg_state().index(), 26);
+        assert_eq!((env.pending_fault(), residual(&env)), (None, 0.0));
+        env.step(&healthy, Some(&fault));
+        assert!(residual(&env) > 0.0);
+        // Setting a leg by hand drops a pending fault.
+        env.reset();
+        assert!(env.pending_fault().is_some());
+        env.set_leg_state(Leg::HindRight, LegState::HEALTHY);
+        assert_eq!(env.pending_fault(), None);
+    }
+
+    #[test]
+    fn sudden_faults_need_phase_two() {
+        let config = EnvConfig {
+            sudden_faults: Some(crate::SuddenFaults::default()),
+            ..EnvConfig::default()
+        };
+        let e = config.validate().unwrap_err().to_string();
+        assert!(e.contains("sudden_faults") && e.contains("phase 2"), "{e}");
     }
 }

@@ -9,6 +9,7 @@ mod env;
 pub mod layout;
 pub mod mirror;
 mod reward;
+mod sudden;
 mod vec_env;
 
 pub use action::{FaultAction, healthy_modulation};
@@ -17,4 +18,5 @@ pub use command::{CommandRanges, VelocityCommand};
 pub use config::{EnvConfig, EnvConfigError, FaultSampling, Randomization};
 pub use env::{LocomotionEnv, StepOutcome};
 pub use reward::{RewardScales, RewardTerms};
+pub use sudden::{PendingFault, SuddenFaults};
 pub use vec_env::{EpisodeStats, VecEnv, VecStep};

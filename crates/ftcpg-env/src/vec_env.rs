@@ -14,7 +14,8 @@ pub struct EpisodeStats {
     pub fell: bool,
     /// RMS velocity-tracking error over the episode, v_x, v_y, ω_z.
     pub tracking_rmse: [f32; 3],
-    /// The reported leg's state when the episode ended.
+    /// The reported leg's state when the episode ended (with `[env.sudden_faults]`, the state
+    /// it drew even if it ended before the fault struck).
     pub leg_state: LegState,
     /// The leg phase 2 drew for this episode (`None` in phase 1).
     pub fault_leg: Option<Leg>,
@@ -129,7 +130,7 @@ impl VecEnv {
                     .expect("row of 24")
             });
             let outcome = env.step(h, f);
-            let leg = (env.leg_state(), env.fault_leg());
+            let leg = (env.episode_leg_state(), env.fault_leg());
             if outcome.terminated || outcome.truncated {
                 // The caller reads the next observation from the new episode.
                 env.reset();

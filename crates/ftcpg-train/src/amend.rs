@@ -5,9 +5,10 @@ use crate::config::{ConfigError, TrainConfig};
 /// What a resumed run may change: how long it trains, what it is shown, its step sizes (to
 /// fine-tune with smaller steps; the critic's own) and how many samples an iteration collects
 /// and learns from in how many minibatches (to fine-tune with less noisy gradients), the
-/// penalty for a fall, and whether robots see the discriminator's estimate; not its networks,
+/// penalty for a fall, whether robots see the discriminator's estimate and whether faults
+/// arrive mid-episode (to fine-tune a π^f for sudden faults); not its networks,
 /// its discounting (γ, λ), its epochs or its other rewards.
-pub const AMENDABLE: [&str; 13] = [
+pub const AMENDABLE: [&str; 14] = [
     "run.iterations",
     "run.num_envs",
     "ppo.steps_per_env",
@@ -21,6 +22,7 @@ pub const AMENDABLE: [&str; 13] = [
     "critic",
     "env.rewards.termination",
     "estimated_leg_state",
+    "env.sudden_faults",
 ];
 
 /// Dotted keys whose values differ between two TOML trees.
@@ -113,6 +115,21 @@ mod tests {
         assert_eq!(
             stored.amend(&amended).unwrap().env.rewards.termination,
             -5.0
+        );
+
+        let sudden = ftcpg_env::SuddenFaults::default();
+        amended.env.sudden_faults = Some(sudden);
+        assert_eq!(
+            stored.amend(&amended).unwrap().env.sudden_faults,
+            Some(sudden)
+        );
+        let from_toml =
+            TrainConfig::from_toml(&format!("{phase_two}[env.sudden_faults]\nshare = 0.3\n"))
+                .unwrap();
+        assert_eq!(from_toml.env.sudden_faults.unwrap().share, 0.3);
+        assert_eq!(
+            TrainConfig::from_toml(&from_toml.to_toml()).unwrap(),
+            from_toml
         );
 
         amended.ppo.epochs = 2;

@@ -5,7 +5,7 @@
 use ftcpg_control::{ControlError, Controller};
 use ftcpg_env::VelocityCommand;
 use ftcpg_robot::{JointId, JointKind, Leg, LegState, RobotSpec};
-use ftcpg_sim::{SimConfig, Simulation, TerrainKind};
+use ftcpg_sim::{SimConfig, Simulation, SplitMix64, TerrainKind};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -28,6 +28,50 @@ pub const RECOVERY_ERROR: f32 = 0.15;
 /// The error is averaged over this window first, so the gait's own sway does not count, s.
 const RECOVERY_WINDOW: f32 = 0.5;
 
+/// The sudden-fault protocol's onsets: robot r's fault strikes in command segment r mod 3 —
+/// while walking forward, sideways, turning — at this time plus a draw within
+/// [`ONSET_SPREAD_SECONDS`], s.
+pub const PROTOCOL_ONSETS: [f32; 3] = [3.0, 7.0, 12.0];
+/// One gait period at the CPG's 2 Hz: the draw puts onsets at every phase of the stride, s.
+pub const ONSET_SPREAD_SECONDS: f32 = 0.5;
+
+/// When a sudden fault strikes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FaultOnset {
+    /// Every robot at this time, s.
+    At(f32),
+    /// [`PROTOCOL_ONSETS`]: each robot in one command segment, at a gait phase of its own.
+    Protocol,
+}
+
+impl FaultOnset {
+    /// Seconds from the start at which robot `robot` of an evaluation with `seed` is struck;
+    /// the protocol's draw comes from a stream of its own per (seed, robot).
+    pub fn seconds(self, seed: u64, robot: usize) -> f32 {
+        match self {
+            FaultOnset::At(t) => t,
+            FaultOnset::Protocol => {
+                let key = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ robot as u64;
+                let mut rng = SplitMix64::new(key ^ 0x0F5E_70A5_E7D1_CE00);
+                PROTOCOL_ONSETS[robot % 3] + rng.range(0.0, ONSET_SPREAD_SECONDS)
+            }
+        }
+    }
+}
+
+impl std::fmt::Display for FaultOnset {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            FaultOnset::At(t) => write!(f, "at {t} s"),
+            FaultOnset::Protocol => write!(
+                f,
+                "robot r at {:?}[r mod 3] s + U[0, {ONSET_SPREAD_SECONDS}) s",
+                PROTOCOL_ONSETS
+            ),
+        }
+    }
+}
+
 /// What to evaluate.
 #[derive(Clone, Debug)]
 pub struct EvalSpec {
@@ -37,8 +81,8 @@ pub struct EvalSpec {
     pub leg: Leg,
     pub states: Vec<LegState>,
     pub terrain: TerrainKind,
-    /// Sudden faults (Section IV.B): the leg is healthy until this time, then takes its state.
-    pub fault_at: Option<f32>,
+    /// Sudden faults (Section IV.B): the leg is healthy until its onset, then takes its state.
+    pub onset: Option<FaultOnset>,
     /// A constant command instead of the protocol's schedule (e.g. 0.5 m/s forward).
     pub command: Option<VelocityCommand>,
 }
@@ -52,6 +96,8 @@ pub struct Recovery {
     /// Seconds from the fault to recovery, over the robots that recovered.
     pub mean_seconds: Option<f64>,
     pub median_seconds: Option<f64>,
+    /// The 95th percentile (nearest rank).
+    pub p95_seconds: Option<f64>,
     pub max_seconds: Option<f64>,
 }
 
@@ -97,6 +143,9 @@ pub struct EvalReport {
     pub robots_per_state: usize,
     pub seed: u64,
     pub terrain: String,
+    /// When sudden faults struck (absent: from the first step).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub onset: Option<String>,
     pub states: Vec<StateResult>,
     pub groups: Vec<GroupResult>,
     /// Over every evaluated state.
@@ -153,7 +202,8 @@ fn run_robot(
             sim.set_joint_health(JointId::new(spec.leg, kind), health);
         }
     };
-    if spec.fault_at.is_none() {
+    let onset = spec.onset.map(|o| o.seconds(spec.seed, robot));
+    if onset.is_none() {
         apply_faults(&mut sim);
     }
     controller.reset();
@@ -171,7 +221,7 @@ fn run_robot(
     let mut faulted_at = None;
     for k in 0..steps {
         let t = k as f32 * POLICY_DT;
-        if let Some(at) = spec.fault_at
+        if let Some(at) = onset
             && faulted_at.is_none()
             && t >= at
         {
@@ -241,6 +291,7 @@ fn recovery_of(runs: &[&RobotRun]) -> Recovery {
         robots: runs.len(),
         mean_seconds: (n > 0).then(|| times.iter().sum::<f64>() / n as f64),
         median_seconds: (n > 0).then(|| times[n / 2]),
+        p95_seconds: (n > 0).then(|| times[(95 * n).div_ceil(100) - 1]),
         max_seconds: times.last().copied(),
     }
 }
@@ -296,7 +347,7 @@ pub fn evaluate(
             state: state.to_string(),
             robots: p.0,
             figures: group(Some(state.num_faulty()), std::slice::from_ref(p)),
-            recovery: spec.fault_at.map(|_| {
+            recovery: spec.onset.map(|_| {
                 let runs: Vec<&RobotRun> = results
                     .iter()
                     .filter(|(s, _)| *s == k)
@@ -329,6 +380,7 @@ pub fn evaluate(
         robots_per_state: spec.robots,
         seed: spec.seed,
         terrain: spec.terrain.to_string(),
+        onset: spec.onset.map(|o| o.to_string()),
         states,
         groups,
         total: group(None, &per_state),
@@ -338,6 +390,44 @@ pub fn evaluate(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn protocol_onsets_fall_in_every_segment_at_spread_phases() {
+        let onsets: Vec<f32> = (0..300)
+            .map(|r| FaultOnset::Protocol.seconds(1000, r))
+            .collect();
+        for (r, t) in onsets.iter().enumerate() {
+            let base = PROTOCOL_ONSETS[r % 3];
+            assert!((base..base + ONSET_SPREAD_SECONDS).contains(t), "{r}: {t}");
+        }
+        // Spread over the whole gait period, and another seed draws other phases.
+        let phases: Vec<f32> = (0..300)
+            .map(|r| onsets[r] - PROTOCOL_ONSETS[r % 3])
+            .collect();
+        assert!(phases.iter().any(|p| *p < 0.1) && phases.iter().any(|p| *p > 0.4));
+        assert_ne!(FaultOnset::Protocol.seconds(1001, 0), onsets[0]);
+        assert_eq!(FaultOnset::At(5.0).seconds(3, 7), 5.0);
+    }
+
+    #[test]
+    fn recovery_percentiles_are_nearest_rank() {
+        let runs: Vec<RobotRun> = (1..=20)
+            .map(|k| RobotRun {
+                survived: true,
+                sq: [0.0; 3],
+                samples: 1,
+                recovery: (k <= 19).then_some(k as f32 * 0.1),
+                fall: None,
+            })
+            .collect();
+        let refs: Vec<&RobotRun> = runs.iter().collect();
+        let r = recovery_of(&refs);
+        assert_eq!((r.recovered, r.robots), (19, 20));
+        let close = |a: Option<f64>, b: f64| (a.unwrap() - b).abs() < 1e-6;
+        assert!(close(r.median_seconds, 1.0), "{:?}", r.median_seconds);
+        assert!(close(r.p95_seconds, 1.9), "{:?}", r.p95_seconds);
+        assert!(close(r.max_seconds, 1.9));
+    }
 
     #[test]
     fn the_command_schedule_is_the_papers() {

@@ -76,18 +76,19 @@ impl EvalReport {
         }
         if self.states.iter().any(|s| s.recovery.is_some()) {
             t += &format!(
-                "\n| leg state | recovered (error < {RECOVERY_ERROR} m/s) | mean s | median s | max s |\n|---|---|---|---|---|\n"
+                "\n| leg state | recovered (error < {RECOVERY_ERROR} m/s) | mean s | median s | 95th pct s | max s |\n|---|---|---|---|---|---|\n"
             );
             let secs = |v: Option<f64>| v.map_or("–".to_owned(), |v| format!("{v:.2}"));
             for s in &self.states {
                 if let Some(r) = &s.recovery {
                     t += &format!(
-                        "| {} | {}/{} | {} | {} | {} |\n",
+                        "| {} | {}/{} | {} | {} | {} | {} |\n",
                         s.state,
                         r.recovered,
                         r.robots,
                         secs(r.mean_seconds),
                         secs(r.median_seconds),
+                        secs(r.p95_seconds),
                         secs(r.max_seconds)
                     );
                 }

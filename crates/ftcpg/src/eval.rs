@@ -10,7 +10,7 @@ use ftcpg_env::VelocityCommand;
 use ftcpg_robot::{Leg, LegState, RobotSpec};
 use ftcpg_sim::TerrainKind;
 use ftcpg_train::checkpoint::write_atomic;
-use ftcpg_train::eval::{EvalSpec, evaluate, trace};
+use ftcpg_train::eval::{EvalSpec, FaultOnset, SEGMENT_SECONDS, evaluate, trace};
 
 use crate::model_dir::{load_network, serves_mirrored};
 
@@ -48,8 +48,12 @@ pub struct EvalArgs {
     #[arg(long)]
     pub no_fault_cpg: bool,
     /// Sudden faults: the leg is healthy until this many seconds, then takes each state.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "sudden")]
     pub fault_at: Option<f32>,
+    /// The sudden-fault protocol: robot r's fault strikes while walking forward, sideways or
+    /// turning (r mod 3: 3, 7 or 12 s) plus up to one gait period (0.5 s), drawn per robot.
+    #[arg(long)]
+    pub sudden: bool,
     /// A constant command vx,vy,wz instead of the protocol's schedule, e.g. 0.5,0,0.
     #[arg(long, value_parser = parse_command, allow_hyphen_values = true)]
     pub command: Option<VelocityCommand>,
@@ -198,13 +202,24 @@ pub fn eval(args: &EvalArgs) -> Result<()> {
             ("open-loop CPG trot".to_owned(), Box::new(make))
         }
     };
+    if let Some(at) = args.fault_at
+        && !(at.is_finite() && (0.0..3.0 * SEGMENT_SECONDS).contains(&at))
+    {
+        bail!(
+            "--fault-at {at} must be a time within the evaluation's {} s",
+            3.0 * SEGMENT_SECONDS
+        );
+    }
     let eval_spec = EvalSpec {
         robots: args.robots,
         seed: args.seed,
         leg: args.leg,
         states,
         terrain: args.terrain,
-        fault_at: args.fault_at,
+        onset: match (args.sudden, args.fault_at) {
+            (true, _) => Some(FaultOnset::Protocol),
+            (false, at) => at.map(FaultOnset::At),
+        },
         command: args.command,
     };
     if args.plot.is_some() && eval_spec.states.len() > 8 {

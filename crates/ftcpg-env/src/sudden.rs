@@ -1,0 +1,133 @@
+//! Faults that strike mid-episode (beyond the paper, whose phase 2 draws the leg state at the
+//! start): a share of phase-2 episodes walk healthy, then get the leg state they drew.
+
+use ftcpg_robot::{Leg, LegState};
+use ftcpg_sim::SplitMix64;
+use serde::{Deserialize, Serialize};
+
+use crate::config::EnvConfigError;
+
+/// `[env.sudden_faults]`: which episodes start healthy, and when their fault arrives. Until it
+/// does, a^f is masked (zero), as the FT-CPG controller masks it while ẑ says healthy.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SuddenFaults {
+    /// Share of phase-2 episodes (with a faulty state drawn) whose fault arrives mid-episode.
+    pub share: f32,
+    /// [earliest, latest] onset, seconds into the episode, drawn uniformly; a policy step's
+    /// resolution (20 ms) covers every phase of a 2 Hz gait.
+    pub onset_seconds: [f32; 2],
+}
+
+impl Default for SuddenFaults {
+    fn default() -> Self {
+        Self {
+            share: 0.5,
+            onset_seconds: [1.0, 15.0],
+        }
+    }
+}
+
+/// A drawn fault that has not struck yet.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PendingFault {
+    /// The policy step (counted from the episode's start) at which it strikes.
+    pub at_step: u32,
+    pub leg: Leg,
+    pub state: LegState,
+}
+
+impl SuddenFaults {
+    pub fn validate(&self, episode_seconds: f32) -> Result<(), EnvConfigError> {
+        let range = |name, value: String, reason| EnvConfigError::Range {
+            name,
+            value,
+            reason,
+        };
+        if !(0.0..=1.0).contains(&self.share) {
+            return Err(range(
+                "sudden_faults.share",
+                self.share.to_string(),
+                "must be a share within [0, 1]",
+            ));
+        }
+        let [lo, hi] = self.onset_seconds;
+        if !(lo.is_finite() && hi.is_finite() && 0.0 <= lo && lo <= hi && hi < episode_seconds) {
+            return Err(range(
+                "sudden_faults.onset_seconds",
+                format!("[{lo}, {hi}]"),
+                "needs 0 <= earliest <= latest < episode_seconds",
+            ));
+        }
+        Ok(())
+    }
+
+    /// Whether an episode that drew `state` on `leg` gets it later, and at which policy step.
+    /// A healthy draw has nothing to strike and draws nothing.
+    pub fn draw(
+        &self,
+        rng: &mut SplitMix64,
+        leg: Leg,
+        state: LegState,
+        policy_dt: f32,
+    ) -> Option<PendingFault> {
+        if state.num_faulty() == 0 || rng.next_f32() >= self.share {
+            return None;
+        }
+        let [lo, hi] = self.onset_seconds;
+        let seconds = if hi > lo { rng.range(lo, hi) } else { lo };
+        let at_step = libm::roundf(seconds / policy_dt) as u32;
+        Some(PendingFault {
+            at_step,
+            leg,
+            state,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn draws_follow_the_share_and_stay_in_the_window() {
+        let sudden = SuddenFaults {
+            share: 0.25,
+            onset_seconds: [2.0, 4.0],
+        };
+        let mut rng = SplitMix64::new(7);
+        let state = LegState::from_index(26).unwrap();
+        let drawn: Vec<_> = (0..4000)
+            .filter_map(|_| sudden.draw(&mut rng, Leg::HindRight, state, 0.02))
+            .collect();
+        let share = drawn.len() as f32 / 4000.0;
+        assert!((0.22..0.28).contains(&share), "{share}");
+        assert!(drawn.iter().all(|p| (100..=200).contains(&p.at_step)));
+        assert!(
+            drawn
+                .iter()
+                .all(|p| p.leg == Leg::HindRight && p.state == state)
+        );
+        assert_eq!(
+            sudden.draw(&mut rng, Leg::HindRight, LegState::HEALTHY, 0.02),
+            None
+        );
+    }
+
+    #[test]
+    fn bad_settings_are_named() {
+        let bad_share = SuddenFaults {
+            share: 1.5,
+            ..SuddenFaults::default()
+        };
+        let e = bad_share.validate(20.0).unwrap_err().to_string();
+        assert!(e.contains("sudden_faults.share"), "{e}");
+        let late = SuddenFaults {
+            onset_seconds: [1.0, 25.0],
+            ..SuddenFaults::default()
+        };
+        let e = late.validate(20.0).unwrap_err().to_string();
+        assert!(e.contains("sudden_faults.onset_seconds"), "{e}");
+        assert!(SuddenFaults::default().validate(20.0).is_ok());
+    }
+}
