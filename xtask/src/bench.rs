@@ -9,7 +9,7 @@ use crate::tasks::{ensure_wasm_targets, output, root, run};
 /// µs per step of the reference trot from the `scenario` example, natively or in wasm.
 fn scenario_us(wasm: bool) -> Result<f64> {
     let text = if wasm {
-        let runner = root().join("xtask/js/wasi-run.mjs");
+        let runner = root().join("tests/wasi/wasi-run.mjs");
         let module = root().join("target/wasm32-wasip1/release/examples/scenario.wasm");
         output(
             "node",

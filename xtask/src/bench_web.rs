@@ -22,7 +22,7 @@ pub fn bench_web() -> Result<()> {
         &["--web-dir", web],
     )?;
     let status = Command::new("node")
-        .arg(root().join("xtask/js/bench-web.mjs"))
+        .arg(root().join("tests/browser/bench-web.mjs"))
         .arg(server.url())
         .arg(&dir)
         .env("FTCPG_TOOLS", tools())

@@ -145,7 +145,7 @@ pub fn browser_tests() -> Result<u64> {
     let artifacts = root().join("target/artifacts");
     std::fs::create_dir_all(&artifacts)?;
     let shot = artifacts.join("playground.png");
-    let script = root().join("xtask/js/e2e.mjs");
+    let script = root().join("tests/browser/e2e.mjs");
     let url = server.url();
     let status = Command::new("node")
         .arg(&script)

@@ -141,7 +141,7 @@ pub fn wasm_check() -> Result<()> {
         ("ftcpg-control", "ft_cpg_scenario"),
     ] {
         let wasm = build_wasi_example(package, example)?;
-        let runner = root().join("xtask/js/wasi-run.mjs");
+        let runner = root().join("tests/wasi/wasi-run.mjs");
         run(
             "node",
             &[

@@ -73,9 +73,14 @@ pub fn build_web(optimize: bool) -> Result<PathBuf> {
         ),
         None => {}
     }
-    let page = root().join("crates/ftcpg-app/web/index.html");
-    std::fs::copy(&page, out.join("index.html"))
-        .with_context(|| format!("cannot copy {}", page.display()))?;
+    let page = root().join("web/index.html");
+    let html = std::fs::read_to_string(&page)
+        .with_context(|| format!("cannot read {}", page.display()))?;
+    let html = page_for_bundle(&html).with_context(|| page.display().to_string())?;
+    std::fs::write(out.join("index.html"), html).context("cannot write the bundle's page")?;
+    let boot = root().join("web/boot.js");
+    std::fs::copy(&boot, out.join("boot.js"))
+        .with_context(|| format!("cannot copy {}", boot.display()))?;
     let size = std::fs::metadata(&bg).map(|m| m.len()).unwrap_or(0);
     eprintln!(
         "web bundle in {} ({:.1} MB wasm)",
@@ -83,6 +88,41 @@ pub fn build_web(optimize: bool) -> Result<PathBuf> {
         size as f64 / 1e6
     );
     Ok(out)
+}
+
+/// The start of the page's tag from which Trunk builds the crate.
+const TRUNK_RUST_TAG: &str = "<link data-trunk rel=\"rust\"";
+
+/// What stands in for Trunk's loader in the bundle: the same initialiser (`web/boot.js`),
+/// called through the same steps Trunk takes.
+const LOADER: &str = r#"<script type="module">
+    import init, * as bindings from "./ftcpg_app.js";
+    import initializer from "./boot.js";
+    const hooks = initializer();
+    hooks.onStart?.();
+    try {
+      await init();
+      window.wasmBindings = bindings;
+      hooks.onSuccess?.();
+      dispatchEvent(new CustomEvent("TrunkApplicationStarted"));
+    } catch (e) {
+      hooks.onFailure?.(e);
+    }
+  </script>"#;
+
+/// `web/index.html` for the bundle: its Trunk tag replaced by [`LOADER`].
+fn page_for_bundle(html: &str) -> Result<String> {
+    let Some(start) = html.find(TRUNK_RUST_TAG) else {
+        bail!("the page has no {TRUNK_RUST_TAG} …> tag to put the loader in");
+    };
+    let Some(len) = html[start..].find('>') else {
+        bail!("the page's {TRUNK_RUST_TAG} tag is not closed");
+    };
+    Ok(format!(
+        "{}{LOADER}{}",
+        &html[..start],
+        &html[start + len + 1..]
+    ))
 }
 
 /// Builds the bundle and a release `ftcpg`, then runs `ftcpg serve` with them from the
@@ -122,4 +162,20 @@ pub fn serve(args: &[String]) -> Result<()> {
         bail!("ftcpg serve stopped ({status})");
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_bundles_page_loads_the_one_initialiser_in_place_of_trunks_tag() {
+        let html = std::fs::read_to_string(root().join("web/index.html")).unwrap();
+        let page = page_for_bundle(&html).unwrap();
+        assert!(!page.contains("data-trunk"), "{page}");
+        assert!(page.contains("import initializer from \"./boot.js\""));
+        assert!(page.contains("<canvas id=\"ftcpg-canvas\""));
+        assert!(page_for_bundle("<html></html>").is_err());
+        assert!(page_for_bundle("<link data-trunk rel=\"rust\" href=").is_err());
+    }
 }

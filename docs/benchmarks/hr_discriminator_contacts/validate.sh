@@ -2,7 +2,7 @@
 # Validation only (--seed 0: terrains 0..399; the test seed 1000 uses 1000..1099): HR's shipped
 # pi^f with each discriminator, (2,2,2) x 400 robots and all 27 states x 40.
 set -euo pipefail
-cd /work/main
+cd "$(dirname "$0")/../../.."
 B=target/release/ftcpg
 O=${OUT:-/tmp/disc_val}
 mkdir -p $O

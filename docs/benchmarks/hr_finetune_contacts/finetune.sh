@@ -11,7 +11,7 @@
 #   curriculum.json with zero counts at iteration 11853 (the saved counts were of 11863)
 # then run as: STEP=150 END=20000 bash finetune.sh
 set -euo pipefail
-cd /work/main
+cd "$(dirname "$0")/../../.."
 R=runs/fault_HR_contacts
 B=target/release/ftcpg
 step=${STEP:-150}

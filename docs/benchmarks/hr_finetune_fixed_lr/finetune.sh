@@ -4,7 +4,7 @@
 # says); each chunk scored on validation terrains only
 # (--seed 0): (2,2,2) x 100 robots and all 27 states x 20.
 set -euo pipefail
-cd /work/main
+cd "$(dirname "$0")/../../.."
 R=/tmp/hr_ft
 B=target/release/ftcpg
 step=${STEP:-150}

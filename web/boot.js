@@ -1,6 +1,8 @@
-// Trunk's initializer. Trunk calls onSuccess with the raw wasm exports and only then publishes
-// the JS bindings as window.wasmBindings, announced by "TrunkApplicationStarted": start the
-// playground there, as index.html does for `cargo xtask serve`.
+// The playground's initialiser, in Trunk's initializer shape: Trunk calls onStart, loads the
+// wasm, publishes the JS bindings as window.wasmBindings and announces
+// "TrunkApplicationStarted"; `cargo xtask build-web`'s loader does the same steps. The page
+// starts there and installs the test hook `window.ftcpg` (its methods: crates/ftcpg-app/src/web.rs;
+// the canvas id differs from the hook's name because ids become window properties).
 export default function initializer() {
   const status = () => document.getElementById("status");
   const fail = (e) => {
@@ -16,9 +18,7 @@ export default function initializer() {
     onStart: () => {
       addEventListener("TrunkApplicationStarted", async () => {
         try {
-          const handle = await window.wasmBindings.start("ftcpg-canvas");
-          // The test hook, as in index.html.
-          window.ftcpg = handle;
+          window.ftcpg = await window.wasmBindings.start("ftcpg-canvas");
           status()?.remove();
           document.getElementById("ftcpg-canvas").focus();
         } catch (e) {
