@@ -131,6 +131,8 @@ pub struct GroupResult {
     pub faulty_joints: Option<usize>,
     pub states: usize,
     pub survival_pct: f64,
+    /// The 95 % Wilson score interval of the survival share, in percent.
+    pub survival_ci95_pct: [f64; 2],
     /// RMSE of v_x, v_y (m/s) and ω_z (rad/s), pooled over robots while they stand.
     pub rmse: [f64; 3],
     pub rmse_avg: f64,
@@ -296,6 +298,22 @@ fn recovery_of(runs: &[&RobotRun]) -> Recovery {
     }
 }
 
+/// The 95 % Wilson score interval of `successes` in `n` trials, in percent ([0, 100] for none).
+pub fn wilson_interval_pct(successes: usize, n: usize) -> [f64; 2] {
+    if n == 0 {
+        return [0.0, 100.0];
+    }
+    const Z: f64 = 1.959_963_984_540_054;
+    let (n, p) = (n as f64, successes as f64 / n as f64);
+    let denominator = 1.0 + Z * Z / n;
+    let centre = (p + Z * Z / (2.0 * n)) / denominator;
+    let half = Z * (p * (1.0 - p) / n + Z * Z / (4.0 * n * n)).sqrt() / denominator;
+    [
+        100.0 * (centre - half).max(0.0),
+        100.0 * (centre + half).min(1.0),
+    ]
+}
+
 fn group(faulty_joints: Option<usize>, parts: &[(usize, usize, [f64; 3], usize)]) -> GroupResult {
     let robots: usize = parts.iter().map(|p| p.0).sum();
     let survived: usize = parts.iter().map(|p| p.1).sum();
@@ -307,6 +325,7 @@ fn group(faulty_joints: Option<usize>, parts: &[(usize, usize, [f64; 3], usize)]
         faulty_joints,
         states: parts.len(),
         survival_pct: 100.0 * survived as f64 / robots.max(1) as f64,
+        survival_ci95_pct: wilson_interval_pct(survived, robots),
         rmse,
         rmse_avg: rmse.iter().sum::<f64>() / 3.0,
     }
@@ -407,6 +426,20 @@ mod tests {
         assert!(phases.iter().any(|p| *p < 0.1) && phases.iter().any(|p| *p > 0.4));
         assert_ne!(FaultOnset::Protocol.seconds(1001, 0), onsets[0]);
         assert_eq!(FaultOnset::At(5.0).seconds(3, 7), 5.0);
+    }
+
+    #[test]
+    fn survival_intervals_are_wilsons() {
+        // 100/100: the lower end is n / (n + z²); 97/100 as published Wilson tables give it.
+        let [lo, hi] = wilson_interval_pct(97, 100);
+        assert!(
+            (lo - 91.548).abs() < 0.01 && (hi - 98.975).abs() < 0.01,
+            "{lo} {hi}"
+        );
+        let [lo, hi] = wilson_interval_pct(100, 100);
+        assert!((lo - 96.301).abs() < 0.01 && hi == 100.0, "{lo} {hi}");
+        assert_eq!(wilson_interval_pct(0, 0), [0.0, 100.0]);
+        assert_eq!(wilson_interval_pct(0, 10)[0], 0.0);
     }
 
     #[test]

@@ -1,6 +1,6 @@
 //! Tables I and II (and the falls and recovery tables) of an [`EvalReport`] in Markdown.
 
-use crate::eval::{EvalReport, Fall, RECOVERY_ERROR};
+use crate::eval::{EvalReport, Fall, GroupResult, RECOVERY_ERROR};
 
 /// Falls counted by what the robot was told: standing, or the command's largest component
 /// (in its own unit) and its sign: v_x +, v_x −, v_y +, v_y −, ω_z +, ω_z −.
@@ -26,37 +26,34 @@ impl EvalReport {
     /// Tables I and II in Markdown: one row per group of faulty joints, then per state.
     pub fn markdown(&self) -> String {
         let mut t = format!(
-            "{} — leg {}, {} robots per state, terrain {}, seed {}\n\n| faulty joints | states | survival % | RMSE v_x | RMSE v_y | RMSE ω_z | RMSE avg |\n|---|---|---|---|---|---|---|\n",
-            self.controller, self.leg, self.robots_per_state, self.terrain, self.seed
+            "{} — leg {}, {} robots per state, terrain {}, seed {}{}\n\n| faulty joints | states | survival % | 95 % CI | RMSE v_x | RMSE v_y | RMSE ω_z | RMSE avg |\n|---|---|---|---|---|---|---|---|\n",
+            self.controller,
+            self.leg,
+            self.robots_per_state,
+            self.terrain,
+            self.seed,
+            self.onset
+                .as_ref()
+                .map_or(String::new(), |o| format!(", sudden faults {o}"))
         );
-        let row = |label: String, states: usize, g_surv: f64, r: [f64; 3], avg: f64| {
+        let row = |label: String, g: &GroupResult| {
+            let [lo, hi] = g.survival_ci95_pct;
             format!(
-                "| {label} | {states} | {g_surv:.2} | {:.4} | {:.4} | {:.4} | {avg:.4} |\n",
-                r[0], r[1], r[2]
+                "| {label} | {} | {:.2} | {lo:.1}–{hi:.1} | {:.4} | {:.4} | {:.4} | {:.4} |\n",
+                g.states, g.survival_pct, g.rmse[0], g.rmse[1], g.rmse[2], g.rmse_avg
             )
         };
         for g in &self.groups {
-            t += &row(
-                g.faulty_joints.map_or("all".into(), |k| k.to_string()),
-                g.states,
-                g.survival_pct,
-                g.rmse,
-                g.rmse_avg,
-            );
+            t += &row(g.faulty_joints.map_or("all".into(), |k| k.to_string()), g);
         }
-        t += &row(
-            "all".into(),
-            self.total.states,
-            self.total.survival_pct,
-            self.total.rmse,
-            self.total.rmse_avg,
-        );
+        t += &row("all".into(), &self.total);
         if self.states.len() > 1 {
-            t += "\n| leg state | survival % | RMSE v_x | RMSE v_y | RMSE ω_z | RMSE avg |\n|---|---|---|---|---|---|\n";
+            t += "\n| leg state | survival % | 95 % CI | RMSE v_x | RMSE v_y | RMSE ω_z | RMSE avg |\n|---|---|---|---|---|---|---|\n";
             for s in &self.states {
                 let f = &s.figures;
+                let [lo, hi] = f.survival_ci95_pct;
                 t += &format!(
-                    "| {} | {:.2} | {:.4} | {:.4} | {:.4} | {:.4} |\n",
+                    "| {} | {:.2} | {lo:.1}–{hi:.1} | {:.4} | {:.4} | {:.4} | {:.4} |\n",
                     s.state, f.survival_pct, f.rmse[0], f.rmse[1], f.rmse[2], f.rmse_avg
                 );
             }
