@@ -108,11 +108,7 @@ impl LocomotionEnv {
                 .config
                 .sudden_faults
                 .and_then(|s| s.draw(&mut self.rng, leg, state, self.config.policy_dt()));
-            let now = if self.pending.is_some() {
-                LegState::HEALTHY
-            } else {
-                state
-            };
+            let now = self.pending.map_or(state, |_| LegState::HEALTHY);
             self.apply_leg_state(leg, now);
         }
     }
