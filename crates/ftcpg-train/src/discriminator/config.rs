@@ -42,6 +42,12 @@ pub struct DiscriminatorSettings {
     /// Share of episodes that start healthy and get their leg state at a random time, so the
     /// windows also cover the moment a fault appears.
     pub sudden_fraction: f32,
+    /// Each epoch shows every step within `onset_steps` of its leg state taking effect (the
+    /// episode's start or a sudden fault) `onset_repeats` times: those windows decide whether
+    /// the robot survives, yet they are a few percent of the recorded steps. 1: once, like
+    /// every other step.
+    pub onset_steps: u32,
+    pub onset_repeats: u32,
     /// After this many epochs, record more data with the encoder itself in the loop (π^f sees
     /// its ẑ and the mask follows it, as in FT-CPG) and train on both from then on; 0: never.
     /// Oracle-masked data alone never shows the states a wrong ẑ leads to.
@@ -64,6 +70,8 @@ impl Default for DiscriminatorSettings {
             train_steps: 400_000,
             validation_steps: 60_000,
             sudden_fraction: 0.5,
+            onset_steps: 50,
+            onset_repeats: 1,
             on_policy_after_epochs: 0,
             on_policy_train_steps: 0,
             on_policy_validation_steps: 0,
@@ -153,6 +161,18 @@ impl DiscriminatorConfig {
                 d.sudden_fraction.to_string(),
                 (0.0..=1.0).contains(&d.sudden_fraction),
                 "must be within 0–1",
+            ),
+            (
+                "discriminator.onset_steps",
+                d.onset_steps.to_string(),
+                (1..=10_000).contains(&d.onset_steps),
+                "must be within 1–10000 policy steps",
+            ),
+            (
+                "discriminator.onset_repeats",
+                d.onset_repeats.to_string(),
+                (1..=64).contains(&d.onset_repeats),
+                "must be within 1–64",
             ),
             (
                 "discriminator.on_policy_after_epochs",
@@ -266,6 +286,11 @@ mod tests {
         );
         let err = error(format!("[run]\nname = \"../x\"\n{base}"));
         assert!(err.starts_with("bad config: run.name = '../x':"), "{err}");
+        let err = error(base.replace("[discriminator]", "[discriminator]\nonset_repeats = 0"));
+        assert!(
+            err.starts_with("bad config: discriminator.onset_repeats = 0:"),
+            "{err}"
+        );
         let err = error("[discriminator]\n".into());
         assert!(err.starts_with("bad config: env.faults = none:"), "{err}");
     }

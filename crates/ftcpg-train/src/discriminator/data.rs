@@ -81,6 +81,16 @@ impl LegStateData {
         }
     }
 
+    /// One epoch's steps before shuffling: every step once, and those recorded fewer than
+    /// `onset_steps` after their leg state took effect `repeats` times in all.
+    pub fn epoch_steps(&self, onset_steps: u32, repeats: u32) -> Vec<usize> {
+        let mut steps: Vec<usize> = (0..self.len()).collect();
+        for _ in 1..repeats {
+            steps.extend((0..self.len()).filter(|&i| self.since_change[i] < onset_steps));
+        }
+        steps
+    }
+
     /// Appends `other`'s episodes after these.
     pub fn append(&mut self, mut other: LegStateData) {
         let offset = self.len() as u32;
@@ -238,4 +248,23 @@ pub fn record(
         data.append(part?);
     }
     Ok(data)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_epoch_repeats_only_the_steps_near_an_onset() {
+        let data = LegStateData {
+            since_change: vec![0, 1, 2, 3, 0, 1],
+            states: vec![0; 6],
+            ..LegStateData::default()
+        };
+        assert_eq!(data.epoch_steps(2, 1), vec![0, 1, 2, 3, 4, 5]);
+        assert_eq!(
+            data.epoch_steps(2, 3),
+            vec![0, 1, 2, 3, 4, 5, 0, 1, 4, 5, 0, 1, 4, 5]
+        );
+    }
 }

@@ -265,7 +265,9 @@ impl DiscriminatorRun {
             .append(true)
             .open(&metrics_path)
             .map_err(io_error(&metrics_path))?;
-        let mut batches = train.len().div_ceil(d.batch_size);
+        let epoch_steps = |train: &LegStateData| train.epoch_steps(d.onset_steps, d.onset_repeats);
+        let mut steps = epoch_steps(&train);
+        let mut batches = steps.len().div_ceil(d.batch_size);
         let mut on_policy = false;
         let mut cache = EncoderCache::default();
         let mut grad = vec![0.0; self.state.encoder.params.len()];
@@ -314,7 +316,8 @@ impl DiscriminatorRun {
                     &mut progress,
                 )?;
                 validation.append(extra);
-                batches = train.len().div_ceil(d.batch_size);
+                steps = epoch_steps(&train);
+                batches = steps.len().div_ceil(d.batch_size);
                 on_policy = true;
             }
             // The epoch's order depends only on the seed and the epoch, so a resumed run
@@ -323,7 +326,7 @@ impl DiscriminatorRun {
                 self.config.run.seed
                     ^ (u64::from(self.state.epoch) + 1).wrapping_mul(0xD1B5_4A32_D192_ED03),
             );
-            let mut order: Vec<usize> = (0..train.len()).collect();
+            let mut order = steps.clone();
             for i in (1..order.len()).rev() {
                 order.swap(i, rng.below(i as u64 + 1) as usize);
             }
