@@ -98,6 +98,23 @@ try {
   }
   console.log("e2e: FT-CPG guarded FR through the mirror, then FL again");
 
+  // A sudden fault: armed from a healthy stand, it strikes when the FL foot next lands.
+  await page.evaluate(() => window.ftcpg.reset());
+  await page.waitForFunction(() => window.ftcpg.state().joints.every((j) => j.health === "healthy"),
+    null, { timeout: 10_000 });
+  const refused = await page.evaluate(() => {
+    try { window.ftcpg.suddenFault("FL", "000"); return null; } catch (e) { return String(e); }
+  });
+  if (!refused || !refused.includes("no faulty joint")) fail(`a healthy sudden fault was not refused: ${refused}`);
+  await page.evaluate(() => window.ftcpg.suddenFault("FL", "002"));
+  await page.waitForFunction(() => { const s = window.ftcpg.state().sudden; return s && s.phase !== "armed"; },
+    null, { timeout: 20_000 }).catch(async () => fail(`the sudden fault never struck: ${JSON.stringify((await state()).sudden)}`));
+  s = await state();
+  const calfHealth = s.joints.find((j) => j.name === "FL_calf").health;
+  if (calfHealth !== "power loss") fail(`the sudden fault left the FL calf ${calfHealth}`);
+  console.log(`e2e: a sudden FL calf power loss struck at ${s.sudden.struck_at.toFixed(2)} s (${s.sudden.phase})`);
+  await page.evaluate(() => window.ftcpg.reset());
+
   // The page is a client of the server that serves it: it lists the registered models and
   // loads one into the simulation.
   await page.waitForFunction(() => window.ftcpg.state().server_models >= 3, null, { timeout: 30_000 });

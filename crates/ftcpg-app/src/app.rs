@@ -147,6 +147,9 @@ impl PlaygroundApp {
                     self.playground.set_joint_health(id, health)
                 }
                 HookRequest::CycleJoint(id) => self.playground.cycle_joint(id),
+                HookRequest::ArmSuddenFault(leg, state) => {
+                    self.playground.arm_sudden_fault(leg, state);
+                }
                 HookRequest::SetController(choice) => {
                     if let Err(e) = self.playground.set_controller(choice) {
                         self.playground.message = Some(e);

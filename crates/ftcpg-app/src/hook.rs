@@ -1,11 +1,11 @@
 //! A small read-only window onto the app for tests and scripts (`window.ftcpg` on the web):
 //! base pose, command, joint states and where each joint is on screen; plus a few requests.
 
-use ftcpg_robot::{JointHealth, JointId, Leg};
+use ftcpg_robot::{JointHealth, JointId, Leg, LegState};
 use serde::Serialize;
 
 use crate::app::{PlaygroundApp, health_name};
-use crate::playground::{ControllerChoice, TickCost};
+use crate::playground::{ControllerChoice, SuddenFault, SuddenPhase, TickCost};
 use crate::server_client::{FollowedJob, RemoteModel};
 
 /// What the app did last frame.
@@ -44,6 +44,39 @@ pub struct Snapshot {
     /// The joint under the mouse pointer, if any.
     pub hovered: Option<String>,
     pub joints: Vec<JointSnapshot>,
+    /// The last sudden fault armed since the last reset.
+    pub sudden: Option<SuddenSnapshot>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct SuddenSnapshot {
+    pub leg: String,
+    /// As "(0, 0, 2)".
+    pub state: String,
+    /// "armed", "struck", "recovered" or "fell".
+    pub phase: &'static str,
+    /// Simulated time it struck, s.
+    pub struck_at: Option<f64>,
+    /// Seconds from the fault until the robot tracked again, or until it fell.
+    pub after_s: Option<f32>,
+}
+
+impl SuddenSnapshot {
+    fn of(s: &SuddenFault) -> Self {
+        let (phase, struck_at, after_s) = match s.phase {
+            SuddenPhase::Armed { .. } => ("armed", None, None),
+            SuddenPhase::Struck { at } => ("struck", Some(at), None),
+            SuddenPhase::Recovered { at, after } => ("recovered", Some(at), Some(after)),
+            SuddenPhase::Fell { at, after } => ("fell", Some(at), Some(after)),
+        };
+        SuddenSnapshot {
+            leg: s.leg.to_string(),
+            state: s.state.to_string(),
+            phase,
+            struck_at,
+            after_s,
+        }
+    }
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -144,6 +177,7 @@ impl Snapshot {
                     screen,
                 })
                 .collect(),
+            sudden: p.sudden_fault().map(SuddenSnapshot::of),
         }
     }
 }
@@ -153,6 +187,8 @@ impl Snapshot {
 pub enum HookRequest {
     SetJointHealth(JointId, JointHealth),
     CycleJoint(JointId),
+    /// Break the leg's joints to this state at its next touchdown (the Sudden fault section).
+    ArmSuddenFault(Leg, LegState),
     Reset,
     SetController(ControllerChoice),
     /// The leg FT-CPG guards (its models' leg or, mirrored, the other side's).
@@ -186,6 +222,19 @@ impl TestHook {
             .map_err(|e: ftcpg_robot::ParseJointError| e.to_string())?;
         let health: JointHealth = state.parse()?;
         self.requests.push(HookRequest::SetJointHealth(id, health));
+        Ok(())
+    }
+
+    /// Parses "FL" and a leg state like "002" or "(0, 0, 2)" into a sudden-fault request.
+    pub fn request_sudden_fault(&mut self, leg: &str, state: &str) -> Result<(), String> {
+        let leg: Leg = leg
+            .parse()
+            .map_err(|e: ftcpg_robot::ParseJointError| e.to_string())?;
+        let state: LegState = state.parse()?;
+        if state.is_healthy() {
+            return Err(format!("leg state {state} has no faulty joint"));
+        }
+        self.requests.push(HookRequest::ArmSuddenFault(leg, state));
         Ok(())
     }
 

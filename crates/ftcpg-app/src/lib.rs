@@ -21,6 +21,7 @@ pub mod scene;
 pub mod server_client;
 pub mod server_panel;
 pub mod settings;
+pub mod sudden_panel;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 

@@ -24,6 +24,7 @@ pub enum PlotTab {
 pub struct PanelState {
     pub tab: PlotTab,
     pub show_lab: bool,
+    pub sudden: crate::sudden_panel::SuddenChoice,
 }
 
 pub fn color_of(h: JointHealth) -> Color32 {
@@ -169,6 +170,8 @@ pub fn left_panel(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
                         ui.label(health_name(h));
                     }
                 });
+                ui.separator();
+                crate::sudden_panel::sudden_section(ui, p, &mut app.panels.sudden);
                 if let (Some((estimate, probabilities)), Some(leg)) =
                     (p.leg_estimate(), p.guarded_leg())
                 {

@@ -10,6 +10,9 @@ use ftcpg_robot::{JointHealth, JointId, JointKind, Leg, LegState, RobotSpec};
 use ftcpg_sim::{SimConfig, Simulation, SplitMix64, TerrainKind};
 
 mod guard;
+mod sudden;
+
+pub use sudden::{SuddenFault, SuddenPhase};
 
 use crate::history::History;
 use crate::models::Models;
@@ -67,6 +70,8 @@ pub struct Playground {
     pub history: History,
     /// FT-CPG guards the mirror image of its models' leg (FR with FL's models).
     guard_mirrored: bool,
+    /// The last sudden fault the user armed, until the next reset.
+    sudden: Option<SuddenFault>,
     /// The last problem worth telling the user (a model that failed to run, say).
     pub message: Option<String>,
 }
@@ -114,6 +119,7 @@ impl Playground {
             rng: SplitMix64::new(0x5eed),
             history: History::default(),
             guard_mirrored: false,
+            sudden: None,
             message: None,
         };
         // The bundled models were checked when they were loaded.
@@ -198,6 +204,7 @@ impl Playground {
         self.target_command = VelocityCommand::default();
         self.accumulator = 0.0;
         self.history = History::default();
+        self.sudden = None;
         self.message = None;
     }
 
@@ -226,9 +233,28 @@ impl Playground {
         // Leg states 1..27 are the 26 with at least one fault.
         let index = 1 + self.rng.below(26) as usize;
         let state = LegState::from_index(index).expect("index below 27");
+        self.set_leg_state(leg, state);
+    }
+
+    fn set_leg_state(&mut self, leg: Leg, state: LegState) {
         for (kind, health) in JointKind::ALL.into_iter().zip(state.0) {
             self.sim.set_joint_health(JointId::new(leg, kind), health);
         }
+    }
+
+    /// Breaks `leg`'s joints to `state` when its foot next touches down, and times the
+    /// recovery from then on; replaces a sudden fault armed before.
+    pub fn arm_sudden_fault(&mut self, leg: Leg, state: LegState) {
+        let policy_dt = self.policy_dt();
+        self.sudden = Some(SuddenFault::arm(leg, state, self.sim.sensors(), policy_dt));
+    }
+
+    pub fn sudden_fault(&self) -> Option<&SuddenFault> {
+        self.sudden.as_ref()
+    }
+
+    fn policy_dt(&self) -> f32 {
+        DECIMATION as f32 * self.sim.config().dt
     }
 
     pub fn clear_faults(&mut self) {
@@ -279,7 +305,17 @@ impl Playground {
     }
 
     fn physics_step(&mut self) {
+        if let Some(sudden) = &mut self.sudden
+            && sudden.strikes_now(self.sim.sensors())
+        {
+            let (leg, state) = (sudden.leg, sudden.state);
+            self.set_leg_state(leg, state);
+        }
         if self.sim.steps().is_multiple_of(DECIMATION) {
+            let policy_dt = self.policy_dt();
+            if let Some(sudden) = &mut self.sudden {
+                sudden.observe(self.command, self.sim.sensors(), policy_dt);
+            }
             self.follow_target_command();
             let command = self.command;
             let controller = self.controller.get_mut();

@@ -30,12 +30,14 @@ impl WebHandle {
     /// Sets a joint's health ("FL_calf", "healthy" | "lock" | "power") from the next frame.
     #[wasm_bindgen(js_name = setJointHealth)]
     pub fn set_joint_health(&self, joint: &str, state: &str) -> Result<(), JsValue> {
-        let mut hook = self
-            .hook
-            .lock()
-            .map_err(|_| JsValue::from_str("the app stopped"))?;
-        hook.request_health(joint, state)
-            .map_err(|e| JsValue::from_str(&e))
+        self.parsed_request(|hook| hook.request_health(joint, state))
+    }
+
+    /// Arms a sudden fault from the next frame: `leg` ("FL", …) takes `state` ("002", "(2, 2, 2)")
+    /// when its foot next touches down; follow it in `state().sudden`.
+    #[wasm_bindgen(js_name = suddenFault)]
+    pub fn sudden_fault(&self, leg: &str, state: &str) -> Result<(), JsValue> {
+        self.parsed_request(|hook| hook.request_sudden_fault(leg, state))
     }
 
     /// A new episode from the next frame: standing, every joint healthy, command zero (R).
@@ -103,6 +105,18 @@ impl WebHandle {
             .lock()
             .map(|h| h.state_json())
             .unwrap_or_else(|_| "{\"error\":\"the app stopped\"}".into())
+    }
+
+    /// Runs one of the hook's parsers, which queues the request or says what was wrong.
+    fn parsed_request(
+        &self,
+        parse: impl FnOnce(&mut TestHook) -> Result<(), String>,
+    ) -> Result<(), JsValue> {
+        let mut hook = self
+            .hook
+            .lock()
+            .map_err(|_| JsValue::from_str("the app stopped"))?;
+        parse(&mut hook).map_err(|e| JsValue::from_str(&e))
     }
 
     fn request(&self, request: crate::hook::HookRequest) -> Result<(), JsValue> {

@@ -247,3 +247,57 @@ fn models_for_any_leg_guard_every_leg_and_show_the_leg_their_estimate_names() {
         "a reset shows FL again"
     );
 }
+
+#[test]
+fn a_sudden_fault_strikes_at_the_next_touchdown_and_times_the_recovery() {
+    use ftcpg_app::playground::SuddenPhase;
+    let mut p = Playground::new(Models::bundled());
+    p.target_command = VelocityCommand::new(0.4, 0.0, 0.0);
+    run_seconds(&mut p, 2.0);
+    let calf: JointId = "FL_calf".parse().unwrap();
+    let state = "002".parse().unwrap();
+    p.arm_sudden_fault(Leg::FrontLeft, state);
+    assert!(matches!(
+        p.sudden_fault().unwrap().phase,
+        SuddenPhase::Armed { .. }
+    ));
+    assert_eq!(p.sim().health().joint(calf), JointHealth::Healthy);
+    // Strikes within one gait period (0.5 s, well before the 1 s fallback), at the physics
+    // step after the FL foot's contact came on.
+    let armed_at = p.sim().time();
+    let mut contact_before = p.sim().sensors().foot_contacts[Leg::FrontLeft.index()];
+    let mut struck = None;
+    for _ in 0..200 {
+        let contact = p.sim().sensors().foot_contacts[Leg::FrontLeft.index()];
+        p.measure_ticks(1);
+        if let Some(SuddenPhase::Struck { at }) = p.sudden_fault().map(|s| s.phase) {
+            struck = Some((at, contact, contact_before));
+            break;
+        }
+        contact_before = contact;
+    }
+    let (at, contact, contact_before) = struck.expect("the FL foot touched down within 1 s");
+    assert!(
+        at - armed_at < 0.6,
+        "struck {:.3} s after it was armed",
+        at - armed_at
+    );
+    assert!(contact && !contact_before, "at a touchdown");
+    assert_eq!(p.sim().health().joint(calf), JointHealth::PowerLoss);
+    run_seconds(&mut p, 4.0);
+    let sudden = p.sudden_fault().unwrap();
+    match sudden.phase {
+        SuddenPhase::Recovered { at: a, after } => {
+            assert_eq!(a, at);
+            assert!((0.0..3.0).contains(&after), "recovered after {after} s");
+            assert!(
+                sudden
+                    .describe(p.sim().time())
+                    .contains("tracking again after")
+            );
+        }
+        other => panic!("FT-CPG walks on after a calf loses power: {other:?}"),
+    }
+    p.reset();
+    assert!(p.sudden_fault().is_none(), "a reset forgets it");
+}

@@ -12,6 +12,7 @@ use ftcpg_robot::{NUM_JOINTS, RobotHealth, RobotSpec};
 
 mod estimate;
 mod ft_cpg;
+mod recovery;
 pub mod reference;
 pub use estimate::{
     DISCRIMINATOR_HISTORY, JointProbabilities, ObservationWindow, check_any_leg_discriminator,
@@ -19,6 +20,7 @@ pub use estimate::{
 };
 pub use ft_cpg::{FtCpg, FtCpgOptions, LegStateSource, masked_fault_action};
 use ftcpg_sim::Sensors;
+pub use recovery::{RECOVERY_ERROR, RECOVERY_WINDOW, RecoveryClock};
 
 /// Why a controller could not be built or could not act.
 #[derive(Debug, thiserror::Error)]

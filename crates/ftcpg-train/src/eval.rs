@@ -2,7 +2,7 @@
 //! track 0–5 s v_x = ±0.5 m/s, 5–10 s v_y = ±0.4 m/s, 10–15 s ω_z = ±0.6 rad/s; survival and
 //! RMSE of each axis against the command, as in Tables I and II.
 
-use ftcpg_control::{ControlError, Controller};
+use ftcpg_control::{ControlError, Controller, RecoveryClock};
 use ftcpg_env::VelocityCommand;
 use ftcpg_robot::{JointId, JointKind, Leg, LegState, RobotSpec};
 use ftcpg_sim::{SimConfig, Simulation, SplitMix64, TerrainKind};
@@ -22,11 +22,6 @@ pub fn protocol_command(t: f32, sign: f32) -> VelocityCommand {
         _ => VelocityCommand::new(0.0, 0.0, 0.6 * sign),
     }
 }
-
-/// Planar velocity error below which a robot counts as recovered from a sudden fault, m/s.
-pub const RECOVERY_ERROR: f32 = 0.15;
-/// The error is averaged over this window first, so the gait's own sway does not count, s.
-const RECOVERY_WINDOW: f32 = 0.5;
 
 /// The sudden-fault protocol's onsets: robot r's fault strikes in command segment r mod 3 —
 /// while walking forward, sideways, turning — at this time plus a draw within
@@ -211,8 +206,7 @@ fn run_robot(
     controller.reset();
     let sign = if robot.is_multiple_of(2) { 1.0 } else { -1.0 };
     let steps = (3.0 * SEGMENT_SECONDS / POLICY_DT).round() as usize;
-    let window = (RECOVERY_WINDOW / POLICY_DT).round() as usize;
-    let mut recent: std::collections::VecDeque<f32> = Default::default();
+    let mut clock = RecoveryClock::new(POLICY_DT);
     let mut run = RobotRun {
         survived: true,
         sq: [0.0; 3],
@@ -264,18 +258,8 @@ fn run_robot(
             run.sq[axis] += ((c - m) as f64).powi(2);
         }
         run.samples += 1;
-        if let Some(t0) = faulted_at
-            && run.recovery.is_none()
-        {
-            recent.push_back(libm::hypotf(c[0] - measured[0], c[1] - measured[1]));
-            if recent.len() > window {
-                recent.pop_front();
-            }
-            let mean = recent.iter().sum::<f32>() / recent.len() as f32;
-            if recent.len() == window && mean < RECOVERY_ERROR {
-                // Recovered at the middle of the window that first tracks again.
-                run.recovery = Some((t - t0 - 0.5 * RECOVERY_WINDOW).max(0.0));
-            }
+        if let Some(t0) = faulted_at {
+            run.recovery = clock.observe(t - t0, c, measured);
         }
     }
     Ok(run)

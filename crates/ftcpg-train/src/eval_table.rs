@@ -1,6 +1,7 @@
 //! Tables I and II (and the falls and recovery tables) of an [`EvalReport`] in Markdown.
 
-use crate::eval::{EvalReport, Fall, GroupResult, RECOVERY_ERROR};
+use crate::eval::{EvalReport, Fall, GroupResult};
+use ftcpg_control::RECOVERY_ERROR;
 
 /// Falls counted by what the robot was told: standing, or the command's largest component
 /// (in its own unit) and its sign: v_x +, v_x −, v_y +, v_y −, ω_z +, ω_z −.

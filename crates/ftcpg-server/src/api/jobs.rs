@@ -137,34 +137,45 @@ pub async fn create(
             "max_minutes = {m}: must be within (0, 100000]"
         )));
     }
-    let config = match new.iterations {
-        Some(n) => job_spec::with_iterations(&new.config, n).map_err(ApiError::unprocessable)?,
-        None => new.config,
-    };
-    let spec = job_spec::parse(&config, &lookup(&state)).map_err(ApiError::unprocessable)?;
-    let id = new_id(IdKind::Job);
-    let dir = state.store.dir.job(&id);
-    std::fs::create_dir_all(&dir).map_err(crate::error::StoreError::io(&dir))?;
-    write_atomic(&dir.join(JOB_CONFIG_FILE), spec.resolved_toml.as_bytes())?;
-    let job = JobRecord {
-        id,
-        name: spec.name,
-        kind: spec.kind,
-        leg: spec.leg,
-        status: JobStatus::Queued,
-        config,
-        max_minutes: new.max_minutes,
-        created_at: now(),
-        started_at: None,
-        finished_at: None,
-        step: 0,
-        total_steps: spec.total_steps,
-        model_id: None,
-        error: None,
-        attempts: 0,
-        pid: None,
-    };
-    state.store.save_job(&job)?;
+    // Resolving model references and writing the job's folder, config and record touch the
+    // disk (with fsyncs): off the async workers, so a slow disk stalls no other request.
+    let writer = state.clone();
+    let job = tokio::task::spawn_blocking(move || -> Result<JobRecord, ApiError> {
+        let state = writer;
+        let config = match new.iterations {
+            Some(n) => {
+                job_spec::with_iterations(&new.config, n).map_err(ApiError::unprocessable)?
+            }
+            None => new.config,
+        };
+        let spec = job_spec::parse(&config, &lookup(&state)).map_err(ApiError::unprocessable)?;
+        let id = new_id(IdKind::Job);
+        let dir = state.store.dir.job(&id);
+        std::fs::create_dir_all(&dir).map_err(crate::error::StoreError::io(&dir))?;
+        write_atomic(&dir.join(JOB_CONFIG_FILE), spec.resolved_toml.as_bytes())?;
+        let job = JobRecord {
+            id,
+            name: spec.name,
+            kind: spec.kind,
+            leg: spec.leg,
+            status: JobStatus::Queued,
+            config,
+            max_minutes: new.max_minutes,
+            created_at: now(),
+            started_at: None,
+            finished_at: None,
+            step: 0,
+            total_steps: spec.total_steps,
+            model_id: None,
+            error: None,
+            attempts: 0,
+            pid: None,
+        };
+        state.store.save_job(&job)?;
+        Ok(job)
+    })
+    .await
+    .map_err(|e| ApiError::internal("queueing the job stopped", e))??;
     state.wake.notify_one();
     Ok((StatusCode::CREATED, Json(job)))
 }
