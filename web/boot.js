@@ -21,6 +21,10 @@ export default function initializer() {
           window.ftcpg = await window.wasmBindings.start("ftcpg-canvas");
           status()?.remove();
           document.getElementById("ftcpg-canvas").focus();
+          // A shared link pasted into this tab changes only the fragment: replay it too.
+          addEventListener("hashchange", () => {
+            if (location.hash.includes("scenario=")) window.ftcpg.openLink(location.href);
+          });
         } catch (e) {
           fail(e);
         }

@@ -1,10 +1,12 @@
 // End-to-end test of the served playground in headless Chromium (Playwright):
 // first frame; hold W for 3 s and the robot moves forward; click the FL calf joint and it
-// locks; the server's models are listed and load; a screenshot that is not blank (kept as an
+// locks; a push moves the trunk; a phone-sized page keeps its view clear and a gamepad steers; "copy link" of that run replays in a fresh page to the digest `ftcpg replay` gives;
+// the server's models are listed and load; a screenshot that is not blank (kept as an
 // artifact); a training job started from the page runs to the end and its model loads.
 //
 // usage: FTCPG_TOOLS=<dir with node_modules> node e2e.mjs <url> <screenshot.png>
 
+import { execFileSync } from "node:child_process";
 import { launchChromium } from "./chromium.mjs";
 
 const [url, screenshotPath] = process.argv.slice(2);
@@ -97,6 +99,72 @@ try {
       { timeout: 10_000 }).catch(async () => fail(`FT-CPG does not guard ${leg}: ${(await state()).guarded_leg}`));
   }
   console.log("e2e: FT-CPG guarded FR through the mirror, then FL again");
+
+  // A push to the left (as the left arrow key) moves the trunk sideways; heavier, grippier and
+  // weaker in the ranges training drew from, and nothing outside them.
+  const pushedFrom = await state();
+  await page.evaluate(() => window.ftcpg.push("left"));
+  await page.waitForFunction((t) => window.ftcpg.state().time > t + 1.0, pushedFrom.time, { timeout: 30_000 });
+  const pushedTo = await state();
+  const [px, py] = [pushedTo.base_position[0] - pushedFrom.base_position[0],
+    pushedTo.base_position[1] - pushedFrom.base_position[1]];
+  const leftward = -px * Math.sin(pushedFrom.yaw) + py * Math.cos(pushedFrom.yaw);
+  if (!(leftward > 0.03)) fail(`a push to the left moved the trunk ${leftward.toFixed(3)} m left`);
+  const outside = await page.evaluate(() => {
+    try { window.ftcpg.setPhysics(0.1, 0, 1); return null; } catch (e) { return String(e); }
+  });
+  if (!outside || !outside.includes("training's ranges")) fail(`friction 0.1 was not refused: ${outside}`);
+  await page.evaluate(() => window.ftcpg.setPhysics(1.1, 1.0, 0.95));
+  await page.waitForFunction(() => window.ftcpg.state().physics.added_trunk_mass === 1.0, null, { timeout: 10_000 });
+  console.log(`e2e: a push moved the trunk ${leftward.toFixed(3)} m left; physics set to friction 1.1, +1 kg, 0.95 × gains`);
+
+  // Share the run so far (W, the click, the guard switches, the push and the physics): a fresh page opened on the link
+  // replays it step for step, and ends on the digest that `ftcpg replay` of the link prints.
+  const link = await page.evaluate(() => window.ftcpg.shareLink());
+  if (!link.startsWith(url.split("#")[0] + "#scenario=")) fail(`shareLink gave ${link.slice(0, 80)}…`);
+  const fresh = await browser.newPage({ viewport: { width: 1000, height: 700 } });
+  fresh.on("pageerror", (e) => console.log(`[fresh page error] ${e}`));
+  await fresh.goto(link);
+  await fresh.waitForFunction(() => {
+    const r = window.ftcpg && window.ftcpg.state && window.ftcpg.state().replay;
+    return r && (r.done || r.interrupted);
+  }, null, { timeout: 240_000, polling: 500 }).catch(async () =>
+    fail(`the link did not replay: ${JSON.stringify(await fresh.evaluate(() => window.ftcpg.state && window.ftcpg.state().message))}`));
+  const replayed = (await fresh.evaluate(() => window.ftcpg.state())).replay;
+  await fresh.close();
+  const native = JSON.parse(execFileSync(process.env.FTCPG_BIN, ["replay", link, "--json"],
+    { encoding: "utf8" }));
+  if (!replayed.done || replayed.digest !== native.digest) {
+    fail(`the page replayed to ${JSON.stringify(replayed)}, ftcpg replay to ${native.digest}`);
+  }
+  console.log(`e2e: a ${link.length}-character link of ${native.steps} steps replayed in a fresh page to ${replayed.digest}, as ftcpg replay`);
+
+  // A phone held upright (390 x 844): the view is not covered by panels, the on-screen stick
+  // shows; a gamepad (a stand-in for navigator.getGamepads) steers with its left stick and
+  // its A button stops.
+  const phone = await browser.newPage({ viewport: { width: 390, height: 844 }, hasTouch: true });
+  phone.on("pageerror", (e) => console.log(`[phone page error] ${e}`));
+  await phone.addInitScript(() => {
+    const released = () => ({ pressed: false, value: 0 });
+    window.__pad = { connected: true, axes: [0, 0, 0, 0], buttons: Array.from({ length: 17 }, released) };
+    navigator.getGamepads = () => [window.__pad, null, null, null];
+  });
+  await phone.goto(url);
+  await phone.waitForFunction(() => window.ftcpg && window.ftcpg.state && window.ftcpg.state().frames > 3,
+    null, { timeout: 180_000, polling: 250 });
+  const portrait = await phone.evaluate(() => window.ftcpg.state());
+  const [vl, vt, vr, vb] = portrait.view_rect;
+  if (!portrait.narrow) fail("a 390 px wide page is not laid out as a phone's");
+  if (!(vr - vl > 350 && vb - vt > 600)) fail(`panels cover the portrait view: ${portrait.view_rect}`);
+  await phone.screenshot({ path: screenshotPath.replace(/\.png$/, "-portrait.png") });
+  await phone.evaluate(() => { window.__pad.axes = [0, -1, 0, 0]; });
+  await phone.waitForFunction(() => window.ftcpg.state().command[0] > 0.3, null, { timeout: 30_000 })
+    .catch(async () => fail(`the gamepad's left stick did not command v_x: ${(await phone.evaluate(() => window.ftcpg.state())).command}`));
+  await phone.evaluate(() => { window.__pad.axes = [0, 0, 0, 0]; window.__pad.buttons[0] = { pressed: true, value: 1 }; });
+  await phone.waitForFunction(() => Math.abs(window.ftcpg.state().command[0]) < 0.05, null, { timeout: 30_000 })
+    .catch(async () => fail(`the gamepad's A did not stop: ${(await phone.evaluate(() => window.ftcpg.state())).command}`));
+  console.log(`e2e: portrait 390 x 844: view ${(vr - vl).toFixed(0)} x ${(vb - vt).toFixed(0)}, screenshot kept; a gamepad stick drove v_x to 0.5 and A stopped it`);
+  await phone.close();
 
   // A sudden fault: armed from a healthy stand, it strikes when the FL foot next lands.
   await page.evaluate(() => window.ftcpg.reset());

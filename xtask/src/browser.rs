@@ -152,6 +152,8 @@ pub fn browser_tests() -> Result<u64> {
         .arg(&url)
         .arg(&shot)
         .env("FTCPG_TOOLS", tools())
+        // What the test compares the page's replay with: `ftcpg replay` of the same link.
+        .env("FTCPG_BIN", root().join("target/debug/ftcpg"))
         .current_dir(root())
         .status()
         .context("cannot start node")?;

@@ -13,6 +13,7 @@ pub const WASM_SAFE: &[&str] = &[
     "ftcpg-env",
     "ftcpg-nn",
     "ftcpg-control",
+    "ftcpg-scenario",
 ];
 /// Crates that must never reach the wasm-safe ones.
 const NATIVE_ONLY_DEPS: &[&str] = &["rayon", "tokio", "axum", "tract-onnx", "clap"];
@@ -139,6 +140,7 @@ pub fn wasm_check() -> Result<()> {
     for (package, example) in [
         ("ftcpg-sim", "scenario"),
         ("ftcpg-control", "ft_cpg_scenario"),
+        ("ftcpg-scenario", "sudden_fault_replay"),
     ] {
         let wasm = build_wasi_example(package, example)?;
         let runner = root().join("tests/wasi/wasi-run.mjs");
@@ -151,7 +153,9 @@ pub fn wasm_check() -> Result<()> {
             ],
         )?;
     }
-    eprintln!("wasm32 determinism digests (simulation, FT-CPG) match the pinned native ones");
+    eprintln!(
+        "wasm32 determinism digests (simulation, FT-CPG, the sudden-fault scenario) match the pinned native ones"
+    );
     Ok(())
 }
 

@@ -9,12 +9,14 @@ use ftcpg_robot::{JointHealth, JointId};
 use glam::Vec3;
 
 use crate::camera::{OrbitCamera, Ray};
+use crate::gamepad::{Pad, Presses};
 use crate::hook::{HookRequest, Snapshot, TestHook};
-use crate::models::Models;
+use crate::models::{Models, PageModels};
 use crate::pick::PickScene;
 use crate::playground::Playground;
 use crate::render::{Globals, GroundMesh, SceneFrame};
 use crate::scene;
+use ftcpg_scenario::{PushDirection, Scenario, ScenarioError, Session};
 
 /// The command ranges of training (Section III.C.1).
 pub const MAX_COMMAND: [f32; 3] = [0.5, 0.4, 0.8];
@@ -29,6 +31,7 @@ pub struct PlaygroundApp {
     hovered: Option<JointId>,
     /// The 3D view's rectangle last frame, in points.
     view_rect: egui::Rect,
+    narrow: bool,
     frames: u64,
     hook: Arc<Mutex<TestHook>>,
     pub(crate) panels: crate::panels::PanelState,
@@ -36,6 +39,12 @@ pub struct PlaygroundApp {
     pub server: crate::server_client::ServerClient,
     /// The last `measureTicks` result.
     pub(crate) tick_cost: Option<crate::playground::TickCost>,
+    /// The command keys, stick or pad asked for last frame.
+    steered: VelocityCommand,
+    /// The gamepad as it read last frame.
+    pad: Pad,
+    /// The page's address without its fragment, for shared links (empty natively).
+    pub page_base: String,
 }
 
 impl std::fmt::Debug for PlaygroundApp {
@@ -84,11 +93,15 @@ impl PlaygroundApp {
             has_3d,
             hovered: None,
             view_rect: egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(800.0, 600.0)),
+            narrow: false,
             frames: 0,
             hook,
             panels: Default::default(),
             server: Default::default(),
             tick_cost: None,
+            steered: VelocityCommand::default(),
+            pad: Pad::default(),
+            page_base: String::new(),
         }
     }
 
@@ -98,41 +111,68 @@ impl PlaygroundApp {
         self.ground = ground_of(&self.playground, self.ground_version);
     }
 
-    fn keyboard(&mut self, ctx: &egui::Context) {
-        if ctx.egui_wants_keyboard_input() {
-            return;
+    /// Keys, a gamepad and the on-screen stick: what they ask for is one command (the keys
+    /// first, then the on-screen stick, then the pad), an input only when it changes.
+    fn steering(&mut self, ctx: &egui::Context) {
+        let keyboard = !ctx.egui_wants_keyboard_input();
+        let (keys, mut presses, pushes) = if keyboard {
+            keys(ctx)
+        } else {
+            (VelocityCommand::default(), Presses::default(), Vec::new())
+        };
+        for direction in pushes {
+            self.playground.push(direction);
         }
-        let (cmd, space, reset, pause) = ctx.input(|i| {
-            let axis = |plus: Key, minus: Key| {
-                f32::from(u8::from(i.key_down(plus))) - f32::from(u8::from(i.key_down(minus)))
-            };
-            (
-                [
-                    axis(Key::W, Key::S),
-                    axis(Key::A, Key::D),
-                    axis(Key::Q, Key::E),
-                ],
-                i.key_pressed(Key::Space),
-                i.key_pressed(Key::R),
-                i.key_pressed(Key::P),
-            )
-        });
+        // Natively there is no gamepad input (eframe reads none).
+        #[cfg(target_arch = "wasm32")]
+        let pad = crate::web::gamepad().unwrap_or_default();
+        #[cfg(not(target_arch = "wasm32"))]
+        let pad = Pad::default();
+        let pad_presses = Presses::between(&self.pad, &pad);
+        self.pad = pad;
+        presses.stop |= pad_presses.stop;
+        presses.reset |= pad_presses.reset;
+        presses.pause |= pad_presses.pause;
+        let command = if keys != VelocityCommand::default() {
+            keys
+        } else if let Some(stick) = self.panels.touch_stick {
+            stick
+        } else {
+            pad.command()
+        };
         let p = &mut self.playground;
-        p.target_command = VelocityCommand::new(
-            cmd[0] * MAX_COMMAND[0],
-            cmd[1] * MAX_COMMAND[1],
-            cmd[2] * MAX_COMMAND[2],
-        );
-        if space {
-            p.target_command = VelocityCommand::default();
+        // Only a change is an input: a replay runs on until the user moves something.
+        if command != self.steered {
+            self.steered = command;
+            p.set_target_command(command);
+        }
+        if presses.stop {
+            p.set_target_command(VelocityCommand::default());
             p.paused = false;
         }
-        if pause {
+        if presses.pause {
             p.paused = !p.paused;
         }
-        if reset {
+        if presses.reset {
             p.reset();
             self.terrain_changed();
+        }
+    }
+
+    /// A scenario file dropped on the page replays.
+    fn dropped_files(&mut self, ctx: &egui::Context) {
+        let dropped = ctx.input(|i| i.raw.dropped_files.clone());
+        for file in dropped {
+            // The browser reads a file asynchronously: its bytes come back as a hook request.
+            #[cfg(target_arch = "wasm32")]
+            crate::web::read_dropped_file(file, self.hook.clone());
+            #[cfg(not(target_arch = "wasm32"))]
+            match file.bytes() {
+                Ok(bytes) => self.open_scenario_file(&bytes),
+                Err(e) => {
+                    self.playground.message = Some(format!("{}: {e}", file.path().display()));
+                }
+            }
         }
     }
 
@@ -184,10 +224,48 @@ impl PlaygroundApp {
                     }
                     Err(e) => self.server_message(e),
                 },
+                HookRequest::OpenLink(link) => self.open_link(&link),
+                HookRequest::OpenScenarioFile(bytes) => self.open_scenario_file(&bytes),
+                HookRequest::Seek(step) => {
+                    if let Err(e) = self.playground.seek(step) {
+                        self.playground.message = Some(e.to_string());
+                    }
+                }
+                HookRequest::Push(direction) => self.playground.push(direction),
+                HookRequest::SetPhysics(physics) => self.playground.set_physics(physics),
                 HookRequest::LoadJobModel => match self.server.job_model() {
                     Some(m) => self.server.load(&m, || {}),
                     None => self.server_message("the job has registered no model yet".into()),
                 },
+            }
+        }
+    }
+
+    /// Replays a shared link's run from its start; a link that cannot be read or names a
+    /// model this page lacks leaves the playground as it was, and the message says why.
+    pub fn open_link(&mut self, link: &str) {
+        self.open_scenario(ftcpg_scenario::link::decode(link));
+    }
+
+    /// Replays a scenario file's run (dropped on the page, or opened natively).
+    pub fn open_scenario_file(&mut self, json: &[u8]) {
+        let text = String::from_utf8_lossy(json);
+        self.open_scenario(Scenario::from_json(&text));
+    }
+
+    fn open_scenario(&mut self, scenario: Result<Scenario, ScenarioError>) {
+        let replay = scenario
+            .and_then(|scenario| Session::replay(&scenario, &PageModels(Some(&self.playground))));
+        match replay {
+            Ok(session) => {
+                self.playground.begin_replay(session);
+                self.steered = VelocityCommand::default();
+                self.terrain_changed();
+                self.playground.message =
+                    Some("replaying a shared run; a key, click or button takes over".into());
+            }
+            Err(e) => {
+                self.playground.message = Some(format!("{e}; the playground runs on as it was"));
             }
         }
     }
@@ -263,6 +341,12 @@ impl PlaygroundApp {
                 .clone()
                 .on_hover_text(format!("{id}: {} (click to change)", health_name(health)));
         }
+        let ctx = ui.ctx().clone();
+        self.panels.touch_seen |= ctx.input(|i| i.any_touches());
+        self.narrow = crate::panels::is_narrow(&ctx);
+        self.panels.touch_stick = (self.panels.touch_seen || self.narrow)
+            .then(|| crate::touch_stick::touch_stick(&ctx, rect))
+            .flatten();
         let sim = self.playground.sim();
         let trunk = Vec3::from_array(sim.sensors().base_position);
         let dt = ui.input(|i| i.stable_dt).min(0.1);
@@ -299,12 +383,53 @@ impl PlaygroundApp {
         snapshot.frame_cpu_ms = cpu_seconds.map(|s| s * 1000.0);
         if let Ok(mut h) = self.hook.lock() {
             h.snapshot = snapshot;
+            h.scenario = Some(self.playground.scenario());
         }
     }
 
     pub fn frames(&self) -> u64 {
         self.frames
     }
+
+    /// The 3D view's rectangle last frame, in points.
+    pub fn view_rect(&self) -> egui::Rect {
+        self.view_rect
+    }
+
+    /// Whether the last frame laid the page out for a phone.
+    pub fn narrow(&self) -> bool {
+        self.narrow
+    }
+}
+
+/// What the keys ask for: W/S, A/D, Q/E held; Space, R, P and the arrows pressed.
+fn keys(ctx: &egui::Context) -> (VelocityCommand, Presses, Vec<PushDirection>) {
+    ctx.input(|i| {
+        let axis = |plus: Key, minus: Key| {
+            f32::from(u8::from(i.key_down(plus))) - f32::from(u8::from(i.key_down(minus)))
+        };
+        let command = VelocityCommand::new(
+            axis(Key::W, Key::S) * MAX_COMMAND[0],
+            axis(Key::A, Key::D) * MAX_COMMAND[1],
+            axis(Key::Q, Key::E) * MAX_COMMAND[2],
+        );
+        let presses = Presses {
+            stop: i.key_pressed(Key::Space),
+            reset: i.key_pressed(Key::R),
+            pause: i.key_pressed(Key::P),
+        };
+        let pushes = [
+            (Key::ArrowUp, PushDirection::Forward),
+            (Key::ArrowDown, PushDirection::Back),
+            (Key::ArrowLeft, PushDirection::Left),
+            (Key::ArrowRight, PushDirection::Right),
+        ]
+        .into_iter()
+        .filter(|(key, _)| i.key_pressed(*key))
+        .map(|(_, d)| d)
+        .collect();
+        (command, presses, pushes)
+    })
 }
 
 /// A vertical gradient behind the scene, ending in the fog colour at the horizon.
@@ -340,12 +465,14 @@ impl eframe::App for PlaygroundApp {
         let ctx = ui.ctx().clone();
         self.apply_hook_requests();
         crate::server_panel::install_downloads(self);
-        self.keyboard(&ctx);
+        self.steering(&ctx);
+        self.dropped_files(&ctx);
         let dt = ctx.input(|i| i.unstable_dt) as f64;
         self.playground.advance(dt);
         crate::panels::top_bar(self, ui);
         crate::panels::left_panel(self, ui);
         crate::panels::right_panel(self, ui);
+        crate::timeline::timeline(self, ui);
         egui::CentralPanel::no_frame().show(ui, |ui| self.view_3d(ui));
         self.frames += 1;
         self.publish_snapshot(1.0 / (dt as f32).max(1e-3), frame.info().cpu_usage);

@@ -46,6 +46,29 @@ pub struct Snapshot {
     pub joints: Vec<JointSnapshot>,
     /// The last sudden fault armed since the last reset.
     pub sudden: Option<SuddenSnapshot>,
+    /// The replay of an opened link, `null` for a run the user drives.
+    pub replay: Option<ReplaySnapshot>,
+    /// The playground's last problem (a link that cannot be read, a model that failed).
+    pub message: Option<String>,
+    /// Friction, added trunk mass and motor strength now.
+    pub physics: ftcpg_sim::LivePhysics,
+    /// The 3D view's rectangle on the page, [left, top, right, bottom] in CSS pixels.
+    pub view_rect: [f32; 4],
+    /// The page is a phone's: side panels open on request, the on-screen stick shows.
+    pub narrow: bool,
+}
+
+/// Where the replay of an opened link is.
+#[derive(Clone, Debug, Serialize)]
+pub struct ReplaySnapshot {
+    /// The scenario's last step has run; `digest` is the simulation's state after it.
+    pub done: bool,
+    /// The user took over before the end.
+    pub interrupted: bool,
+    /// Physics steps run so far, and in the whole scenario.
+    pub step: u64,
+    pub steps: u64,
+    pub digest: Option<String>,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -178,6 +201,20 @@ impl Snapshot {
                 })
                 .collect(),
             sudden: p.sudden_fault().map(SuddenSnapshot::of),
+            replay: p.replay_status().map(|r| ReplaySnapshot {
+                done: r.done,
+                interrupted: r.interrupted,
+                step: p.sim().steps(),
+                steps: r.steps,
+                digest: r.digest.map(|d| format!("{d:#018x}")),
+            }),
+            message: p.message.clone(),
+            physics: p.physics(),
+            view_rect: {
+                let r = app.view_rect();
+                [r.left(), r.top(), r.right(), r.bottom()]
+            },
+            narrow: app.narrow(),
         }
     }
 }
@@ -206,12 +243,24 @@ pub enum HookRequest {
     },
     /// Load the model the followed job registered ("load into playground").
     LoadJobModel,
+    /// Replay the scenario of this link (or `#scenario=…` fragment) from its start.
+    OpenLink(String),
+    /// Replay a scenario file's run (its JSON, as dropped on the page).
+    OpenScenarioFile(Vec<u8>),
+    /// Move the replay to this physics step (as dragging the timeline does).
+    Seek(u64),
+    /// Push the trunk (as an arrow key does).
+    Push(ftcpg_scenario::PushDirection),
+    /// Friction, added trunk mass and motor strength (as the sliders set them).
+    SetPhysics(ftcpg_sim::LivePhysics),
 }
 
 #[derive(Clone, Debug, Default)]
 pub struct TestHook {
     pub snapshot: Snapshot,
     pub requests: Vec<HookRequest>,
+    /// The run so far as a scenario, as of the last frame (what "Copy link" shares).
+    pub scenario: Option<ftcpg_scenario::Scenario>,
 }
 
 impl TestHook {
@@ -236,6 +285,38 @@ impl TestHook {
         }
         self.requests.push(HookRequest::ArmSuddenFault(leg, state));
         Ok(())
+    }
+
+    /// Parses "forward", "back", "left" or "right" into a push request.
+    pub fn request_push(&mut self, direction: &str) -> Result<(), String> {
+        self.requests.push(HookRequest::Push(direction.parse()?));
+        Ok(())
+    }
+
+    /// Checks friction, added trunk mass and motor strength against the training's ranges
+    /// and queues them.
+    pub fn request_physics(
+        &mut self,
+        friction: f32,
+        added_trunk_mass: f32,
+        motor_strength: f32,
+    ) -> Result<(), String> {
+        let physics = ftcpg_sim::LivePhysics {
+            friction,
+            added_trunk_mass,
+            motor_strength,
+        };
+        ftcpg_scenario::check_physics(&physics)?;
+        self.requests.push(HookRequest::SetPhysics(physics));
+        Ok(())
+    }
+
+    /// The last frame's run as a link on `base` (the page's address).
+    pub fn share_link(&self, base: &str) -> Result<String, String> {
+        self.scenario
+            .as_ref()
+            .map(|s| ftcpg_scenario::link::link(base, s))
+            .ok_or_else(|| "the playground has not drawn a frame yet".to_owned())
     }
 
     pub fn state_json(&self) -> String {

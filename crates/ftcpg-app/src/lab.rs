@@ -30,7 +30,7 @@ pub fn lab_panel(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
                 .small(),
         );
     }
-    let mut lab = p.lab;
+    let mut lab = p.lab();
     let mut changed = false;
     let mut gait = lab.params.gait;
     egui::ComboBox::from_label("gait (phase biases φ_ij of eq. 3)")
@@ -85,17 +85,13 @@ pub fn lab_panel(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
         egui::Slider::new(&mut params.stance_depth, 0.0..=0.04).text("g_p, m"),
         "eq. (9): how deep a foot presses in stance",
     );
-    if changed {
-        p.lab = lab;
-        if let Err(e) = p.apply_lab() {
-            p.message = Some(e);
-        }
+    if changed && let Err(e) = p.set_lab(lab) {
+        p.message = Some(e);
     }
-    if ui.button("defaults").clicked() {
-        p.lab = Default::default();
-        if let Err(e) = p.apply_lab() {
-            p.message = Some(e);
-        }
+    if ui.button("defaults").clicked()
+        && let Err(e) = p.set_lab(Default::default())
+    {
+        p.message = Some(e);
     }
 }
 

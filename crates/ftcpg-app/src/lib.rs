@@ -6,6 +6,7 @@
 pub mod app;
 pub mod camera;
 pub mod estimate_panel;
+pub mod gamepad;
 pub mod history;
 pub mod hook;
 mod http;
@@ -14,6 +15,7 @@ pub mod lab;
 pub mod meshes;
 pub mod models;
 pub mod panels;
+pub mod physics_panel;
 pub mod pick;
 pub mod playground;
 pub mod render;
@@ -21,7 +23,10 @@ pub mod scene;
 pub mod server_client;
 pub mod server_panel;
 pub mod settings;
+pub mod share_panel;
 pub mod sudden_panel;
+pub mod timeline;
+pub mod touch_stick;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 

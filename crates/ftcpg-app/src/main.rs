@@ -4,7 +4,7 @@
 fn main() -> eframe::Result {
     use std::sync::{Arc, Mutex};
 
-    use ftcpg_app::{Models, PlaygroundApp, TestHook};
+    use ftcpg_app::{PlaygroundApp, TestHook};
 
     env_logger::init();
     let options = eframe::NativeOptions {
@@ -19,7 +19,11 @@ fn main() -> eframe::Result {
         options,
         Box::new(|cc| {
             let hook = Arc::new(Mutex::new(TestHook::default()));
-            Ok(Box::new(PlaygroundApp::new(cc, Models::bundled(), hook)))
+            Ok(Box::new(PlaygroundApp::new(
+                cc,
+                ftcpg_app::models::bundled(),
+                hook,
+            )))
         }),
     )
 }

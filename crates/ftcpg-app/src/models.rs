@@ -1,195 +1,60 @@
-//! The models bundled into the playground: π^h, and π^f with the discriminator for the FL leg;
-//! and the ones a server's models replace them with, of one leg or of any leg.
+//! The models bundled into the playground — π^h, and π^f with the discriminator for the FL
+//! leg — and where a replay finds the models its scenario names.
 
-use ftcpg_control::{DISCRIMINATOR_HISTORY, check_shape};
-use ftcpg_env::layout::{
-    ANY_LEG_FAULT_OBS_DIM, FAULT_ACTION_DIM, FAULT_OBS_DIM, HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM,
-};
-use ftcpg_nn::Network;
 use ftcpg_robot::Leg;
+use ftcpg_scenario::reference::{NamedModels, SHIPPED_FL_MODELS};
+pub use ftcpg_scenario::{FaultScope, ModelRole, Models};
+use ftcpg_scenario::{ModelRef, ModelSource, Session};
 
-/// `models/healthy/`, the shipped π^h.
-const HEALTHY_NNEF: &[u8] = include_bytes!("../../../models/healthy/policy.nnef.tar");
+/// The bundled models, by the names scenarios give them.
+const BUNDLED: NamedModels<'static> = SHIPPED_FL_MODELS;
+/// `models/healthy/`'s card, for the summary line.
 const HEALTHY_CARD: &str = include_str!("../../../models/healthy/card.json");
-/// `models/fault_FL/` and `models/discriminator_FL/`: π^f and the discriminator for the FL leg.
-const FAULT_FL_NNEF: &[u8] = include_bytes!("../../../models/fault_FL/policy.nnef.tar");
-const DISCRIMINATOR_FL_NNEF: &[u8] =
-    include_bytes!("../../../models/discriminator_FL/policy.nnef.tar");
 
-/// Loaded networks, each checked for its shape; `None` where a model is missing or broken.
-#[derive(Clone, Debug, Default)]
-pub struct Models {
-    pub healthy: Option<Network>,
-    /// π^f and the legs it was trained for.
-    pub fault: Option<(FaultScope, Network)>,
-    /// The leg-state discriminator (10 × s^h → 3 × 3 logits, or 12 × 3 for any leg) and its
-    /// legs.
-    pub discriminator: Option<(FaultScope, Network)>,
-    /// Where each came from: "bundled" or the server's model name.
-    pub names: ModelNames,
-    /// One line per model that could not be loaded.
-    pub problems: Vec<String>,
-    /// The healthy model's card figures, for the UI.
-    pub healthy_summary: Option<String>,
-}
-
-#[derive(Clone, Debug, Default)]
-pub struct ModelNames {
-    pub healthy: String,
-    pub fault: String,
-    pub discriminator: String,
-}
-
-/// The faults a fault policy or discriminator was trained for.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum FaultScope {
-    /// One leg's, as in the paper (and through the sagittal mirror the other side's).
-    Leg(Leg),
-    /// Any leg's (beyond the paper): π^f sees the whole robot's Z, the discriminator names 12
-    /// joints.
-    AnyLeg,
-}
-
-impl FaultScope {
-    /// π^f's (inputs, outputs) and the discriminator's logits for this scope.
-    fn sizes(self) -> (usize, usize) {
-        match self {
-            FaultScope::Leg(_) => (FAULT_OBS_DIM, 9),
-            FaultScope::AnyLeg => (ANY_LEG_FAULT_OBS_DIM, 36),
+/// The bundled models, each checked for its shape; one line in `problems` per model that
+/// does not load.
+pub fn bundled() -> Models {
+    let fl = FaultScope::Leg(Leg::FrontLeft);
+    let mut models = Models::none();
+    let roles = [
+        ModelRole::Healthy,
+        ModelRole::Fault(fl),
+        ModelRole::Discriminator(fl),
+    ];
+    for (role, &(name, bytes)) in roles.into_iter().zip(BUNDLED.0) {
+        let model = ModelRef::Bundled(name.to_owned());
+        if let Err(e) = models.install(role, bytes, "bundled", model) {
+            models.problems.push(e);
         }
     }
+    models
 }
 
-impl std::fmt::Display for FaultScope {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            FaultScope::Leg(leg) => write!(f, "{leg}"),
-            FaultScope::AnyLeg => f.write_str("any leg"),
+/// The bundled models' summary line when the healthy one in use is bundled.
+pub fn healthy_summary(models: &Models) -> Option<String> {
+    (models.refs.healthy == Some(ModelRef::Bundled("healthy".into())))
+        .then(|| card_summary(HEALTHY_CARD))
+        .flatten()
+}
+
+/// What the page has: the bundled models, and those a session installed from the server.
+#[derive(Clone, Copy, Debug)]
+pub struct PageModels<'a>(pub Option<&'a Session>);
+
+impl ModelSource for PageModels<'_> {
+    fn nnef(&self, model: &ModelRef) -> Result<Vec<u8>, String> {
+        match model {
+            ModelRef::Bundled(_) => BUNDLED.nnef(model),
+            ModelRef::Sha256(_) => self
+                .0
+                .and_then(|s| s.model_nnef(model))
+                .map(<[u8]>::to_vec)
+                .ok_or_else(|| {
+                    "a server's model this page has not loaded (load it from the server \
+                     panel, then open the link again)"
+                        .to_owned()
+                }),
         }
-    }
-}
-
-/// Which network a model replaces.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ModelRole {
-    Healthy,
-    Fault(FaultScope),
-    Discriminator(FaultScope),
-}
-
-fn load(
-    bytes: &[u8],
-    role: &'static str,
-    inputs: usize,
-    outputs: usize,
-    problems: &mut Vec<String>,
-) -> Option<Network> {
-    checked(bytes, role, inputs, outputs)
-        .map_err(|e| problems.push(e))
-        .ok()
-}
-
-fn checked(
-    bytes: &[u8],
-    role: &'static str,
-    inputs: usize,
-    outputs: usize,
-) -> Result<Network, String> {
-    Network::from_nnef(bytes)
-        .map_err(|e| e.to_string())
-        .and_then(|n| {
-            check_shape(&n, role, inputs, outputs)
-                .map(|()| n)
-                .map_err(|e| e.to_string())
-        })
-        .map_err(|e| format!("{role}: {e}"))
-}
-
-impl Models {
-    pub fn bundled() -> Self {
-        let mut problems = Vec::new();
-        let healthy = load(
-            HEALTHY_NNEF,
-            "healthy policy",
-            HEALTHY_OBS_DIM,
-            HEALTHY_ACTION_DIM,
-            &mut problems,
-        );
-        let fault = load(
-            FAULT_FL_NNEF,
-            "FL fault policy",
-            FAULT_OBS_DIM,
-            FAULT_ACTION_DIM,
-            &mut problems,
-        );
-        let discriminator = load(
-            DISCRIMINATOR_FL_NNEF,
-            "FL discriminator",
-            DISCRIMINATOR_HISTORY * HEALTHY_OBS_DIM,
-            9,
-            &mut problems,
-        );
-        let bundled = || "bundled".to_owned();
-        Models {
-            healthy_summary: healthy.as_ref().and_then(|_| card_summary(HEALTHY_CARD)),
-            healthy,
-            fault: fault.map(|n| (FaultScope::Leg(Leg::FrontLeft), n)),
-            discriminator: discriminator.map(|n| (FaultScope::Leg(Leg::FrontLeft), n)),
-            names: ModelNames {
-                healthy: bundled(),
-                fault: bundled(),
-                discriminator: bundled(),
-            },
-            problems,
-        }
-    }
-
-    /// Replaces one network with an NNEF archive (from the server), checked for its role's
-    /// sizes; on error nothing changes.
-    pub fn install(&mut self, role: ModelRole, bytes: &[u8], name: &str) -> Result<(), String> {
-        match role {
-            ModelRole::Healthy => {
-                let n = checked(bytes, "healthy policy", HEALTHY_OBS_DIM, HEALTHY_ACTION_DIM)?;
-                self.healthy = Some(n);
-                self.healthy_summary = None;
-                self.names.healthy = name.to_owned();
-            }
-            ModelRole::Fault(scope) => {
-                let n = checked(bytes, "fault policy", scope.sizes().0, FAULT_ACTION_DIM)?;
-                self.fault = Some((scope, n));
-                self.names.fault = name.to_owned();
-            }
-            ModelRole::Discriminator(scope) => {
-                let n = checked(
-                    bytes,
-                    "discriminator",
-                    DISCRIMINATOR_HISTORY * HEALTHY_OBS_DIM,
-                    scope.sizes().1,
-                )?;
-                self.discriminator = Some((scope, n));
-                self.names.discriminator = name.to_owned();
-            }
-        }
-        Ok(())
-    }
-
-    /// What FT-CPG protects: the fault policy's scope, when the discriminator's is the same.
-    pub fn ft_cpg_scope(&self) -> Option<FaultScope> {
-        match (&self.healthy, &self.fault, &self.discriminator) {
-            (Some(_), Some((a, _)), Some((b, _))) if a == b => Some(*a),
-            _ => None,
-        }
-    }
-
-    /// No models: the playground with only the open-loop CPG.
-    pub fn none() -> Self {
-        Models::default()
-    }
-
-    /// Whether FT-CPG can run: π^h, and π^f and a discriminator of the same leg (or both of
-    /// any leg).
-    pub fn has_ft_cpg(&self) -> bool {
-        self.ft_cpg_scope().is_some()
     }
 }
 
@@ -222,6 +87,8 @@ fn card_summary(card: &str) -> Option<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use ftcpg_control::DISCRIMINATOR_HISTORY;
+    use ftcpg_env::layout::{ANY_LEG_FAULT_OBS_DIM, FAULT_ACTION_DIM, HEALTHY_OBS_DIM};
     use ftcpg_nn::{MlpWeights, write_nnef};
 
     fn single_layer(inputs: usize, outputs: usize) -> Vec<u8> {
@@ -246,9 +113,17 @@ mod tests {
         .unwrap()
     }
 
+    const HEALTHY_NNEF: &[u8] = BUNDLED.0[0].1;
+    const FAULT_FL_NNEF: &[u8] = BUNDLED.0[1].1;
+    const DISCRIMINATOR_FL_NNEF: &[u8] = BUNDLED.0[2].1;
+
+    fn sha(bytes: &[u8]) -> ModelRef {
+        ModelRef::of_nnef(bytes)
+    }
+
     #[test]
     fn every_bundled_model_loads() {
-        let models = Models::bundled();
+        let models = bundled();
         assert!(models.problems.is_empty(), "{:?}", models.problems);
         assert!(models.has_ft_cpg());
     }
@@ -256,14 +131,19 @@ mod tests {
     #[test]
     fn installing_checks_sizes_and_legs() {
         let hr = FaultScope::Leg(Leg::HindRight);
-        let mut models = Models::bundled();
+        let mut models = bundled();
         let e = models
-            .install(ModelRole::Fault(hr), HEALTHY_NNEF, "x")
+            .install(ModelRole::Fault(hr), HEALTHY_NNEF, "x", sha(HEALTHY_NNEF))
             .unwrap_err();
         assert!(e.contains("fault policy"), "{e}");
         assert_eq!(models.ft_cpg_scope(), Some(FaultScope::Leg(Leg::FrontLeft)));
         models
-            .install(ModelRole::Fault(hr), FAULT_FL_NNEF, "hr")
+            .install(
+                ModelRole::Fault(hr),
+                FAULT_FL_NNEF,
+                "hr",
+                sha(FAULT_FL_NNEF),
+            )
             .unwrap();
         assert_eq!(
             models.ft_cpg_scope(),
@@ -271,28 +151,44 @@ mod tests {
             "a HR policy with the FL discriminator"
         );
         models
-            .install(ModelRole::Discriminator(hr), DISCRIMINATOR_FL_NNEF, "hr-d")
+            .install(
+                ModelRole::Discriminator(hr),
+                DISCRIMINATOR_FL_NNEF,
+                "hr-d",
+                sha(DISCRIMINATOR_FL_NNEF),
+            )
             .unwrap();
         assert_eq!(models.ft_cpg_scope(), Some(hr));
-        assert!(models.install(ModelRole::Healthy, b"junk", "junk").is_err());
+        assert!(
+            models
+                .install(ModelRole::Healthy, b"junk", "junk", sha(b"junk"))
+                .is_err()
+        );
         assert_eq!(models.names.healthy, "bundled");
     }
 
     #[test]
     fn models_for_any_leg_need_their_own_sizes_and_each_other() {
         let any = FaultScope::AnyLeg;
-        let mut models = Models::bundled();
+        let mut models = bundled();
         for role in [ModelRole::Fault(any), ModelRole::Discriminator(any)] {
             let one_leg = match role {
                 ModelRole::Fault(_) => FAULT_FL_NNEF,
                 _ => DISCRIMINATOR_FL_NNEF,
             };
-            let e = models.install(role, one_leg, "x").unwrap_err();
+            let e = models
+                .install(role, one_leg, "x", sha(one_leg))
+                .unwrap_err();
             assert!(e.contains("133") || e.contains("36"), "{e}");
         }
         assert_eq!(models.ft_cpg_scope(), Some(FaultScope::Leg(Leg::FrontLeft)));
         models
-            .install(ModelRole::Fault(any), &any_leg_fault_nnef(), "any")
+            .install(
+                ModelRole::Fault(any),
+                &any_leg_fault_nnef(),
+                "any",
+                sha(b"any"),
+            )
             .unwrap();
         assert_eq!(models.ft_cpg_scope(), None, "with one leg's discriminator");
         models
@@ -300,6 +196,7 @@ mod tests {
                 ModelRole::Discriminator(any),
                 &any_leg_discriminator_nnef(),
                 "any-d",
+                sha(b"any-d"),
             )
             .unwrap();
         assert_eq!(models.ft_cpg_scope(), Some(any));

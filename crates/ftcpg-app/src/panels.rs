@@ -25,6 +25,22 @@ pub struct PanelState {
     pub tab: PlotTab,
     pub show_lab: bool,
     pub sudden: crate::sudden_panel::SuddenChoice,
+    pub share: crate::share_panel::ShareState,
+    /// The command the on-screen stick gives while a finger holds it.
+    pub touch_stick: Option<ftcpg_env::VelocityCommand>,
+    /// A touch was seen: the on-screen stick stays from then on.
+    pub touch_seen: bool,
+    /// On a narrow screen the side panels open on request only.
+    pub show_controls: bool,
+    pub show_plots: bool,
+}
+
+/// Below this width (points) the page is a phone's: the side panels open only when asked, and
+/// the on-screen stick shows.
+pub const NARROW_WIDTH: f32 = 700.0;
+
+pub fn is_narrow(ctx: &egui::Context) -> bool {
+    ctx.content_rect().width() < NARROW_WIDTH
 }
 
 pub fn color_of(h: JointHealth) -> Color32 {
@@ -35,7 +51,12 @@ pub fn color_of(h: JointHealth) -> Color32 {
 pub fn top_bar(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
     egui::Panel::top("top").show(ui, |ui| {
         ui.horizontal_wrapped(|ui| {
-            ui.heading("ftcpg playground");
+            if is_narrow(ui.ctx()) {
+                ui.toggle_value(&mut app.panels.show_controls, "☰ controls");
+                ui.toggle_value(&mut app.panels.show_plots, "plots");
+            } else {
+                ui.heading("ftcpg playground");
+            }
             ui.separator();
             let p = &mut app.playground;
             let mut choice = p.choice();
@@ -112,8 +133,12 @@ fn command_bar(ui: &mut egui::Ui, label: &str, value: f32, max: f32, unit: &str)
 }
 
 pub fn left_panel(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
+    let narrow = is_narrow(ui.ctx());
+    if narrow && !app.panels.show_controls {
+        return;
+    }
     egui::Panel::left("left")
-        .default_size(250.0)
+        .default_size(if narrow { 230.0 } else { 250.0 })
         .show(ui, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| {
                 let p = &mut app.playground;
@@ -172,6 +197,10 @@ pub fn left_panel(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
                 });
                 ui.separator();
                 crate::sudden_panel::sudden_section(ui, p, &mut app.panels.sudden);
+                ui.separator();
+                crate::physics_panel::physics_section(ui, p);
+                ui.separator();
+                crate::share_panel::share_section(ui, p, &app.page_base, &mut app.panels.share);
                 if let (Some((estimate, probabilities)), Some(leg)) =
                     (p.leg_estimate(), p.guarded_leg())
                 {
@@ -214,7 +243,7 @@ pub fn left_panel(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
                 }
                 ui.separator();
                 ui.strong("Models");
-                match &p.models().healthy_summary {
+                match &crate::models::healthy_summary(p.models()) {
                     Some(s) => ui.label(format!("healthy policy: {s}")),
                     None if p.models().healthy.is_some() => {
                         ui.label(format!("healthy policy: {}", p.models().names.healthy))
@@ -239,6 +268,9 @@ pub fn left_panel(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
 }
 
 pub fn right_panel(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
+    if is_narrow(ui.ctx()) && !app.panels.show_plots {
+        return;
+    }
     egui::Panel::right("right")
         .default_size(380.0)
         .show(ui, |ui| {

@@ -4,7 +4,7 @@ use std::sync::{Arc, Mutex};
 
 use wasm_bindgen::prelude::*;
 
-use crate::{Models, PlaygroundApp, TestHook};
+use crate::{PlaygroundApp, TestHook};
 
 /// A running playground, as JavaScript holds it.
 #[wasm_bindgen]
@@ -91,6 +91,58 @@ impl WebHandle {
         self.request(crate::hook::HookRequest::LoadJobModel)
     }
 
+    /// Replays the run of a shared link (a whole link or its `#scenario=…` fragment) from the
+    /// next frame; follow it in `state().replay`, problems in `state().message`.
+    #[wasm_bindgen(js_name = openLink)]
+    pub fn open_link(&self, link: &str) -> Result<(), JsValue> {
+        self.request(crate::hook::HookRequest::OpenLink(link.to_owned()))
+    }
+
+    /// The run as of the last frame (from its last reset) as a link to this page that
+    /// replays it, as "copy link" makes it.
+    #[wasm_bindgen(js_name = shareLink)]
+    pub fn share_link(&self) -> Result<String, JsValue> {
+        let hook = self
+            .hook
+            .lock()
+            .map_err(|_| JsValue::from_str("the app stopped"))?;
+        hook.share_link(&page_base())
+            .map_err(|e| JsValue::from_str(&e))
+    }
+
+    /// Replays a scenario file's run (its JSON text) from the next frame, as dropping the file
+    /// on the page does.
+    #[wasm_bindgen(js_name = openScenarioFile)]
+    pub fn open_scenario_file(&self, json: &str) -> Result<(), JsValue> {
+        self.request(crate::hook::HookRequest::OpenScenarioFile(
+            json.as_bytes().to_vec(),
+        ))
+    }
+
+    /// Moves a replay to physics step `step` of its scenario from the next frame (replaying
+    /// it again up to there), as dragging the timeline does.
+    pub fn seek(&self, step: u32) -> Result<(), JsValue> {
+        self.request(crate::hook::HookRequest::Seek(step.into()))
+    }
+
+    /// Pushes the trunk "forward", "back", "left" or "right" of its heading from the next
+    /// frame, as the arrow keys do.
+    pub fn push(&self, direction: &str) -> Result<(), JsValue> {
+        self.parsed_request(|hook| hook.request_push(direction))
+    }
+
+    /// Sets friction, added trunk mass (kg) and motor strength from the next frame; values
+    /// outside the training's ranges are refused (`state().physics`).
+    #[wasm_bindgen(js_name = setPhysics)]
+    pub fn set_physics(
+        &self,
+        friction: f32,
+        added_trunk_mass: f32,
+        motor_strength: f32,
+    ) -> Result<(), JsValue> {
+        self.parsed_request(|hook| hook.request_physics(friction, added_trunk_mass, motor_strength))
+    }
+
     /// A message if the app panicked (it then stops drawing).
     #[wasm_bindgen(js_name = panicMessage)]
     pub fn panic_message(&self) -> Option<String> {
@@ -129,6 +181,88 @@ impl WebHandle {
     }
 }
 
+/// Reads a file dropped on the page and queues its replay.
+pub(crate) fn read_dropped_file(
+    file: Arc<dyn eframe::egui::DroppedFile + Send + Sync>,
+    hook: Arc<Mutex<TestHook>>,
+) {
+    wasm_bindgen_futures::spawn_local(async move {
+        match file.bytes_async().await {
+            Ok(bytes) => {
+                if let Ok(mut h) = hook.lock() {
+                    h.requests
+                        .push(crate::hook::HookRequest::OpenScenarioFile(bytes));
+                }
+            }
+            Err(e) => log::warn!(
+                "cannot read the dropped file {}: {e}",
+                file.path().display()
+            ),
+        }
+    });
+}
+
+/// The first connected gamepad's sticks and buttons, through the browser's Gamepad API.
+pub(crate) fn gamepad() -> Option<crate::gamepad::Pad> {
+    let pads = web_sys::window()?.navigator().get_gamepads().ok()?;
+    // Unchecked: a page may stand in for the API with plain objects (the e2e test does).
+    pads.iter()
+        .filter(|p| p.is_object())
+        .map(JsCast::unchecked_into::<web_sys::Gamepad>)
+        .find(web_sys::Gamepad::connected)
+        .map(|pad| {
+            let axes: Vec<f32> = pad
+                .axes()
+                .iter()
+                .map(|a| a.as_f64().unwrap_or(0.0) as f32)
+                .collect();
+            let buttons: Vec<bool> = pad
+                .buttons()
+                .iter()
+                .map(|b| b.is_object() && b.unchecked_into::<web_sys::GamepadButton>().pressed())
+                .collect();
+            crate::gamepad::Pad::new(&axes, &buttons)
+        })
+}
+
+/// Lets the browser save `bytes` as `file_name` (a download).
+pub(crate) fn download(file_name: &str, mime: &str, bytes: &[u8]) -> Result<(), String> {
+    let js = |e: JsValue| format!("{e:?}");
+    let document = web_sys::window()
+        .and_then(|w| w.document())
+        .ok_or("no document")?;
+    let parts = js_sys::Array::of1(&js_sys::Uint8Array::from(bytes));
+    let options = web_sys::BlobPropertyBag::new();
+    options.set_type(mime);
+    let blob =
+        web_sys::Blob::new_with_u8_array_sequence_and_options(&parts, &options).map_err(js)?;
+    let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(js)?;
+    let anchor: web_sys::HtmlAnchorElement = document
+        .create_element("a")
+        .map_err(js)?
+        .dyn_into()
+        .map_err(|_| "not an anchor")?;
+    anchor.set_href(&url);
+    anchor.set_download(file_name);
+    anchor.click();
+    web_sys::Url::revoke_object_url(&url).map_err(js)
+}
+
+/// The page's address without its fragment.
+fn page_base() -> String {
+    let href = web_sys::window()
+        .and_then(|w| w.location().href().ok())
+        .unwrap_or_default();
+    href.split('#').next().unwrap_or_default().to_owned()
+}
+
+/// The page's fragment, when it carries a scenario.
+fn opened_link() -> Option<String> {
+    let hash = web_sys::window()?.location().hash().ok()?;
+    hash.contains(ftcpg_scenario::link::LINK_KEY)
+        .then_some(hash)
+}
+
 /// WebGPU when the browser gives an adapter, WebGL2 otherwise.
 fn web_options() -> eframe::WebOptions {
     eframe::WebOptions {
@@ -150,6 +284,9 @@ pub async fn start(canvas_id: &str) -> Result<WebHandle, JsValue> {
         .dyn_into::<web_sys::HtmlCanvasElement>()
         .map_err(|_| JsValue::from_str(&format!("#{canvas_id} is not a canvas")))?;
     let hook = Arc::new(Mutex::new(TestHook::default()));
+    if let (Some(link), Ok(mut h)) = (opened_link(), hook.lock()) {
+        h.requests.push(crate::hook::HookRequest::OpenLink(link));
+    }
     let runner = eframe::WebRunner::new();
     let app_hook = hook.clone();
     runner
@@ -157,11 +294,9 @@ pub async fn start(canvas_id: &str) -> Result<WebHandle, JsValue> {
             canvas,
             web_options(),
             Box::new(move |cc| {
-                Ok(Box::new(PlaygroundApp::new(
-                    cc,
-                    Models::bundled(),
-                    app_hook,
-                )))
+                let mut app = PlaygroundApp::new(cc, crate::models::bundled(), app_hook);
+                app.page_base = page_base();
+                Ok(Box::new(app))
             }),
         )
         .await?;

@@ -20,7 +20,7 @@ fn run_seconds(p: &mut Playground, seconds: f64) {
 
 #[test]
 fn the_bundled_policy_walks_where_the_command_says() {
-    let models = Models::bundled();
+    let models = ftcpg_app::models::bundled();
     assert!(models.problems.is_empty(), "{:?}", models.problems);
     let mut p = Playground::new(models);
     assert_eq!(
@@ -31,7 +31,7 @@ fn the_bundled_policy_walks_where_the_command_says() {
     p.set_controller(ControllerChoice::Healthy).unwrap();
     run_seconds(&mut p, 1.0);
     let start = p.sim().sensors().base_position;
-    p.target_command = VelocityCommand::new(0.5, 0.0, 0.0);
+    p.set_target_command(VelocityCommand::new(0.5, 0.0, 0.0));
     run_seconds(&mut p, 4.0);
     let end = p.sim().sensors().base_position;
     assert!(
@@ -53,7 +53,7 @@ fn walks_on_three_legs(p: &mut Playground, leg: &str) {
         let joint = format!("{leg}_{kind}");
         p.set_joint_health(joint.parse().unwrap(), JointHealth::Locked);
     }
-    p.target_command = VelocityCommand::new(0.4, 0.0, 0.0);
+    p.set_target_command(VelocityCommand::new(0.4, 0.0, 0.0));
     let start = p.sim().sensors().base_position;
     run_seconds(p, 4.0);
     let (estimate, probabilities) = p.leg_estimate().unwrap();
@@ -73,7 +73,7 @@ fn walks_on_three_legs(p: &mut Playground, leg: &str) {
 
 #[test]
 fn ft_cpg_names_a_locked_fl_leg_and_keeps_walking() {
-    let mut p = Playground::new(Models::bundled());
+    let mut p = Playground::new(ftcpg_app::models::bundled());
     run_seconds(&mut p, 1.0);
     let (estimate, _) = p.leg_estimate().expect("FT-CPG reports its estimate");
     assert_eq!(
@@ -89,7 +89,7 @@ fn ft_cpg_names_a_locked_fl_leg_and_keeps_walking() {
 
 #[test]
 fn ft_cpg_guards_fr_with_the_fl_models_mirrored() {
-    let mut p = Playground::new(Models::bundled());
+    let mut p = Playground::new(ftcpg_app::models::bundled());
     assert_eq!(p.guardable_legs(), Some([Leg::FrontLeft, Leg::FrontRight]));
     let err = p.set_guarded_leg(Leg::HindLeft).unwrap_err();
     assert!(err.contains("not HL"), "{err}");
@@ -156,9 +156,10 @@ fn pause_time_scale_and_the_cpg_lab() {
         (99..=100).contains(&caught_up),
         "a 3 s stall catches up half a second, took {caught_up} steps"
     );
-    p.lab.set_gait(Gait::Pronk);
-    p.lab.frequency = 1.5;
-    p.apply_lab().unwrap();
+    let mut lab = p.lab();
+    lab.set_gait(Gait::Pronk);
+    lab.frequency = 1.5;
+    p.set_lab(lab).unwrap();
     let (params, _) = p.controller().cpg();
     assert_eq!(params.gait, Gait::Pronk);
     assert!(
@@ -187,7 +188,7 @@ fn a_snapshot_reads_the_server_state_once() {
 
 #[test]
 fn measured_ticks_move_the_simulation_and_are_timed() {
-    let mut p = Playground::new(Models::bundled());
+    let mut p = Playground::new(ftcpg_app::models::bundled());
     for (name, label) in [("open-loop", "open-loop CPG"), ("ft-cpg", "FT-CPG")] {
         p.set_controller(name.parse().unwrap()).unwrap();
         let before = p.sim().sensors().time;
@@ -207,7 +208,7 @@ fn measured_ticks_move_the_simulation_and_are_timed() {
 
 #[test]
 fn models_for_any_leg_guard_every_leg_and_show_the_leg_their_estimate_names() {
-    let mut p = Playground::new(Models::bundled());
+    let mut p = Playground::new(ftcpg_app::models::bundled());
     let fault = write_nnef(&MlpWeights::single_layer(133, 0.001, vec![0.0; 24])).unwrap();
     let waits = p
         .install_model(ModelRole::Fault(FaultScope::AnyLeg), &fault, "any")
@@ -251,8 +252,8 @@ fn models_for_any_leg_guard_every_leg_and_show_the_leg_their_estimate_names() {
 #[test]
 fn a_sudden_fault_strikes_at_the_next_touchdown_and_times_the_recovery() {
     use ftcpg_app::playground::SuddenPhase;
-    let mut p = Playground::new(Models::bundled());
-    p.target_command = VelocityCommand::new(0.4, 0.0, 0.0);
+    let mut p = Playground::new(ftcpg_app::models::bundled());
+    p.set_target_command(VelocityCommand::new(0.4, 0.0, 0.0));
     run_seconds(&mut p, 2.0);
     let calf: JointId = "FL_calf".parse().unwrap();
     let state = "002".parse().unwrap();
@@ -300,4 +301,68 @@ fn a_sudden_fault_strikes_at_the_next_touchdown_and_times_the_recovery() {
     }
     p.reset();
     assert!(p.sudden_fault().is_none(), "a reset forgets it");
+}
+
+/// "Copy link" after a click fault and a few seconds of W, opened in a fresh app: the replay
+/// ends on the digest the live run had; a cut link changes nothing and says why.
+#[test]
+fn a_copied_link_replays_in_a_fresh_app_to_the_same_digest() {
+    let mut live = Playground::new(ftcpg_app::models::bundled());
+    run_seconds(&mut live, 0.5);
+    live.set_target_command(VelocityCommand::new(0.5, 0.0, 0.0));
+    run_seconds(&mut live, 1.0);
+    let calf = JointId::new(Leg::FrontLeft, JointKind::Calf);
+    live.cycle_joint(calf);
+    live.cycle_joint(calf);
+    run_seconds(&mut live, 2.0);
+    let link = ftcpg_scenario::link::link("http://localhost:8080/", &live.scenario());
+
+    let hook = std::sync::Arc::new(std::sync::Mutex::new(ftcpg_app::TestHook::default()));
+    let fresh = Playground::new(ftcpg_app::models::bundled());
+    let mut app = ftcpg_app::PlaygroundApp::with_playground(fresh, false, hook);
+    app.open_link(&link[..link.len() - 40]);
+    let message = app.playground.message.clone().unwrap_or_default();
+    assert!(message.contains("cut short"), "{message}");
+    assert!(app.playground.replay_status().is_none());
+
+    app.open_link(&link);
+    assert!(app.playground.replaying());
+    for _ in 0..400 {
+        app.playground.advance(1.0 / 60.0);
+    }
+    let status = app.playground.replay_status().unwrap();
+    assert!(status.done, "{status:?}");
+    assert_eq!(status.digest, Some(live.sim().digest()));
+    assert_eq!(
+        app.playground.sim().health().joint(calf),
+        JointHealth::PowerLoss
+    );
+}
+
+/// A scenario file dropped on the page replays as a link does: the pinned sudden-fault file
+/// ends on its pinned digest; a file of another version changes nothing and says so.
+#[test]
+fn a_dropped_scenario_file_replays_and_a_wrong_one_says_why() {
+    use ftcpg_scenario::reference::{SUDDEN_FAULT_DIGEST, SUDDEN_FAULT_SCENARIO};
+    let hook = std::sync::Arc::new(std::sync::Mutex::new(ftcpg_app::TestHook::default()));
+    let fresh = Playground::new(ftcpg_app::models::bundled());
+    let mut app = ftcpg_app::PlaygroundApp::with_playground(fresh, false, hook);
+    app.open_scenario_file(
+        SUDDEN_FAULT_SCENARIO
+            .replace("\"version\": 1", "\"version\": 9")
+            .as_bytes(),
+    );
+    let message = app.playground.message.clone().unwrap_or_default();
+    assert!(message.contains("version 9"), "{message}");
+    assert!(app.playground.replay_status().is_none());
+    app.open_scenario_file(SUDDEN_FAULT_SCENARIO.as_bytes());
+    assert_eq!(
+        app.playground.terrain(),
+        ftcpg_sim::TerrainKind::PAPER_ROUGH
+    );
+    for _ in 0..(8 * 60 + 30) {
+        app.playground.advance(1.0 / 60.0);
+    }
+    let status = app.playground.replay_status().unwrap();
+    assert_eq!(status.digest, Some(SUDDEN_FAULT_DIGEST), "{status:?}");
 }

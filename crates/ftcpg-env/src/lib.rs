@@ -6,6 +6,7 @@ mod actuator;
 mod command;
 mod config;
 mod env;
+pub mod interface;
 pub mod layout;
 pub mod mirror;
 mod reward;

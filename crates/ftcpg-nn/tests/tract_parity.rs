@@ -62,6 +62,39 @@ fn shipped_models_and_their_tract_conversions_run_like_tract() {
     }
 }
 
+/// What README's "Running a shipped model elsewhere" does: every shipped ONNX, loaded by tract
+/// with nothing but its folder's policy.json, takes the input size it states and gives the
+/// output size it states.
+#[test]
+fn every_shipped_onnx_runs_from_its_policy_json_alone() {
+    let models = format!("{}/../../models", env!("CARGO_MANIFEST_DIR"));
+    let mut checked = 0;
+    for entry in std::fs::read_dir(&models).unwrap() {
+        let dir = entry.unwrap().path();
+        let text = std::fs::read_to_string(dir.join("policy.json"))
+            .unwrap_or_else(|e| panic!("{}: no policy.json ({e})", dir.display()));
+        let interface: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let size = |v: &str| interface[v]["size"].as_u64().unwrap() as usize;
+        let (n, m) = (size("input"), size("output"));
+        let onnx = std::fs::read(dir.join("policy.onnx")).unwrap();
+        let model = tract_onnx::onnx()
+            .model_for_read(&mut &onnx[..])
+            .unwrap()
+            .with_input_fact(0, f32::fact([1, n]).into())
+            .unwrap()
+            .into_optimized()
+            .unwrap()
+            .into_runnable()
+            .unwrap();
+        let x = tract_ndarray::Array2::<f32>::zeros((1, n));
+        let out = model.run(tvec!(x.into_tensor().into())).unwrap();
+        assert_eq!(out[0].len(), m, "{}", dir.display());
+        assert_eq!(interface["joints"].as_array().unwrap().len(), 12);
+        checked += 1;
+    }
+    assert!(checked >= 7, "{checked} model folders");
+}
+
 #[test]
 fn unsupported_operations_are_named() {
     let nnef = shipped("healthy", "policy.nnef.tar");

@@ -34,7 +34,7 @@ fn vec3(v: [f32; 3]) -> Vector {
     Vector::new(v[0], v[1], v[2])
 }
 
-fn mass_properties(link: &LinkSpec) -> MassProperties {
+pub(crate) fn mass_properties(link: &LinkSpec) -> MassProperties {
     MassProperties::new(vec3(link.com), link.mass, vec3(link.inertia))
 }
 

@@ -7,6 +7,7 @@ use rapier3d::prelude::*;
 use crate::config::{SimConfig, SimConfigError};
 use crate::contacts::BallOnHeightfield;
 use crate::digest::StateDigest;
+use crate::live::{LivePhysics, Push};
 use crate::model::{self, RobotModel};
 use crate::sensors::Sensors;
 use crate::terrain::Terrain;
@@ -26,17 +27,22 @@ pub struct LinkPose {
 
 /// A Go1 in a rapier world.
 pub struct Simulation {
-    spec: RobotSpec,
-    config: SimConfig,
+    pub(crate) spec: RobotSpec,
+    pub(crate) config: SimConfig,
     terrain: Terrain,
-    world: PhysicsWorld,
+    pub(crate) world: PhysicsWorld,
     ground: ColliderHandle,
-    model: RobotModel,
+    pub(crate) model: RobotModel,
     health: RobotHealth,
     lock_angles: [f32; NUM_JOINTS],
     steps: u64,
     torque: [f32; NUM_JOINTS],
     sensors: Sensors,
+    /// The push on the trunk still to come, if any (`live.rs`).
+    pub(crate) push: Option<Push>,
+    pub(crate) physics: LivePhysics,
+    /// Kp and Kd as constructed, which the motor strength scales.
+    pub(crate) nominal_gains: (f32, f32),
 }
 
 impl std::fmt::Debug for Simulation {
@@ -55,6 +61,7 @@ impl Simulation {
         config.validate()?;
         let terrain = Terrain::new(config.terrain, seed);
         let (world, ground, model) = Self::build_world(&spec, &config, &terrain);
+        let (physics, nominal_gains) = (LivePhysics::of(&config), (config.kp, config.kd));
         let mut sim = Self {
             spec,
             config,
@@ -67,6 +74,9 @@ impl Simulation {
             steps: 0,
             torque: [0.0; NUM_JOINTS],
             sensors: Sensors::default(),
+            push: None,
+            physics,
+            nominal_gains,
         };
         sim.refresh_sensors();
         Ok(sim)
@@ -82,6 +92,12 @@ impl Simulation {
         self.lock_angles = [0.0; NUM_JOINTS];
         self.steps = 0;
         self.torque = [0.0; NUM_JOINTS];
+        self.push = None;
+        // Friction and gains live in the config the world was rebuilt from; the trunk's
+        // added mass does not.
+        if self.physics.added_trunk_mass != 0.0 {
+            self.set_physics(self.physics);
+        }
         self.refresh_sensors();
     }
 
@@ -259,6 +275,7 @@ impl Simulation {
             };
         }
         self.apply_torques();
+        self.apply_push();
         self.world.step();
         self.steps += 1;
         self.refresh_sensors();

@@ -99,3 +99,73 @@ fn a_trotting_robot_hands_the_solver_about_one_contact_per_touching_ball_on_roug
         "rough ground: {rough:.2} points per step, flat {flat:.2}"
     );
 }
+
+/// A push is an impulse on the trunk: 60 N for 0.1 s on a 13 kg robot standing on its feet
+/// moves it about 0.46 m/s at first (friction at the feet takes some), and it comes to rest.
+#[test]
+fn a_push_moves_the_trunk_by_its_impulse_and_the_robot_stands_again() {
+    let mut sim = sim(TerrainKind::Flat, 0);
+    stand(&mut sim, 600);
+    let before = sim.sensors().base_position;
+    sim.push([0.0, 60.0, 0.0], 20);
+    stand(&mut sim, 20);
+    let vy = sim.sensors().base_linear_velocity[1];
+    let expected = 60.0 * 20.0 * DT / sim.spec().total_mass();
+    assert!(
+        vy > 0.3 * expected && vy < 1.1 * expected,
+        "vy {vy} for {expected}"
+    );
+    stand(&mut sim, 1200);
+    let s = sim.sensors();
+    assert!(
+        s.base_position[1] - before[1] > 0.01,
+        "{:?}",
+        s.base_position
+    );
+    assert!(
+        s.base_linear_velocity.iter().all(|v| v.abs() < 0.05),
+        "{:?}",
+        s.base_linear_velocity
+    );
+    assert!(!s.fallen());
+}
+
+/// Friction, trunk mass and motor strength change mid-run: a heavier trunk presses the feet
+/// harder, weaker motors let it sag, and a reset keeps what was set.
+#[test]
+fn live_physics_changes_the_load_and_the_gains() {
+    let mut sim = sim(TerrainKind::Flat, 0);
+    stand(&mut sim, 1000);
+    let (support, height) = (
+        sim.sensors().foot_forces.iter().sum::<f32>(),
+        sim.sensors().base_height,
+    );
+    let heavier = ftcpg_sim::LivePhysics {
+        friction: 1.1,
+        added_trunk_mass: 1.5,
+        motor_strength: 0.9,
+    };
+    sim.set_physics(heavier);
+    assert_eq!(sim.physics(), heavier);
+    assert!((sim.config().kp - 27.0).abs() < 1e-4 && (sim.config().friction - 1.1).abs() < 1e-6);
+    stand(&mut sim, 1000);
+    let s = sim.sensors();
+    let added: f32 = s.foot_forces.iter().sum::<f32>() - support;
+    assert!(
+        (added - 1.5 * 9.81).abs() < 0.1 * 1.5 * 9.81,
+        "feet carry {added} N more"
+    );
+    assert!(
+        s.base_height < height - 0.002,
+        "{} from {height}",
+        s.base_height
+    );
+    sim.reset(0);
+    assert_eq!(sim.physics(), heavier);
+    stand(&mut sim, 1000);
+    let again: f32 = sim.sensors().foot_forces.iter().sum::<f32>() - support;
+    assert!(
+        (again - added).abs() < 0.5,
+        "{again} after a reset, {added} before"
+    );
+}

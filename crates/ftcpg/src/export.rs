@@ -5,7 +5,9 @@ use std::process::Command;
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
+use ftcpg_env::EnvConfig;
 use ftcpg_env::FaultSampling;
+use ftcpg_env::interface::{INTERFACE_FILE, PolicyInterface};
 use ftcpg_robot::Leg;
 use ftcpg_train::average::average_snapshots;
 use ftcpg_train::checkpoint::{Checkpoint, write_atomic};
@@ -21,6 +23,72 @@ use serde::Serialize;
 pub const NNEF_FILE: &str = "policy.nnef.tar";
 pub const ONNX_FILE: &str = "policy.onnx";
 pub const CARD_FILE: &str = "card.json";
+/// What a card's `files` lists: the network twice and its interface.
+const MODEL_FILES: [(&str, &str); 3] = [
+    ("nnef", NNEF_FILE),
+    ("onnx", ONNX_FILE),
+    ("interface", INTERFACE_FILE),
+];
+
+/// The sha256 of the robot description every model was trained on, for `policy.json`.
+fn robot_sha256() -> String {
+    use sha2::Digest;
+    sha2::Sha256::digest(ftcpg_robot::GO1_URDF.as_bytes())
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// `policy.json` of a model of `kind` trained in `env`, checked against its network's sizes.
+fn interface_json(
+    kind: &str,
+    leg: Option<Leg>,
+    env: &EnvConfig,
+    inputs: usize,
+    outputs: usize,
+) -> Result<String> {
+    let interface = PolicyInterface::new(kind, leg, env, &robot_sha256())
+        .with_context(|| format!("no interface is known for models of kind {kind}"))?;
+    if let Some(mismatch) = interface.mismatch(inputs, outputs) {
+        bail!("{mismatch}");
+    }
+    Ok(serde_json::to_string_pretty(&interface)?)
+}
+
+/// Writes `policy.json` into a model folder from its card (for a folder exported before the
+/// interface was part of one) and lists it in the card's `files`.
+pub fn write_interface(model: &Path) -> Result<()> {
+    let card_path = model.join(CARD_FILE);
+    let text = std::fs::read_to_string(&card_path)
+        .with_context(|| format!("cannot read {}", card_path.display()))?;
+    let mut card: serde_json::Value = serde_json::from_str(&text)
+        .with_context(|| format!("{} is not JSON", card_path.display()))?;
+    let field = |name: &str| {
+        card.get(name)
+            .with_context(|| format!("{} has no {name:?}", card_path.display()))
+    };
+    let kind = field("kind")?.as_str().unwrap_or_default().to_owned();
+    let leg: Option<Leg> = serde_json::from_value(field("leg")?.clone())?;
+    let env: EnvConfig = serde_json::from_value(
+        field("config")?
+            .get("env")
+            .cloned()
+            .with_context(|| format!("{} has no config.env", card_path.display()))?,
+    )
+    .with_context(|| format!("{}: config.env", card_path.display()))?;
+    let dim =
+        |name: &str| -> Result<usize> { Ok(field(name)?.as_u64().unwrap_or_default() as usize) };
+    let interface = interface_json(&kind, leg, &env, dim("input_dim")?, dim("output_dim")?)?;
+    card["files"] = serde_json::to_value(MODEL_FILES)?;
+    let card_json = serde_json::to_string_pretty(&card)?;
+    write_model(
+        model,
+        &[
+            (INTERFACE_FILE, interface.as_bytes()),
+            (CARD_FILE, card_json.as_bytes()),
+        ],
+    )
+}
 
 #[derive(Args, Debug)]
 pub struct ExportArgs {
@@ -63,7 +131,7 @@ struct Card {
     leg: Option<Leg>,
     input_dim: usize,
     output_dim: usize,
-    files: [(&'static str, &'static str); 2],
+    files: [(&'static str, &'static str); 3],
     git_revision: String,
     training: Training,
     config: toml::Value,
@@ -143,7 +211,7 @@ struct DiscriminatorCard<'a> {
     /// Input: the last 10 s^h, oldest first; output: logits per joint (hip, thigh, calf) of
     /// healthy / locked / power loss.
     layout: &'static str,
-    files: [(&'static str, &'static str); 2],
+    files: [(&'static str, &'static str); 3],
     git_revision: String,
     training: DiscriminatorTraining,
     config: toml::Value,
@@ -189,7 +257,7 @@ fn export_discriminator(args: &ExportArgs) -> Result<()> {
         } else {
             "input [1, 730] = 10 × s^h (73), oldest first; output [1, 9] = hip, thigh, calf × (healthy, locked, power loss) logits"
         },
-        files: [("nnef", NNEF_FILE), ("onnx", ONNX_FILE)],
+        files: MODEL_FILES,
         git_revision: git_revision(),
         training: DiscriminatorTraining {
             commands: run_commands(&args.run)?,
@@ -205,11 +273,13 @@ fn export_discriminator(args: &ExportArgs) -> Result<()> {
         validation: state.report.as_ref(),
     };
     let card_json = serde_json::to_string_pretty(&card)?;
+    let interface = interface_json(card.kind, leg, &config.env, card.input_dim, card.output_dim)?;
     write_model(
         &args.out,
         &[
             (NNEF_FILE, &nnef),
             (ONNX_FILE, &onnx),
+            (INTERFACE_FILE, interface.as_bytes()),
             (CARD_FILE, card_json.as_bytes()),
         ],
     )?;
@@ -274,7 +344,7 @@ pub fn export(args: &ExportArgs) -> Result<()> {
         leg,
         input_dim: weights.input_dim(),
         output_dim: weights.output_dim(),
-        files: [("nnef", NNEF_FILE), ("onnx", ONNX_FILE)],
+        files: MODEL_FILES,
         git_revision: git_revision(),
         training: Training {
             commands,
@@ -289,11 +359,19 @@ pub fn export(args: &ExportArgs) -> Result<()> {
         evaluations: Vec::new(),
     };
     let card_json = serde_json::to_string_pretty(&card)?;
+    let interface = interface_json(
+        card.kind,
+        leg,
+        &train_config.env,
+        card.input_dim,
+        card.output_dim,
+    )?;
     write_model(
         &args.out,
         &[
             (NNEF_FILE, &nnef),
             (ONNX_FILE, &onnx),
+            (INTERFACE_FILE, interface.as_bytes()),
             (CARD_FILE, card_json.as_bytes()),
         ],
     )?;

@@ -6,6 +6,7 @@ pub mod eval;
 pub mod export;
 pub mod model_dir;
 pub mod plot;
+pub mod replay;
 pub mod serve;
 pub mod train;
 pub mod walk;

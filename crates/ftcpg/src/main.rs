@@ -42,13 +42,38 @@ enum Command {
     Export(ExportArgs),
     /// Evaluate a controller with the paper's protocol (Tables I and II).
     Eval(EvalArgs),
+    /// Write a model folder's policy.json (its network's input and output layout, joints, PD
+    /// gains, rates and CPG) from its card, for a folder exported before it had one.
+    Interface {
+        /// The model folder (card.json and the network).
+        model: PathBuf,
+    },
     /// Serve the playground, the model registry and training jobs over HTTP.
     Serve(ServeArgs),
+    /// Replay a playground run (a shared link, its #scenario=… fragment or a scenario file)
+    /// headless, step for step as the page ran it, and print its digest.
+    Replay(ReplayArgs),
     /// Benchmarks.
     Bench {
         #[command(subcommand)]
         what: BenchWhat,
     },
+}
+
+#[derive(Args, Debug)]
+struct ReplayArgs {
+    /// A link, its #scenario=… fragment, or a scenario file (JSON).
+    scenario: String,
+    /// Where the scenario's models are: a bundled name as DIR/NAME/policy.nnef.tar, a server's
+    /// (by sha256) as any DIR/*/policy.nnef.tar. Repeatable.
+    #[arg(long = "models", default_value = "models")]
+    models: Vec<PathBuf>,
+    /// Print the outcome as JSON.
+    #[arg(long)]
+    json: bool,
+    /// Write one row per physics step (the columns of `ftcpg walk --csv`).
+    #[arg(long)]
+    csv: Option<PathBuf>,
 }
 
 #[derive(Subcommand, Debug)]
@@ -159,16 +184,46 @@ impl WalkArgs {
     }
 }
 
+/// The trajectory CSV's file, when one was asked for.
+fn csv_writer(path: Option<&std::path::Path>) -> Result<Option<BufWriter<File>>> {
+    path.map(|path| {
+        File::create(path)
+            .map(BufWriter::new)
+            .with_context(|| format!("cannot create {}", path.display()))
+    })
+    .transpose()
+}
+
+fn replay(args: &ReplayArgs) -> Result<()> {
+    let scenario = ftcpg::replay::read_scenario(&args.scenario)?;
+    let models = ftcpg::replay::ModelFolders::new(args.models.clone());
+    let mut csv = csv_writer(args.csv.as_deref())?;
+    let outcome = ftcpg::replay::replay(
+        &scenario,
+        &models,
+        csv.as_mut().map(|w| w as &mut dyn Write),
+    )?;
+    if let Some(mut w) = csv {
+        w.flush().context("writing the trajectory CSV")?;
+    }
+    if args.json {
+        println!("{}", serde_json::to_string(&outcome)?);
+    } else {
+        println!(
+            "{} steps ({:.2} s simulated), {}, {:.2} m from the start; digest {}",
+            outcome.steps,
+            outcome.sim_seconds,
+            if outcome.fell { "fell" } else { "did not fall" },
+            outcome.distance_m,
+            outcome.digest
+        );
+    }
+    Ok(())
+}
+
 fn walk(args: &WalkArgs) -> Result<()> {
     let spec = args.to_spec()?;
-    let mut csv = match &args.csv {
-        Some(path) => {
-            Some(BufWriter::new(File::create(path).with_context(|| {
-                format!("cannot create {}", path.display())
-            })?))
-        }
-        None => None,
-    };
+    let mut csv = csv_writer(args.csv.as_deref())?;
     let report = run_walk(&spec, csv.as_mut().map(|w| w as &mut dyn Write))?;
     if let Some(mut w) = csv {
         w.flush().context("writing the trajectory CSV")?;
@@ -243,6 +298,8 @@ fn main() -> ExitCode {
         Command::Export(args) => export(args),
         Command::Eval(args) => eval(args),
         Command::Serve(args) => serve(args),
+        Command::Replay(args) => replay(args),
+        Command::Interface { model } => ftcpg::export::write_interface(model),
         Command::Bench {
             what: BenchWhat::Sim(opts),
         } => run_sim_bench(opts),

@@ -5,7 +5,8 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use ftcpg_cpg::{CpgParams, Modulation, OpenLoopGait};
-use ftcpg_robot::{NUM_JOINTS, RobotSpec};
+use ftcpg_robot::RobotSpec;
+use ftcpg_scenario::trajectory::{write_csv_header, write_csv_row};
 use ftcpg_sim::{FaultEvent, FaultSchedule, SimConfig, Simulation};
 use serde::Serialize;
 
@@ -69,7 +70,8 @@ pub fn run_walk(spec: &WalkSpec, mut csv: Option<&mut dyn Write>) -> Result<Walk
             fell_at = Some(s.time);
         }
         if let Some(out) = csv.as_deref_mut() {
-            write_csv_row(out, &sim, &gait, &targets).context("writing the trajectory CSV")?;
+            write_csv_row(out, &sim, &gait.oscillators().observation(), &targets)
+                .context("writing the trajectory CSV")?;
         }
     }
     let wall = clock.elapsed().as_secs_f64();
@@ -99,51 +101,4 @@ pub fn run_walk(spec: &WalkSpec, mut csv: Option<&mut dyn Write>) -> Result<Walk
 /// f32 state printed as f64 carries noise digits; four decimals is 0.1 mm.
 fn round4(v: f64) -> f64 {
     (v * 1e4).round() / 1e4
-}
-
-fn write_csv_header(out: &mut dyn Write) -> std::io::Result<()> {
-    let mut cols: Vec<String> = [
-        "t", "x", "y", "z", "qx", "qy", "qz", "qw", "vx", "vy", "vz", "wx", "wy", "wz",
-    ]
-    .map(String::from)
-    .to_vec();
-    let joints: Vec<String> = ftcpg_robot::JointId::all().map(|j| j.to_string()).collect();
-    cols.extend(joints.iter().map(|j| format!("q_{j}")));
-    cols.extend(joints.iter().map(|j| format!("target_{j}")));
-    cols.extend(joints.iter().map(|j| format!("tau_{j}")));
-    cols.extend(joints.iter().map(|j| format!("health_{j}")));
-    cols.extend(ftcpg_robot::Leg::ALL.iter().map(|l| format!("contact_{l}")));
-    for part in ["r_x", "r_x_dot", "r_y", "r_y_dot", "theta", "theta_dot"] {
-        cols.extend(ftcpg_robot::Leg::ALL.iter().map(|l| format!("{part}_{l}")));
-    }
-    writeln!(out, "{}", cols.join(","))
-}
-
-fn write_csv_row(
-    out: &mut dyn Write,
-    sim: &Simulation,
-    gait: &OpenLoopGait,
-    targets: &[f32; NUM_JOINTS],
-) -> std::io::Result<()> {
-    let s = sim.sensors();
-    let mut row = vec![format!("{:.3}", s.time)];
-    let floats = s
-        .base_position
-        .iter()
-        .chain(&s.base_orientation)
-        .chain(&s.base_linear_velocity)
-        .chain(&s.base_angular_velocity)
-        .chain(&s.q)
-        .chain(targets)
-        .chain(&s.torque);
-    row.extend(floats.map(|v| format!("{v:.6}")));
-    row.extend(sim.health().0.iter().map(|h| h.label().to_string()));
-    row.extend(s.foot_contacts.iter().map(|c| u8::from(*c).to_string()));
-    row.extend(
-        gait.oscillators()
-            .observation()
-            .iter()
-            .map(|v| format!("{v:.6}")),
-    );
-    writeln!(out, "{}", row.join(","))
 }

@@ -160,6 +160,17 @@ fn an_export_averages_snapshots_of_its_run_and_names_a_bad_one() {
         .collect();
     assert_eq!(iterations, [1, 2]);
     assert_eq!(card["training"]["iterations"], 2);
+    assert_eq!(
+        card["files"][2],
+        serde_json::json!(["interface", "policy.json"])
+    );
+    let interface: ftcpg_env::interface::PolicyInterface =
+        serde_json::from_str(&std::fs::read_to_string(out.join("policy.json")).unwrap()).unwrap();
+    assert_eq!(
+        (interface.kind.as_str(), interface.input.size),
+        ("healthy", 73)
+    );
+    assert_eq!(interface.output.size, 12);
 
     let corrupt = dir.join("corrupt.bin");
     std::fs::write(&corrupt, b"not a checkpoint").unwrap();
@@ -180,6 +191,37 @@ fn an_export_averages_snapshots_of_its_run_and_names_a_bad_one() {
     );
     assert!(!elsewhere.exists(), "a failed export writes nothing");
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The shipped folders' policy.json is what `ftcpg interface` writes from their cards today,
+/// so the files cannot drift from the code that describes the layouts.
+#[test]
+fn the_shipped_policy_json_files_are_what_ftcpg_interface_writes() {
+    let models = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../models");
+    let dir = tempfile::tempdir().unwrap();
+    for name in ["healthy", "fault_HR", "discriminator_FL", "fault_any_leg"] {
+        let copy = dir.path().join(name);
+        std::fs::create_dir_all(&copy).unwrap();
+        for file in ["card.json", "policy.json"] {
+            std::fs::copy(models.join(name).join(file), copy.join(file)).unwrap();
+        }
+        let (code, err) = ftcpg(&["interface", copy.to_str().unwrap()]);
+        assert_eq!(code, 0, "{err}");
+        let read = |d: &std::path::Path| std::fs::read_to_string(d.join("policy.json")).unwrap();
+        assert_eq!(
+            read(&copy),
+            read(&models.join(name)),
+            "{name}: run ftcpg interface models/{name}"
+        );
+    }
+    std::fs::write(
+        dir.path().join("healthy/card.json"),
+        "{\"kind\": \"mystery\"}",
+    )
+    .unwrap();
+    let (code, err) = ftcpg(&["interface", dir.path().join("healthy").to_str().unwrap()]);
+    assert_ne!(code, 0);
+    assert!(err.contains("leg") && !err.contains("panicked"), "{err}");
 }
 
 #[test]

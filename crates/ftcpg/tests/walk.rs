@@ -1,5 +1,7 @@
-//! `ftcpg walk`: the healthy open-loop trot covers ground; bad input is one clear line.
+//! `ftcpg walk`: the healthy open-loop trot covers ground; bad input is one clear line. And
+//! `ftcpg replay`: a playground scenario (file or link) replays to its pinned digest.
 
+use std::path::Path;
 use std::process::Command;
 
 use ftcpg::walk::{WalkSpec, run_walk};
@@ -44,8 +46,13 @@ fn the_default_trot_also_walks_on_rough_terrain() {
 }
 
 fn ftcpg(args: &[&str]) -> (i32, String, String) {
+    ftcpg_in(Path::new(env!("CARGO_MANIFEST_DIR")), args)
+}
+
+fn ftcpg_in(dir: &Path, args: &[&str]) -> (i32, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_ftcpg"))
         .args(args)
+        .current_dir(dir)
         .output()
         .unwrap();
     (
@@ -136,4 +143,62 @@ fn bad_input_is_one_line_naming_the_bad_value() {
         );
         assert!(!err.contains("panicked"));
     }
+}
+
+/// `ftcpg replay` from the workspace root, where `models/` is.
+fn ftcpg_replay(args: &[&str]) -> (i32, String, String) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let args: Vec<&str> = std::iter::once("replay")
+        .chain(args.iter().copied())
+        .collect();
+    ftcpg_in(&root, &args)
+}
+
+#[test]
+fn replay_gives_the_pinned_scenario_its_digest_from_a_file_and_from_a_link() {
+    use ftcpg_scenario::reference::{SUDDEN_FAULT_DIGEST, SUDDEN_FAULT_SCENARIO};
+    let digest = format!("{SUDDEN_FAULT_DIGEST:#018x}");
+    let (code, out, err) = ftcpg_replay(&["tests/scenarios/sudden_fault_FL.json", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["digest"], digest.as_str());
+    assert_eq!(v["steps"], 1600);
+    assert!(
+        (v["sim_seconds"].as_f64().unwrap() - 8.0).abs() < 1e-6,
+        "{v}"
+    );
+    assert!(
+        v["fell"].is_boolean() && v["distance_m"].as_f64().unwrap() > 0.5,
+        "{v}"
+    );
+
+    let scenario = ftcpg_scenario::Scenario::from_json(SUDDEN_FAULT_SCENARIO).unwrap();
+    let link = ftcpg_scenario::link::link("http://localhost:8080/", &scenario);
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("run.csv");
+    let (code, out, err) = ftcpg_replay(&[&link, "--csv", csv.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains(&digest) && out.contains("1600 steps"), "{out}");
+    let csv = std::fs::read_to_string(csv).unwrap();
+    let mut lines = csv.lines();
+    assert!(lines.next().unwrap().starts_with("t,x,y,z,qx"));
+    assert_eq!(lines.count(), 1600, "one row per physics step");
+}
+
+#[test]
+fn replay_of_a_bad_link_or_a_missing_model_is_one_clear_line() {
+    let (code, _, err) = ftcpg_replay(&["http://localhost:8080/#scenario=AAAA"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("cut short or corrupt"), "{err}");
+    let (code, _, err) = ftcpg_replay(&[
+        "tests/scenarios/sudden_fault_FL.json",
+        "--models",
+        "/nonexistent",
+    ]);
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("bundled:healthy") && err.contains("/nonexistent"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
 }

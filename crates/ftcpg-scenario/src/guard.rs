@@ -4,10 +4,12 @@ use ftcpg_control::{FtCpg, FtCpgOptions, LegStateSource};
 use ftcpg_cpg::CpgParams;
 use ftcpg_robot::{Leg, LegState};
 
-use super::{Active, ControllerChoice, Playground};
-use crate::models::{FaultScope, ModelRole};
+use crate::format::{Input, ModelRole};
+use crate::models::{FaultScope, ModelRef};
+use crate::session::{Active, Session};
+use crate::settings::ControllerChoice;
 
-impl Playground {
+impl Session {
     /// The leg the running FT-CPG guards: its models' leg, or mirrored the other side's; with
     /// models for any leg (which guard them all) the leg ẑ names.
     pub fn guarded_leg(&self) -> Option<Leg> {
@@ -30,6 +32,10 @@ impl Playground {
     /// Which leg FT-CPG guards; a running FT-CPG restarts its CPG, the robot walks on. Models
     /// of any leg guard them all: there is nothing to set, and the error says so.
     pub fn set_guarded_leg(&mut self, leg: Leg) -> Result<(), String> {
+        self.input(Input::Guard { leg })
+    }
+
+    pub(crate) fn guard(&mut self, leg: Leg) -> Result<(), String> {
         if self.models.ft_cpg_scope() == Some(FaultScope::AnyLeg) {
             return Err(format!(
                 "the FT-CPG models are for any leg: they guard {leg} and every other leg at once"
@@ -47,9 +53,9 @@ impl Playground {
         let before = self.guard_mirrored;
         self.guard_mirrored = leg == mirror;
         // Rebuilding would restart the CPG and forget the discriminator's history.
-        if self.choice == ControllerChoice::FtCpg
+        if self.choice() == ControllerChoice::FtCpg
             && self.guard_mirrored != before
-            && let Err(e) = self.set_controller(ControllerChoice::FtCpg)
+            && let Err(e) = self.build_controller(ControllerChoice::FtCpg)
         {
             self.guard_mirrored = before;
             return Err(e);
@@ -68,7 +74,7 @@ impl Playground {
 
     /// FT-CPG with the loaded models: of one leg (mirrored when it guards the other side's),
     /// or of any leg.
-    pub(super) fn ft_cpg(&self) -> Result<Active, String> {
+    pub(crate) fn ft_cpg(&self) -> Result<Active, String> {
         let missing = "FT-CPG needs a healthy policy, and a fault policy and a discriminator of the same leg or both of any leg (see the README)";
         let m = &self.models;
         let (leg, mirrored) = match m.ft_cpg_scope().ok_or(missing)? {
@@ -91,7 +97,7 @@ impl Playground {
                 ..FtCpgOptions::default()
             },
             CpgParams::default(),
-            &self.spec,
+            self.spec(),
         )
         .map_err(|e| e.to_string())?;
         Ok(Active::FtCpg(Box::new(controller)))
@@ -100,21 +106,22 @@ impl Playground {
     /// Puts a model (NNEF bytes from the server) in place and drives with it: a healthy policy
     /// under the healthy controller (or FT-CPG when that runs), a fault policy or discriminator
     /// under FT-CPG once both are of one leg (or both of any leg). The robot keeps its state.
-    pub fn install_model(
+    pub(crate) fn put_model(
         &mut self,
         role: ModelRole,
         bytes: &[u8],
         name: &str,
+        model: ModelRef,
     ) -> Result<String, String> {
         let guardable = self.guardable_legs();
-        self.models.install(role, bytes, name)?;
+        self.models.install(role, bytes, name, model)?;
         if self.guardable_legs() != guardable {
             // Models of another leg guard their own leg first.
             self.guard_mirrored = false;
         }
         let ft_cpg = self.models.has_ft_cpg();
         let choice = match role {
-            ModelRole::Healthy if self.choice == ControllerChoice::FtCpg && ft_cpg => {
+            ModelRole::Healthy if self.choice() == ControllerChoice::FtCpg && ft_cpg => {
                 ControllerChoice::FtCpg
             }
             ModelRole::Healthy => ControllerChoice::Healthy,
@@ -125,7 +132,7 @@ impl Playground {
                 ));
             }
         };
-        self.set_controller(choice)?;
+        self.build_controller(choice)?;
         Ok(format!("{name} loaded; driving with {}", choice.label()))
     }
 }

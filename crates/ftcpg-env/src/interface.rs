@@ -1,0 +1,383 @@
+//! What a trained network takes and gives, written beside it as `policy.json`: the layout of
+//! its input and output vectors (names, order, units, what each value means), the joint order,
+//! the standing pose, the PD gains and rates, and the CPG the actions drive — enough to run a
+//! shipped ONNX policy in another simulator without guessing.
+
+use core::ops::Range;
+
+use ftcpg_cpg::CpgParams;
+use ftcpg_robot::{JointId, Leg, RobotSpec};
+use serde::{Deserialize, Serialize};
+
+use crate::EnvConfig;
+use crate::layout::*;
+
+/// The file beside a model's NNEF and ONNX.
+pub const INTERFACE_FILE: &str = "policy.json";
+/// The interface format this build writes.
+pub const INTERFACE_VERSION: u32 = 1;
+
+/// One model folder's `policy.json`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PolicyInterface {
+    pub format: String,
+    pub version: u32,
+    /// healthy, fault, fault_any_leg, discriminator or discriminator_any_leg (the card's).
+    pub kind: String,
+    /// The leg a fault policy or discriminator of one leg was trained for.
+    pub leg: Option<Leg>,
+    pub input: VectorLayout,
+    pub output: VectorLayout,
+    /// The 12 joints in the order of every per-joint quantity.
+    pub joints: Vec<String>,
+    pub standing_pose_rad: Vec<f32>,
+    pub pd: PdControl,
+    pub rates: Rates,
+    /// The CPG (eqs. 1–9) that the policies' actions modulate, and its parameters.
+    pub cpg: CpgParams,
+    pub robot: RobotDescription,
+}
+
+/// A flat float vector: its size and what each range of it is.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VectorLayout {
+    pub size: usize,
+    /// What happens before the first layer (inputs) or after the last (outputs).
+    pub scaling: String,
+    pub fields: Vec<Field>,
+}
+
+/// Values `start..end` of a vector.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Field {
+    pub name: String,
+    pub start: usize,
+    pub end: usize,
+    pub unit: String,
+    pub meaning: String,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PdControl {
+    /// τ = kp (q* − q) − kd q̇, clipped to the limits, on every healthy joint.
+    pub kp: f32,
+    pub kd: f32,
+    pub torque_limits_nm: Vec<f32>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Rates {
+    pub physics_hz: f32,
+    /// The policy steps every `decimation` physics steps; the CPG and PD run every one.
+    pub policy_hz: f32,
+    pub decimation: u32,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotDescription {
+    /// The robot description in the ftcpg repository.
+    pub description: String,
+    /// Its sha256, so that a copy can be checked.
+    pub sha256: String,
+}
+
+fn field(name: &str, range: Range<usize>, unit: &str, meaning: &str) -> Field {
+    Field {
+        name: name.into(),
+        start: range.start,
+        end: range.end,
+        unit: unit.into(),
+        meaning: meaning.into(),
+    }
+}
+
+fn shifted(fields: Vec<Field>, by: usize) -> Vec<Field> {
+    fields
+        .into_iter()
+        .map(|f| Field {
+            start: f.start + by,
+            end: f.end + by,
+            ..f
+        })
+        .collect()
+}
+
+/// s^h's fields (Section III.D).
+fn healthy_observation() -> Vec<Field> {
+    let joints = "FL, FR, HL, HR × hip, thigh, calf";
+    vec![
+        field(
+            "base_angular_velocity",
+            BASE_ANGULAR_VELOCITY,
+            "rad/s",
+            "trunk frame",
+        ),
+        field(
+            "projected_gravity",
+            PROJECTED_GRAVITY,
+            "1",
+            "gravity's unit vector in the trunk frame",
+        ),
+        field(
+            "command",
+            COMMAND,
+            "m/s, m/s, rad/s",
+            "v_x, v_y, ω_z asked for",
+        ),
+        field("joint_positions", JOINT_POSITIONS, "rad", joints),
+        field("joint_velocities", JOINT_VELOCITIES, "rad/s", joints),
+        field(
+            "foot_contacts",
+            FOOT_CONTACTS,
+            "0 or 1",
+            "FL, FR, HL, HR: normal force above 10 N",
+        ),
+        field(
+            "last_healthy_action",
+            LAST_ACTION,
+            "1",
+            "π^h's previous output, clipped to [−1, 1]",
+        ),
+        field(
+            "cpg_state",
+            CPG_STATE,
+            "1, 1/s, 1, 1/s, rad, rad/s",
+            "per leg FL, FR, HL, HR: r_x, ṙ_x, r_y, ṙ_y, θ ∈ [0, 2π), θ̇",
+        ),
+    ]
+}
+
+fn leg_state_meaning(leg: Option<Leg>) -> String {
+    let leg = leg.map_or_else(|| "the guarded leg".to_owned(), |l| l.to_string());
+    format!("Z of {leg}: hip, thigh, calf rows, one-hot over healthy, locked, power loss")
+}
+
+fn fault_observation(leg: Option<Leg>, any_leg: bool) -> Vec<Field> {
+    let mut fields = healthy_observation();
+    fields.push(field(
+        "last_fault_action",
+        LAST_FAULT_ACTION,
+        "1",
+        "π^f's previous output, clipped to [−1, 1]",
+    ));
+    fields.push(if any_leg {
+        field(
+            "robot_state",
+            ROBOT_STATE,
+            "1",
+            "Z of all 12 joints in the joint order, one-hot over healthy, locked, power loss",
+        )
+    } else {
+        field("leg_state", LEG_STATE, "1", &leg_state_meaning(leg))
+    });
+    fields
+}
+
+fn healthy_action(cpg: &CpgParams) -> Vec<Field> {
+    let [lo, hi] = cpg.mu_range;
+    let [wlo, whi] = cpg.omega_range;
+    let map = |what: &str, lo: f32, hi: f32| {
+        format!(
+            "{what} per leg FL, FR, HL, HR = {lo} + (a + 1) / 2 · {}",
+            hi - lo
+        )
+    };
+    vec![
+        field("mu_x", 0..4, "1", &map("g(μ_x), eqs. (4), (7)", lo, hi)),
+        field("mu_y", 4..8, "1", &map("g(μ_y), eqs. (5), (8)", lo, hi)),
+        field("omega", 8..12, "Hz", &map("g(ω), eqs. (3), (6)", wlo, whi)),
+    ]
+}
+
+fn fault_action(cpg: &CpgParams) -> Vec<Field> {
+    let half = |[lo, hi]: [f32; 2]| 0.5 * (hi - lo);
+    let offset = |what: &str, h: f32| {
+        format!("per leg: a · {h} added to π^h's {what} (masked to 0 while the leg is healthy)")
+    };
+    vec![
+        field(
+            "mu_x_offset",
+            0..4,
+            "1",
+            &offset("g(μ_x)", half(cpg.mu_range)),
+        ),
+        field(
+            "mu_y_offset",
+            4..8,
+            "1",
+            &offset("g(μ_y)", half(cpg.mu_range)),
+        ),
+        field(
+            "omega_offset",
+            8..12,
+            "Hz",
+            &offset("g(ω)", half(cpg.omega_range)),
+        ),
+        field(
+            "residual",
+            12..24,
+            "rad",
+            "Δq = 0.5 · a added to the CPG's joint targets, eq. (10), in the joint order",
+        ),
+    ]
+}
+
+impl PolicyInterface {
+    /// The interface of a model of `kind` (the card's) trained in `env`, or `None` for a kind
+    /// this build does not know.
+    pub fn new(kind: &str, leg: Option<Leg>, env: &EnvConfig, robot_sha256: &str) -> Option<Self> {
+        let spec = RobotSpec::go1();
+        let cpg = env.cpg;
+        let sim = env.sim;
+        let decimation = env.decimation as u32;
+        let inside = "none: the network normalises its input itself ((x − mean) / std, \
+                      clipped to ±5, baked into its first layer)";
+        let history = format!(
+            "{HISTORY_LEN} × s^h ({HEALTHY_OBS_DIM} each, the layout below), oldest first; {inside}"
+        );
+        let history_fields = || {
+            (0..HISTORY_LEN)
+                .flat_map(|k| shifted(healthy_observation(), k * HEALTHY_OBS_DIM))
+                .collect::<Vec<_>>()
+        };
+        let policy_out = |fields| VectorLayout {
+            size: FAULT_ACTION_DIM.max(HEALTHY_ACTION_DIM),
+            scaling: "clip each value to [−1, 1], then as each field says".into(),
+            fields,
+        };
+        let logits = |joints: Vec<String>| {
+            let size = 3 * joints.len();
+            VectorLayout {
+                size,
+                scaling: "logits; softmax over each joint's three".into(),
+                fields: vec![field(
+                    "logits",
+                    0..size,
+                    "1",
+                    &format!("{} × (healthy, locked, power loss)", joints.join(", ")),
+                )],
+            }
+        };
+        let (input, output) = match kind {
+            "healthy" | "baseline" => (
+                VectorLayout {
+                    size: HEALTHY_OBS_DIM,
+                    scaling: inside.into(),
+                    fields: healthy_observation(),
+                },
+                VectorLayout {
+                    size: HEALTHY_ACTION_DIM,
+                    ..policy_out(healthy_action(&cpg))
+                },
+            ),
+            "fault" | "fault_any_leg" => {
+                let any = kind == "fault_any_leg";
+                (
+                    VectorLayout {
+                        size: if any {
+                            ANY_LEG_FAULT_OBS_DIM
+                        } else {
+                            FAULT_OBS_DIM
+                        },
+                        scaling: inside.into(),
+                        fields: fault_observation(leg, any),
+                    },
+                    policy_out(fault_action(&cpg)),
+                )
+            }
+            "discriminator" => (
+                VectorLayout {
+                    size: HISTORY_LEN * HEALTHY_OBS_DIM,
+                    scaling: history,
+                    fields: history_fields(),
+                },
+                logits(vec!["hip".into(), "thigh".into(), "calf".into()]),
+            ),
+            "discriminator_any_leg" => (
+                VectorLayout {
+                    size: HISTORY_LEN * HEALTHY_OBS_DIM,
+                    scaling: history,
+                    fields: history_fields(),
+                },
+                logits(JointId::all().map(|j| j.to_string()).collect()),
+            ),
+            _ => return None,
+        };
+        Some(Self {
+            format: "ftcpg-policy-interface".into(),
+            version: INTERFACE_VERSION,
+            kind: kind.into(),
+            leg,
+            input,
+            output,
+            joints: JointId::all().map(|j| j.to_string()).collect(),
+            standing_pose_rad: spec.standing_pose.to_vec(),
+            pd: PdControl {
+                kp: sim.kp,
+                kd: sim.kd,
+                torque_limits_nm: spec.torque_limits().to_vec(),
+            },
+            rates: Rates {
+                physics_hz: 1.0 / sim.dt,
+                policy_hz: 1.0 / (sim.dt * decimation as f32),
+                decimation,
+            },
+            cpg,
+            robot: RobotDescription {
+                description: "assets/go1/go1.urdf".into(),
+                sha256: robot_sha256.into(),
+            },
+        })
+    }
+
+    /// Why this interface does not fit a network of `inputs` → `outputs`, if it does not.
+    pub fn mismatch(&self, inputs: usize, outputs: usize) -> Option<String> {
+        (self.input.size != inputs || self.output.size != outputs).then(|| {
+            format!(
+                "policy.json says {} → {} for a {} model, the network is {inputs} → {outputs}",
+                self.input.size, self.output.size, self.kind
+            )
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_kind_tiles_its_vectors_and_round_trips() {
+        let env = EnvConfig::default();
+        for kind in [
+            "healthy",
+            "fault",
+            "fault_any_leg",
+            "discriminator",
+            "discriminator_any_leg",
+        ] {
+            let i = PolicyInterface::new(kind, Some(Leg::HindRight), &env, "00").unwrap();
+            for v in [&i.input, &i.output] {
+                let mut next = 0;
+                for f in &v.fields {
+                    assert_eq!(f.start, next, "{kind}: {}", f.name);
+                    next = f.end;
+                }
+                assert_eq!(next, v.size, "{kind}");
+            }
+            let json = serde_json::to_string(&i).unwrap();
+            assert_eq!(serde_json::from_str::<PolicyInterface>(&json).unwrap(), i);
+        }
+        assert!(PolicyInterface::new("mystery", None, &env, "00").is_none());
+        let fault = PolicyInterface::new("fault", Some(Leg::HindRight), &env, "00").unwrap();
+        assert_eq!(fault.mismatch(106, 24), None);
+        assert!(fault.mismatch(73, 12).unwrap().contains("106 → 24"));
+        assert_eq!(fault.rates.decimation, 4);
+        assert_eq!(fault.joints[0], "FL_hip");
+    }
+}

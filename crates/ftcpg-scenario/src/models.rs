@@ -1,0 +1,277 @@
+//! The networks a session drives with, each checked for its role's sizes, and how a scenario
+//! names them: bundled ones by name, a server's by the sha256 of its NNEF.
+
+use std::fmt;
+use std::str::FromStr;
+
+use ftcpg_control::{DISCRIMINATOR_HISTORY, check_shape};
+use ftcpg_env::layout::{
+    ANY_LEG_FAULT_OBS_DIM, FAULT_ACTION_DIM, FAULT_OBS_DIM, HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM,
+};
+use ftcpg_nn::Network;
+use ftcpg_robot::Leg;
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+use crate::ScenarioError;
+use crate::format::{ModelRefs, ModelRole, ScopedRef};
+
+/// Loaded networks, each checked for its shape; `None` where a model is missing or broken.
+#[derive(Clone, Debug, Default)]
+pub struct Models {
+    pub healthy: Option<Network>,
+    /// π^f and the legs it was trained for.
+    pub fault: Option<(FaultScope, Network)>,
+    /// The leg-state discriminator (10 × s^h → 3 × 3 logits, or 12 × 3 for any leg) and its
+    /// legs.
+    pub discriminator: Option<(FaultScope, Network)>,
+    /// Where each came from: "bundled" or the server's model name.
+    pub names: ModelNames,
+    /// How a scenario names each.
+    pub refs: ModelRefs,
+    /// One line per model that could not be loaded.
+    pub problems: Vec<String>,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct ModelNames {
+    pub healthy: String,
+    pub fault: String,
+    pub discriminator: String,
+}
+
+/// The faults a fault policy or discriminator was trained for.
+/// Written as the leg's code ("FL") or "any".
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(try_from = "String", into = "String")]
+pub enum FaultScope {
+    /// One leg's, as in the paper (and through the sagittal mirror the other side's).
+    Leg(Leg),
+    /// Any leg's (beyond the paper): π^f sees the whole robot's Z, the discriminator names 12
+    /// joints.
+    AnyLeg,
+}
+
+impl TryFrom<String> for FaultScope {
+    type Error = String;
+    fn try_from(s: String) -> Result<Self, String> {
+        match s.as_str() {
+            "any" => Ok(FaultScope::AnyLeg),
+            leg => leg
+                .parse()
+                .map(FaultScope::Leg)
+                .map_err(|_| format!("bad fault scope {s:?}: a leg (FL, FR, HL, HR) or \"any\"")),
+        }
+    }
+}
+
+impl From<FaultScope> for String {
+    fn from(scope: FaultScope) -> String {
+        match scope {
+            FaultScope::Leg(leg) => leg.code().to_owned(),
+            FaultScope::AnyLeg => "any".to_owned(),
+        }
+    }
+}
+
+impl FaultScope {
+    /// π^f's inputs and the discriminator's logits for this scope.
+    fn sizes(self) -> (usize, usize) {
+        match self {
+            FaultScope::Leg(_) => (FAULT_OBS_DIM, 9),
+            FaultScope::AnyLeg => (ANY_LEG_FAULT_OBS_DIM, 36),
+        }
+    }
+}
+
+impl fmt::Display for FaultScope {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            FaultScope::Leg(leg) => write!(f, "{leg}"),
+            FaultScope::AnyLeg => f.write_str("any leg"),
+        }
+    }
+}
+
+/// A model as a scenario names it: `bundled:NAME` (a model folder the page and the CLI both
+/// have, e.g. `bundled:fault_FL`) or `sha256:HEX` of its NNEF archive (a server's).
+#[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(try_from = "String", into = "String")]
+pub enum ModelRef {
+    Bundled(String),
+    Sha256(String),
+}
+
+impl ModelRef {
+    pub fn of_nnef(bytes: &[u8]) -> Self {
+        let hash = Sha256::digest(bytes);
+        ModelRef::Sha256(hash.iter().map(|b| format!("{b:02x}")).collect())
+    }
+}
+
+impl fmt::Display for ModelRef {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ModelRef::Bundled(name) => write!(f, "bundled:{name}"),
+            ModelRef::Sha256(hex) => write!(f, "sha256:{hex}"),
+        }
+    }
+}
+
+impl FromStr for ModelRef {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        let bad = || format!("bad model {s:?}: expected bundled:NAME or sha256:HEX (64 digits)");
+        match s.split_once(':').ok_or_else(bad)? {
+            ("bundled", name)
+                if !name.is_empty()
+                    && name.len() <= 64
+                    && name
+                        .chars()
+                        .all(|c| c.is_ascii_alphanumeric() || "_-".contains(c)) =>
+            {
+                Ok(ModelRef::Bundled(name.to_owned()))
+            }
+            ("sha256", hex)
+                if hex.len() == 64 && hex.chars().all(|c| matches!(c, '0'..='9' | 'a'..='f')) =>
+            {
+                Ok(ModelRef::Sha256(hex.to_owned()))
+            }
+            _ => Err(bad()),
+        }
+    }
+}
+
+impl TryFrom<String> for ModelRef {
+    type Error = String;
+    fn try_from(s: String) -> Result<Self, String> {
+        s.parse()
+    }
+}
+
+impl From<ModelRef> for String {
+    fn from(r: ModelRef) -> String {
+        r.to_string()
+    }
+}
+
+/// Where a replay gets the NNEF bytes of the models its scenario names.
+pub trait ModelSource {
+    /// The archive, or why it cannot be had ("not bundled", "no such file").
+    fn nnef(&self, model: &ModelRef) -> Result<Vec<u8>, String>;
+}
+
+fn unavailable(model: &ModelRef, why: String) -> ScenarioError {
+    ScenarioError::Model {
+        model: model.to_string(),
+        why,
+    }
+}
+
+/// `model`'s NNEF archive from `source`, or an error naming it.
+pub(crate) fn fetch(source: &dyn ModelSource, model: &ModelRef) -> Result<Vec<u8>, ScenarioError> {
+    source.nnef(model).map_err(|why| unavailable(model, why))
+}
+
+fn checked(
+    bytes: &[u8],
+    role: &'static str,
+    inputs: usize,
+    outputs: usize,
+) -> Result<Network, String> {
+    Network::from_nnef(bytes)
+        .map_err(|e| e.to_string())
+        .and_then(|n| {
+            check_shape(&n, role, inputs, outputs)
+                .map(|()| n)
+                .map_err(|e| e.to_string())
+        })
+        .map_err(|e| format!("{role}: {e}"))
+}
+
+impl Models {
+    /// No models: only the open-loop CPG can drive.
+    pub fn none() -> Self {
+        Models::default()
+    }
+
+    /// Puts one network in place from an NNEF archive, checked for its role's sizes; on error
+    /// nothing changes. `name` is what the UI shows, `model` what a scenario records.
+    pub fn install(
+        &mut self,
+        role: ModelRole,
+        bytes: &[u8],
+        name: &str,
+        model: ModelRef,
+    ) -> Result<(), String> {
+        match role {
+            ModelRole::Healthy => {
+                let n = checked(bytes, "healthy policy", HEALTHY_OBS_DIM, HEALTHY_ACTION_DIM)?;
+                self.healthy = Some(n);
+                self.names.healthy = name.to_owned();
+                self.refs.healthy = Some(model);
+            }
+            ModelRole::Fault(scope) => {
+                let n = checked(bytes, "fault policy", scope.sizes().0, FAULT_ACTION_DIM)?;
+                self.fault = Some((scope, n));
+                self.names.fault = name.to_owned();
+                self.refs.fault = Some(ScopedRef { model, scope });
+            }
+            ModelRole::Discriminator(scope) => {
+                let n = checked(
+                    bytes,
+                    "discriminator",
+                    DISCRIMINATOR_HISTORY * HEALTHY_OBS_DIM,
+                    scope.sizes().1,
+                )?;
+                self.discriminator = Some((scope, n));
+                self.names.discriminator = name.to_owned();
+                self.refs.discriminator = Some(ScopedRef { model, scope });
+            }
+        }
+        Ok(())
+    }
+
+    /// The models a scenario names, from `source`; any that cannot be had or does not fit
+    /// its role is an error naming it.
+    pub fn resolve(refs: &ModelRefs, source: &dyn ModelSource) -> Result<Self, ScenarioError> {
+        let mut models = Models::none();
+        if let Some(model) = &refs.healthy {
+            models.install_from(ModelRole::Healthy, model, source)?;
+        }
+        if let Some(r) = &refs.fault {
+            models.install_from(ModelRole::Fault(r.scope), &r.model, source)?;
+        }
+        if let Some(r) = &refs.discriminator {
+            models.install_from(ModelRole::Discriminator(r.scope), &r.model, source)?;
+        }
+        Ok(models)
+    }
+
+    /// Installs `model` from `source` under `role`.
+    pub fn install_from(
+        &mut self,
+        role: ModelRole,
+        model: &ModelRef,
+        source: &dyn ModelSource,
+    ) -> Result<(), ScenarioError> {
+        let bytes = fetch(source, model)?;
+        self.install(role, &bytes, &model.to_string(), model.clone())
+            .map_err(|why| unavailable(model, why))
+    }
+
+    /// What FT-CPG protects: the fault policy's scope, when the discriminator's is the same.
+    pub fn ft_cpg_scope(&self) -> Option<FaultScope> {
+        match (&self.healthy, &self.fault, &self.discriminator) {
+            (Some(_), Some((a, _)), Some((b, _))) if a == b => Some(*a),
+            _ => None,
+        }
+    }
+
+    /// Whether FT-CPG can run: π^h, and π^f and a discriminator of the same leg (or both of
+    /// any leg).
+    pub fn has_ft_cpg(&self) -> bool {
+        self.ft_cpg_scope().is_some()
+    }
+}

@@ -1,0 +1,545 @@
+//! A run of the playground without any UI: simulation, controller, command and faults, every
+//! input recorded at the physics step it takes effect, so that the run is a [`Scenario`].
+//!
+//! Physics runs at the simulation's fixed step (5 ms) and the controller at every 4th step
+//! (50 Hz), exactly as in training. The page, `ftcpg replay` and the wasm replay check all step
+//! a `Session`, which is what makes a shared link replay to the same digest everywhere.
+
+use std::collections::HashMap;
+
+use ftcpg_control::{Controller, FtCpg, HealthyCpg, OpenLoopCpg};
+use ftcpg_cpg::CpgParams;
+use ftcpg_env::VelocityCommand;
+use ftcpg_robot::{JointHealth, JointId, JointKind, Leg, LegState, NUM_JOINTS, RobotSpec};
+use ftcpg_sim::{LivePhysics, SimConfig, Simulation, SplitMix64, TerrainKind};
+
+use crate::format::{Event, Input, ModelRole, SCENARIO_VERSION, Scenario};
+use crate::models::{ModelRef, Models};
+use crate::replay::Replay;
+use crate::settings::{ControllerChoice, LabSettings};
+use crate::sudden::SuddenFault;
+
+/// Physics steps per controller update (200 Hz / 50 Hz).
+pub const DECIMATION: u64 = 4;
+/// A push from the playground: 100 N for 0.1 s, an impulse of 10 N·s (about 0.8 m/s on the
+/// 13 kg Go1 before its feet resist).
+pub const PUSH_FORCE: f32 = 100.0;
+pub const PUSH_STEPS: u32 = 20;
+
+/// Which way a push goes, in the trunk's heading frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PushDirection {
+    Forward,
+    Back,
+    Left,
+    Right,
+}
+
+impl std::str::FromStr for PushDirection {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "forward" => Ok(Self::Forward),
+            "back" => Ok(Self::Back),
+            "left" => Ok(Self::Left),
+            "right" => Ok(Self::Right),
+            _ => Err(format!("unknown push {s:?}: forward, back, left or right")),
+        }
+    }
+}
+
+/// The running controller; an enum so the CPG lab can retune the open-loop CPG in place.
+pub(crate) enum Active {
+    FtCpg(Box<FtCpg>),
+    Healthy(Box<HealthyCpg>),
+    OpenLoop(Box<OpenLoopCpg>),
+}
+
+impl Active {
+    fn get(&self) -> &dyn Controller {
+        match self {
+            Active::FtCpg(c) => c.as_ref(),
+            Active::Healthy(c) => c.as_ref(),
+            Active::OpenLoop(c) => c.as_ref(),
+        }
+    }
+
+    fn get_mut(&mut self) -> &mut dyn Controller {
+        match self {
+            Active::FtCpg(c) => c.as_mut(),
+            Active::Healthy(c) => c.as_mut(),
+            Active::OpenLoop(c) => c.as_mut(),
+        }
+    }
+}
+
+/// What one physics step did besides stepping.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct StepReport {
+    /// The controller updated before this step (every 4th).
+    pub policy_step: bool,
+    /// Something worth telling the user: a controller that failed (the session switched to the
+    /// open-loop CPG), a replayed input that could not be applied.
+    pub problem: Option<String>,
+}
+
+/// Everything one run of the playground is.
+pub struct Session {
+    spec: RobotSpec,
+    sim: Simulation,
+    pub(crate) controller: Active,
+    choice: ControllerChoice,
+    pub(crate) models: Models,
+    lab: LabSettings,
+    /// What the keys ask for; `command` follows it at a limited rate.
+    target_command: VelocityCommand,
+    command: VelocityCommand,
+    terrain: TerrainKind,
+    seed: u64,
+    /// Friction, added trunk mass and motor strength, kept across resets.
+    physics: LivePhysics,
+    rng: SplitMix64,
+    /// FT-CPG guards the mirror image of its models' leg (FR with FL's models).
+    pub(crate) guard_mirrored: bool,
+    /// The last sudden fault armed, until the next reset.
+    sudden: Option<SuddenFault>,
+    /// NNEF archives of the models installed or named by a replay, so that this run's
+    /// scenario can be replayed here.
+    pub(crate) model_bytes: HashMap<ModelRef, Vec<u8>>,
+    /// The joint targets of the last step.
+    targets: [f32; NUM_JOINTS],
+    /// This run so far: its set-up and inputs (`steps` is filled when it is taken).
+    recording: Scenario,
+    pub(crate) replay: Option<Replay>,
+}
+
+impl std::fmt::Debug for Session {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Session")
+            .field("steps", &self.sim.steps())
+            .field("controller", &self.choice)
+            .finish_non_exhaustive()
+    }
+}
+
+/// The playground's simulation: the default config on `terrain`, with `physics` when it is not
+/// the nominal one (a nominal robot keeps the bits of one built without it).
+fn new_sim(spec: &RobotSpec, terrain: TerrainKind, seed: u64, physics: LivePhysics) -> Simulation {
+    let config = SimConfig {
+        terrain,
+        ..SimConfig::default()
+    };
+    let mut sim =
+        Simulation::new(spec.clone(), config, seed).expect("the playground's config is valid");
+    if physics != LivePhysics::default() {
+        sim.set_physics(physics);
+    }
+    sim
+}
+
+impl Session {
+    /// Starts on flat ground with FT-CPG when its models are there, else the healthy policy,
+    /// else the open-loop CPG.
+    pub fn new(models: Models) -> Self {
+        let mut session = Self::bare(models, TerrainKind::Flat, 0, LabSettings::default(), false);
+        let choice = if session.models.has_ft_cpg() {
+            ControllerChoice::FtCpg
+        } else if session.models.healthy.is_some() {
+            ControllerChoice::Healthy
+        } else {
+            ControllerChoice::OpenLoop
+        };
+        if session.build_controller(choice).is_err() {
+            // The models were checked when they were loaded; the open-loop CPG always builds.
+            let _ = session.build_controller(ControllerChoice::OpenLoop);
+        }
+        session.start_recording();
+        session
+    }
+
+    /// Open-loop CPG, standing, healthy, nothing recorded yet.
+    pub(crate) fn bare(
+        models: Models,
+        terrain: TerrainKind,
+        seed: u64,
+        lab: LabSettings,
+        guard_mirrored: bool,
+    ) -> Self {
+        let spec = RobotSpec::go1();
+        let sim = new_sim(&spec, terrain, seed, LivePhysics::default());
+        let open_loop = open_loop(&spec, &lab).expect("the lab's settings are valid");
+        Self {
+            spec,
+            sim,
+            controller: Active::OpenLoop(Box::new(open_loop)),
+            choice: ControllerChoice::OpenLoop,
+            models,
+            lab,
+            target_command: VelocityCommand::default(),
+            command: VelocityCommand::default(),
+            terrain,
+            seed,
+            physics: LivePhysics::default(),
+            rng: SplitMix64::new(0x5eed),
+            guard_mirrored,
+            sudden: None,
+            model_bytes: HashMap::new(),
+            targets: [0.0; NUM_JOINTS],
+            recording: Scenario {
+                version: SCENARIO_VERSION,
+                seed,
+                terrain,
+                controller: ControllerChoice::OpenLoop,
+                models: Default::default(),
+                guard_mirrored,
+                physics: LivePhysics::default(),
+                lab,
+                steps: 0,
+                events: Vec::new(),
+            },
+            replay: None,
+        }
+    }
+
+    /// The set-up as it is now becomes the recording's start.
+    pub(crate) fn start_recording(&mut self) {
+        self.recording = Scenario {
+            version: SCENARIO_VERSION,
+            seed: self.seed,
+            terrain: self.terrain,
+            controller: self.choice,
+            models: self.models.refs.clone(),
+            guard_mirrored: self.guard_mirrored,
+            physics: self.physics,
+            lab: self.lab,
+            steps: self.sim.steps(),
+            events: Vec::new(),
+        };
+    }
+
+    /// This run from its start (the last reset) to now: replaying it gives this state.
+    pub fn scenario(&self) -> Scenario {
+        Scenario {
+            steps: self.sim.steps(),
+            ..self.recording.clone()
+        }
+    }
+
+    pub fn sim(&self) -> &Simulation {
+        &self.sim
+    }
+
+    pub fn spec(&self) -> &RobotSpec {
+        &self.spec
+    }
+
+    pub fn controller(&self) -> &dyn Controller {
+        self.controller.get()
+    }
+
+    pub fn choice(&self) -> ControllerChoice {
+        self.choice
+    }
+
+    pub fn models(&self) -> &Models {
+        &self.models
+    }
+
+    pub fn command(&self) -> VelocityCommand {
+        self.command
+    }
+
+    pub fn target_command(&self) -> VelocityCommand {
+        self.target_command
+    }
+
+    pub fn terrain(&self) -> TerrainKind {
+        self.terrain
+    }
+
+    pub fn lab(&self) -> LabSettings {
+        self.lab
+    }
+
+    /// The joint targets the last step's PD control tracked.
+    pub fn joint_targets(&self) -> &[f32; NUM_JOINTS] {
+        &self.targets
+    }
+
+    pub fn sudden_fault(&self) -> Option<&SuddenFault> {
+        self.sudden.as_ref()
+    }
+
+    /// An input from the user: it ends a replay that is still running (the user took over),
+    /// takes effect from the next physics step and is recorded when it applied.
+    pub(crate) fn input(&mut self, input: Input) -> Result<(), String> {
+        self.interrupt_replay();
+        self.apply(&input)?;
+        self.record(Event {
+            step: self.sim.steps(),
+            input,
+        });
+        Ok(())
+    }
+
+    pub(crate) fn record(&mut self, event: Event) {
+        self.recording.events.push(event);
+    }
+
+    /// What an input does, live or replayed.
+    pub(crate) fn apply(&mut self, input: &Input) -> Result<(), String> {
+        match *input {
+            Input::Command { vx, vy, wz } => {
+                self.target_command = VelocityCommand::new(vx, vy, wz);
+            }
+            Input::Joint { joint, health } => self.sim.set_joint_health(joint, health),
+            Input::Leg { leg, state } => self.set_leg_state(leg, state),
+            Input::Heal => {
+                for id in JointId::all() {
+                    self.sim.set_joint_health(id, JointHealth::Healthy);
+                }
+            }
+            Input::Sudden { leg, state } => {
+                self.sudden = Some(SuddenFault::arm(
+                    leg,
+                    state,
+                    self.sim.sensors(),
+                    self.policy_dt(),
+                ));
+            }
+            Input::Controller { controller } => self.build_controller(controller)?,
+            Input::Guard { leg } => self.guard(leg)?,
+            Input::Lab { ref lab } => {
+                self.lab = **lab;
+                if let Active::OpenLoop(c) = &mut self.controller {
+                    c.set_params(self.lab.cpg_params())
+                        .map_err(|e| e.to_string())?;
+                    c.set_modulation(self.lab.modulation());
+                }
+            }
+            Input::Push { fx, fy, fz, steps } => self.sim.push([fx, fy, fz], steps),
+            Input::Physics { physics } => {
+                self.physics = physics;
+                self.sim.set_physics(physics);
+            }
+            Input::Model { role, ref model } => {
+                let bytes = self
+                    .model_bytes
+                    .get(model)
+                    .ok_or_else(|| format!("{model} is not loaded in this session"))?
+                    .clone();
+                self.put_model(role, &bytes, &model.to_string(), model.clone())?;
+            }
+        }
+        Ok(())
+    }
+
+    fn set_leg_state(&mut self, leg: Leg, state: LegState) {
+        for (kind, health) in JointKind::ALL.into_iter().zip(state.0) {
+            self.sim.set_joint_health(JointId::new(leg, kind), health);
+        }
+    }
+
+    /// The command the keys (or a stick) ask for; recorded only when it changes.
+    pub fn set_target_command(&mut self, command: VelocityCommand) {
+        if command != self.target_command {
+            let _ = self.input(Input::command(command));
+        }
+    }
+
+    /// Switches controller; the robot keeps its state, the new controller starts its CPG.
+    pub fn set_controller(&mut self, choice: ControllerChoice) -> Result<(), String> {
+        self.input(Input::Controller { controller: choice })
+    }
+
+    /// Retunes the open-loop CPG to `lab`; its oscillators keep their phases, so the gait
+    /// morphs while the robot walks.
+    pub fn set_lab(&mut self, lab: LabSettings) -> Result<(), String> {
+        self.input(Input::Lab { lab: Box::new(lab) })
+    }
+
+    /// healthy → locked → power loss → healthy, effective from the next physics step.
+    pub fn cycle_joint(&mut self, id: JointId) {
+        let next = match self.sim.health().joint(id) {
+            JointHealth::Healthy => JointHealth::Locked,
+            JointHealth::Locked => JointHealth::PowerLoss,
+            JointHealth::PowerLoss => JointHealth::Healthy,
+        };
+        self.set_joint_health(id, next);
+    }
+
+    pub fn set_joint_health(&mut self, joint: JointId, health: JointHealth) {
+        let _ = self.input(Input::Joint { joint, health });
+    }
+
+    /// Every joint of one random leg gets a random state, at least one of them faulty.
+    pub fn random_leg_fault(&mut self) {
+        let leg = Leg::ALL[self.rng.below(4) as usize];
+        // Leg states 1..27 are the 26 with at least one fault.
+        let index = 1 + self.rng.below(26) as usize;
+        let state = LegState::from_index(index).expect("index below 27");
+        let _ = self.input(Input::Leg { leg, state });
+    }
+
+    pub fn clear_faults(&mut self) {
+        let _ = self.input(Input::Heal);
+    }
+
+    /// Pushes the trunk [`PUSH_FORCE`] for [`PUSH_STEPS`] steps, horizontally in `direction`
+    /// of its heading now.
+    pub fn push(&mut self, direction: PushDirection) {
+        let yaw = self.sim.sensors().yaw();
+        let (c, s) = (libm::cosf(yaw), libm::sinf(yaw));
+        let (ax, ay) = match direction {
+            PushDirection::Forward => (c, s),
+            PushDirection::Back => (-c, -s),
+            PushDirection::Left => (-s, c),
+            PushDirection::Right => (s, -c),
+        };
+        let _ = self.input(Input::Push {
+            fx: PUSH_FORCE * ax,
+            fy: PUSH_FORCE * ay,
+            fz: 0.0,
+            steps: PUSH_STEPS,
+        });
+    }
+
+    /// Friction, added trunk mass and motor strength from the next step, kept across resets.
+    pub fn set_physics(&mut self, physics: LivePhysics) {
+        if physics != self.physics {
+            let _ = self.input(Input::Physics { physics });
+        }
+    }
+
+    pub fn physics(&self) -> LivePhysics {
+        self.physics
+    }
+
+    /// Breaks `leg`'s joints to `state` when its foot next touches down, and times the
+    /// recovery from then on; replaces a sudden fault armed before.
+    pub fn arm_sudden_fault(&mut self, leg: Leg, state: LegState) {
+        let _ = self.input(Input::Sudden { leg, state });
+    }
+
+    /// A new run on the current terrain: robot standing, healthy, command zero, the controller
+    /// built afresh (exactly as a replay of this run will build it).
+    pub fn reset(&mut self) {
+        self.interrupt_replay();
+        self.seed = self.seed.wrapping_add(1);
+        self.sim = new_sim(&self.spec, self.terrain, self.seed, self.physics);
+        if self.build_controller(self.choice).is_err() {
+            let _ = self.build_controller(ControllerChoice::OpenLoop);
+        }
+        self.command = VelocityCommand::default();
+        self.target_command = VelocityCommand::default();
+        self.sudden = None;
+        self.start_recording();
+    }
+
+    pub fn set_terrain(&mut self, terrain: TerrainKind) {
+        self.terrain = terrain;
+        self.reset();
+    }
+
+    fn policy_dt(&self) -> f32 {
+        DECIMATION as f32 * self.sim.config().dt
+    }
+
+    /// One physics step (the controller before every 4th), after the inputs a replay has
+    /// for it.
+    pub fn step(&mut self) -> StepReport {
+        let mut report = StepReport {
+            problem: self.apply_replayed_inputs(),
+            ..StepReport::default()
+        };
+        if let Some(sudden) = &mut self.sudden
+            && sudden.strikes_now(self.sim.sensors())
+        {
+            let (leg, state) = (sudden.leg, sudden.state);
+            self.set_leg_state(leg, state);
+        }
+        if self.sim.steps().is_multiple_of(DECIMATION) {
+            report.policy_step = true;
+            let policy_dt = self.policy_dt();
+            if let Some(sudden) = &mut self.sudden {
+                sudden.observe(self.command, self.sim.sensors(), policy_dt);
+            }
+            self.follow_target_command();
+            let command = self.command;
+            let controller = self.controller.get_mut();
+            controller.observe_faults(self.sim.health());
+            if let Err(e) = controller.update(self.sim.sensors(), command) {
+                report.problem = Some(format!(
+                    "{}: {e}; switched to the open-loop CPG",
+                    self.controller.get().name()
+                ));
+                let _ = self.build_controller(ControllerChoice::OpenLoop);
+            }
+        }
+        let dt = self.sim.config().dt;
+        self.targets = self.controller.get_mut().joint_targets(dt);
+        self.sim.step(&self.targets);
+        self.note_replay_end();
+        report
+    }
+
+    /// The command moves towards the keys' at 2 units/s, as an operator's stick would.
+    fn follow_target_command(&mut self) {
+        let max = 2.0 * DECIMATION as f32 * self.sim.config().dt;
+        let toward = |c: f32, t: f32| c + (t - c).clamp(-max, max);
+        let (c, t) = (self.command, self.target_command);
+        self.command =
+            VelocityCommand::new(toward(c.vx, t.vx), toward(c.vy, t.vy), toward(c.wz, t.wz));
+    }
+
+    /// Builds and switches to `choice` with the loaded models.
+    pub(crate) fn build_controller(&mut self, choice: ControllerChoice) -> Result<(), String> {
+        let controller = match choice {
+            ControllerChoice::FtCpg => self.ft_cpg()?,
+            ControllerChoice::Healthy => {
+                let net = self
+                    .models
+                    .healthy
+                    .clone()
+                    .ok_or("no healthy model is loaded (train one: see the README)")?;
+                Active::Healthy(Box::new(
+                    HealthyCpg::new(net, CpgParams::default(), &self.spec)
+                        .map_err(|e| e.to_string())?,
+                ))
+            }
+            ControllerChoice::OpenLoop => Active::OpenLoop(Box::new(
+                open_loop(&self.spec, &self.lab).map_err(|e| e.to_string())?,
+            )),
+        };
+        self.controller = controller;
+        self.choice = choice;
+        Ok(())
+    }
+
+    /// Keeps `bytes` for replays of this run and installs them (see [`Session::put_model`]).
+    pub fn install_model(
+        &mut self,
+        role: ModelRole,
+        bytes: &[u8],
+        name: &str,
+    ) -> Result<String, String> {
+        let model = ModelRef::of_nnef(bytes);
+        self.model_bytes
+            .entry(model.clone())
+            .or_insert_with(|| bytes.to_vec());
+        self.interrupt_replay();
+        let message = self.put_model(role, bytes, name, model.clone())?;
+        self.record(Event {
+            step: self.sim.steps(),
+            input: Input::Model { role, model },
+        });
+        Ok(message)
+    }
+}
+
+fn open_loop(
+    spec: &RobotSpec,
+    lab: &LabSettings,
+) -> Result<OpenLoopCpg, ftcpg_control::ControlError> {
+    OpenLoopCpg::new(lab.cpg_params(), lab.modulation(), spec)
+}
