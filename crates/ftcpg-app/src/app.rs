@@ -225,6 +225,7 @@ impl PlaygroundApp {
                     Err(e) => self.server_message(e),
                 },
                 HookRequest::OpenLink(link) => self.open_link(&link),
+                HookRequest::ReplayWithBundledModels => self.replay_with_bundled_models(),
                 HookRequest::OpenScenarioFile(bytes) => self.open_scenario_file(&bytes),
                 HookRequest::Seek(step) => {
                     if let Err(e) = self.playground.seek(step) {
@@ -254,20 +255,56 @@ impl PlaygroundApp {
     }
 
     fn open_scenario(&mut self, scenario: Result<Scenario, ScenarioError>) {
-        let replay = scenario
-            .and_then(|scenario| Session::replay(&scenario, &PageModels(Some(&self.playground))));
-        match replay {
-            Ok(session) => {
-                self.playground.begin_replay(session);
-                self.steered = VelocityCommand::default();
-                self.terrain_changed();
-                self.playground.message =
-                    Some("replaying a shared run; a key, click or button takes over".into());
+        self.panels.share.fallback = None;
+        let scenario = match scenario {
+            Ok(scenario) => scenario,
+            Err(e) => {
+                self.playground.message = Some(format!("{e}; the playground runs on as it was"));
+                return;
+            }
+        };
+        match Session::replay(&scenario, &PageModels(Some(&self.playground))) {
+            Ok(session) => self.begin_replay(
+                session,
+                "replaying a shared run; a key, click or button takes over",
+            ),
+            Err(e @ ScenarioError::Model { .. }) => {
+                self.playground.message = Some(format!(
+                    "{e}; the playground runs on as it was (Share offers the run with the \
+                     bundled models instead)"
+                ));
+                self.panels.share.fallback = Some(scenario);
             }
             Err(e) => {
                 self.playground.message = Some(format!("{e}; the playground runs on as it was"));
             }
         }
+    }
+
+    /// Replays the inputs of the link that named a model the page lacks with the bundled
+    /// models in place of the ones it named: a different run, which the message says.
+    pub fn replay_with_bundled_models(&mut self) {
+        let Some(mut scenario) = self.panels.share.fallback.take() else {
+            return;
+        };
+        scenario.models = crate::models::bundled().refs;
+        match Session::replay(&scenario, &PageModels(Some(&self.playground))) {
+            Ok(session) => self.begin_replay(
+                session,
+                "replaying the shared inputs with the bundled models: not the shared run, so \
+                 its digest may differ",
+            ),
+            Err(e) => {
+                self.playground.message = Some(format!("{e}; the playground runs on as it was"));
+            }
+        }
+    }
+
+    fn begin_replay(&mut self, session: Session, message: &str) {
+        self.playground.begin_replay(session);
+        self.steered = VelocityCommand::default();
+        self.terrain_changed();
+        self.playground.message = Some(message.into());
     }
 
     fn server_message(&self, message: String) {
@@ -471,6 +508,9 @@ impl eframe::App for PlaygroundApp {
         self.playground.advance(dt);
         crate::panels::top_bar(self, ui);
         crate::panels::left_panel(self, ui);
+        if std::mem::take(&mut self.panels.share.use_bundled) {
+            self.replay_with_bundled_models();
+        }
         crate::panels::right_panel(self, ui);
         crate::timeline::timeline(self, ui);
         egui::CentralPanel::no_frame().show(ui, |ui| self.view_3d(ui));

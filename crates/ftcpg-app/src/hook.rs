@@ -50,6 +50,9 @@ pub struct Snapshot {
     pub replay: Option<ReplaySnapshot>,
     /// The playground's last problem (a link that cannot be read, a model that failed).
     pub message: Option<String>,
+    /// The run last opened names a model the page cannot get: `replayWithBundledModels()`
+    /// replays its inputs with the bundled models.
+    pub bundled_fallback: bool,
     /// Friction, added trunk mass and motor strength now.
     pub physics: ftcpg_sim::LivePhysics,
     /// The 3D view's rectangle on the page, [left, top, right, bottom] in CSS pixels.
@@ -209,6 +212,7 @@ impl Snapshot {
                 digest: r.digest.map(|d| format!("{d:#018x}")),
             }),
             message: p.message.clone(),
+            bundled_fallback: app.panels.share.fallback.is_some(),
             physics: p.physics(),
             view_rect: {
                 let r = app.view_rect();
@@ -245,6 +249,8 @@ pub enum HookRequest {
     LoadJobModel,
     /// Replay the scenario of this link (or `#scenario=…` fragment) from its start.
     OpenLink(String),
+    /// Replay the last link that named a missing model with the bundled models instead.
+    ReplayWithBundledModels,
     /// Replay a scenario file's run (its JSON, as dropped on the page).
     OpenScenarioFile(Vec<u8>),
     /// Move the replay to this physics step (as dragging the timeline does).

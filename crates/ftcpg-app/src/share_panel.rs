@@ -28,6 +28,11 @@ pub struct ShareState {
     pub copied: Option<String>,
     /// What the last download did.
     pub saved: Option<String>,
+    /// A scenario opened from a link or file that names a model the page cannot get: offered
+    /// again with the bundled models.
+    pub fallback: Option<ftcpg_scenario::Scenario>,
+    /// The button asking for that replay was pressed this frame.
+    pub use_bundled: bool,
 }
 
 /// `base` is the page's address (empty natively, where the link is its fragment alone).
@@ -86,6 +91,19 @@ pub fn share_section(ui: &mut egui::Ui, p: &Playground, base: &str, state: &mut 
     });
     if let Some(saved) = &state.saved {
         ui.label(RichText::new(saved).small());
+    }
+    if state.fallback.is_some() {
+        ui.colored_label(
+            Color32::from_rgb(240, 190, 110),
+            "the opened run names a model this page cannot get",
+        );
+        state.use_bundled |= ui
+            .button("replay with the bundled models")
+            .on_hover_text(
+                "the same seed, terrain and inputs, driven by the models shipped with the page: \
+                 a different run from the shared one",
+            )
+            .clicked();
     }
     if let Some(r) = p.replay_status() {
         let text = if r.done {

@@ -110,6 +110,13 @@ impl WebHandle {
             .map_err(|e| JsValue::from_str(&e))
     }
 
+    /// Replays the inputs of the last opened run that named a model the page cannot get
+    /// (`state().bundled_fallback`) with the bundled models, as Share's button does.
+    #[wasm_bindgen(js_name = replayWithBundledModels)]
+    pub fn replay_with_bundled_models(&self) -> Result<(), JsValue> {
+        self.request(crate::hook::HookRequest::ReplayWithBundledModels)
+    }
+
     /// Replays a scenario file's run (its JSON text) from the next frame, as dropping the file
     /// on the page does.
     #[wasm_bindgen(js_name = openScenarioFile)]

@@ -366,3 +366,38 @@ fn a_dropped_scenario_file_replays_and_a_wrong_one_says_why() {
     let status = app.playground.replay_status().unwrap();
     assert_eq!(status.digest, Some(SUDDEN_FAULT_DIGEST), "{status:?}");
 }
+
+/// A link whose models the page cannot get says so, changes nothing, and offers the same
+/// inputs with the bundled models, which then replay (to another digest than the shared one).
+#[test]
+fn a_link_naming_a_missing_model_offers_the_bundled_models() {
+    use ftcpg_scenario::ModelRef;
+    let mut live = Playground::new(ftcpg_app::models::bundled());
+    live.set_target_command(VelocityCommand::new(0.5, 0.0, 0.0));
+    run_seconds(&mut live, 1.0);
+    let mut scenario = live.scenario();
+    scenario.models.healthy = Some(ModelRef::of_nnef(b"a model only its server has"));
+    let link = ftcpg_scenario::link::link("http://localhost:8080/", &scenario);
+
+    let hook = std::sync::Arc::new(std::sync::Mutex::new(ftcpg_app::TestHook::default()));
+    let fresh = Playground::new(ftcpg_app::models::bundled());
+    let mut app = ftcpg_app::PlaygroundApp::with_playground(fresh, false, hook);
+    app.open_link(&link);
+    let message = app.playground.message.clone().unwrap_or_default();
+    assert!(message.contains("cannot be had"), "{message}");
+    assert!(app.playground.replay_status().is_none());
+
+    app.replay_with_bundled_models();
+    assert!(app.playground.replaying());
+    for _ in 0..120 {
+        app.playground.advance(1.0 / 60.0);
+    }
+    let status = app.playground.replay_status().unwrap();
+    assert!(status.done, "{status:?}");
+    let message = app.playground.message.clone().unwrap_or_default();
+    assert!(message.contains("bundled models"), "{message}");
+    // The shared run used the bundled healthy model too, so the bundled replay ends where it did.
+    assert_eq!(status.digest, Some(live.sim().digest()));
+    app.replay_with_bundled_models();
+    assert!(app.playground.replay_status().unwrap().done, "offered once");
+}

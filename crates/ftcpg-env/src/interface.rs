@@ -347,6 +347,90 @@ impl PolicyInterface {
     }
 }
 
+/// The sha256 of the robot description this build simulates (`ftcpg_robot::GO1_URDF`), hex.
+pub fn robot_sha256() -> String {
+    use sha2::Digest;
+    sha2::Sha256::digest(ftcpg_robot::GO1_URDF.as_bytes())
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+impl PolicyInterface {
+    /// How this build runs a model of `kind` for `leg`: the interface a `policy.json` that
+    /// comes with an uploaded model must match.
+    pub fn expected(kind: &str, leg: Option<Leg>) -> Option<Self> {
+        Self::new(kind, leg, &EnvConfig::default(), &robot_sha256())
+    }
+
+    /// What in `self` differs from `expected`, one line per part: sizes, field names and
+    /// ranges, joints, pose, gains, rates, CPG and robot. The prose (units, meanings,
+    /// scaling notes) is not compared, so a reworded description still matches.
+    pub fn differences(&self, expected: &Self) -> Vec<String> {
+        fn show<T: Serialize>(value: &T) -> String {
+            serde_json::to_string(value).unwrap_or_default()
+        }
+        // Around the first character where the two differ, so a long array shows its
+        // mismatch rather than its shared start.
+        fn excerpt(text: &str, from: usize) -> String {
+            let chars: Vec<char> = text.chars().collect();
+            let start = from.saturating_sub(20);
+            let end = (start + 60).min(chars.len());
+            let cut: String = chars[start..end].iter().collect();
+            let before = if start > 0 { "…" } else { "" };
+            let after = if end < chars.len() { "…" } else { "" };
+            format!("{before}{cut}{after}")
+        }
+        fn layout(v: &VectorLayout) -> (usize, Vec<(&str, usize, usize)>) {
+            let fields = v.fields.iter().map(|f| (f.name.as_str(), f.start, f.end));
+            (v.size, fields.collect())
+        }
+        let mut found = Vec::new();
+        let mut compare = |part: &str, given: String, wanted: String| {
+            if given != wanted {
+                let from = given
+                    .chars()
+                    .zip(wanted.chars())
+                    .take_while(|(a, b)| a == b)
+                    .count();
+                let (given, wanted) = (excerpt(&given, from), excerpt(&wanted, from));
+                found.push(format!(
+                    "{part}: policy.json has {given}, ftcpg runs {wanted}"
+                ));
+            }
+        };
+        compare("format", show(&self.format), show(&expected.format));
+        compare("version", show(&self.version), show(&expected.version));
+        compare("kind", show(&self.kind), show(&expected.kind));
+        compare("leg", show(&self.leg), show(&expected.leg));
+        compare(
+            "input",
+            show(&layout(&self.input)),
+            show(&layout(&expected.input)),
+        );
+        compare(
+            "output",
+            show(&layout(&self.output)),
+            show(&layout(&expected.output)),
+        );
+        compare("joints", show(&self.joints), show(&expected.joints));
+        compare(
+            "standing_pose_rad",
+            show(&self.standing_pose_rad),
+            show(&expected.standing_pose_rad),
+        );
+        compare("pd", show(&self.pd), show(&expected.pd));
+        compare("rates", show(&self.rates), show(&expected.rates));
+        compare("cpg", show(&self.cpg), show(&expected.cpg));
+        compare(
+            "robot.sha256",
+            show(&self.robot.sha256),
+            show(&expected.robot.sha256),
+        );
+        found
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -379,5 +463,35 @@ mod tests {
         assert!(fault.mismatch(73, 12).unwrap().contains("106 → 24"));
         assert_eq!(fault.rates.decimation, 4);
         assert_eq!(fault.joints[0], "FL_hip");
+    }
+
+    #[test]
+    fn differences_name_each_part_that_would_run_the_network_wrongly() {
+        let expected = PolicyInterface::expected("fault", Some(Leg::HindRight)).unwrap();
+        assert_eq!(expected.robot.sha256.len(), 64);
+        let mut same = expected.clone();
+        same.input.fields[0].meaning = "reworded".into();
+        same.output.scaling = "reworded too".into();
+        assert!(same.differences(&expected).is_empty());
+
+        let mut wrong = expected.clone();
+        wrong.pd.kp = 31.0;
+        wrong.rates.decimation = 10;
+        wrong.joints.swap(0, 1);
+        wrong.leg = Some(Leg::FrontLeft);
+        wrong.input.fields.swap(0, 1);
+        wrong.robot.sha256 = "00".into();
+        let found = wrong.differences(&expected);
+        let parts: Vec<&str> = found.iter().map(|d| d.split(':').next().unwrap()).collect();
+        assert_eq!(
+            parts,
+            ["leg", "input", "joints", "pd", "rates", "robot.sha256"],
+            "{found:#?}"
+        );
+        assert!(found[3].contains("\"kp\":31.0"), "{}", found[3]);
+        let healthy = PolicyInterface::expected("healthy", None).unwrap();
+        let found = healthy.differences(&expected);
+        assert!(found.iter().any(|d| d.starts_with("kind")));
+        assert!(found.iter().any(|d| d.starts_with("input")));
     }
 }

@@ -1,6 +1,8 @@
 //! Model files: validating an upload against its kind, ONNX → NNEF with tract, and the
 //! headline figures of a card.
 
+use ftcpg_env::interface::PolicyInterface;
+use ftcpg_robot::Leg;
 use serde_json::Value;
 use tract_onnx::prelude::*;
 
@@ -10,6 +12,7 @@ use crate::records::{ModelFigures, ModelKind};
 pub const NNEF_FILE: &str = "policy.nnef.tar";
 pub const ONNX_FILE: &str = "policy.onnx";
 pub const CARD_FILE: &str = "card.json";
+pub use ftcpg_env::interface::INTERFACE_FILE;
 
 /// Checks that the controllers' runtime loads `nnef` and that it maps [1, n] → [1, m] with the kind's sizes.
 pub fn validate_nnef(nnef: &[u8], kind: ModelKind) -> Result<(), String> {
@@ -30,6 +33,34 @@ pub fn validate_nnef(nnef: &[u8], kind: ModelKind) -> Result<(), String> {
         .run(&vec![0.0; n])
         .map_err(|e| format!("the model does not run: {e}"))?;
     Ok(())
+}
+
+/// Checks a `policy.json` sent with a model against how this build runs a model of `kind`
+/// (for `leg`): a network trained with another layout, joint order, gains or robot would
+/// load and then walk wrongly.
+pub fn check_interface(json: &[u8], kind: ModelKind, leg: Option<&str>) -> Result<(), String> {
+    let given: PolicyInterface = serde_json::from_slice(json)
+        .map_err(|e| format!("policy.json is not an ftcpg policy interface: {e}"))?;
+    let interface_kind = match kind {
+        // A baseline is a network of π^h's shape run by the healthy controller.
+        ModelKind::Baseline => "healthy",
+        other => other.as_str(),
+    };
+    let leg = leg
+        .map(|l| l.parse::<Leg>())
+        .transpose()
+        .map_err(|e| e.to_string())?;
+    let expected = PolicyInterface::expected(interface_kind, leg)
+        .ok_or_else(|| format!("no policy interface is known for {} models", kind.as_str()))?;
+    let differences = given.differences(&expected);
+    if differences.is_empty() {
+        return Ok(());
+    }
+    Err(format!(
+        "policy.json does not match how ftcpg runs a {} model: {}",
+        kind.as_str(),
+        differences.join("; ")
+    ))
 }
 
 /// Converts an ONNX model to an NNEF archive the browser's runtime loads, fixing its input to
@@ -176,6 +207,39 @@ mod tests {
             assert!(diff < 1e-4, "{name}: {diff}");
         }
         assert!(onnx_to_nnef(b"not onnx", ModelKind::Healthy).is_err());
+    }
+
+    #[test]
+    fn a_shipped_policy_json_passes_and_one_for_another_model_says_why_not() {
+        let fault_hr = shipped("fault_HR", INTERFACE_FILE);
+        check_interface(&fault_hr, ModelKind::Fault, Some("HR")).unwrap();
+        check_interface(
+            &shipped("healthy", INTERFACE_FILE),
+            ModelKind::Baseline,
+            None,
+        )
+        .unwrap();
+        let e = check_interface(&fault_hr, ModelKind::Fault, Some("FL")).unwrap_err();
+        assert!(
+            e.contains("leg: policy.json has \"HR\", ftcpg runs \"FL\""),
+            "{e}"
+        );
+        let e = check_interface(&fault_hr, ModelKind::Healthy, None).unwrap_err();
+        assert!(e.contains("kind:") && e.contains("input:"), "{e}");
+        let mut edited: Value = serde_json::from_slice(&fault_hr).unwrap();
+        edited["pd"]["kp"] = 40.0.into();
+        let e = check_interface(
+            &serde_json::to_vec(&edited).unwrap(),
+            ModelKind::Fault,
+            Some("HR"),
+        )
+        .unwrap_err();
+        assert!(e.contains("pd: policy.json has {\"kp\":40.0"), "{e}");
+        let e = check_interface(b"{\"format\": 1", ModelKind::Fault, Some("HR")).unwrap_err();
+        assert!(
+            e.starts_with("policy.json is not an ftcpg policy interface"),
+            "{e}"
+        );
     }
 
     #[test]

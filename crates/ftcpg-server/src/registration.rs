@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use crate::child_process::run_step;
-use crate::models::{CARD_FILE, NNEF_FILE, ONNX_FILE, kind_of};
+use crate::models::{CARD_FILE, INTERFACE_FILE, NNEF_FILE, ONNX_FILE, kind_of};
 use crate::records::{JobRecord, ModelKind, ModelSource};
 use crate::state::ServerState;
 use crate::store::NewModel;
@@ -113,6 +113,7 @@ pub(crate) async fn register(state: &Arc<ServerState>, job: &JobRecord) -> Resul
             job_id: Some(id.clone()),
             leg: job.leg.clone(),
             onnx: read(ONNX_FILE).ok(),
+            interface: read(INTERFACE_FILE).ok(),
             nnef,
             card,
             kind,

@@ -10,7 +10,7 @@ use serde_json::Value;
 use crate::data_dir::{DataDir, IdKind, new_id, sync_dir, write_atomic};
 use crate::db::Database;
 use crate::error::StoreError;
-use crate::models::{CARD_FILE, NNEF_FILE, ONNX_FILE, figures_of, kind_of};
+use crate::models::{CARD_FILE, INTERFACE_FILE, NNEF_FILE, ONNX_FILE, figures_of, kind_of};
 use crate::records::{JobRecord, ModelRecord, ModelSource, now};
 
 /// A model's files, validated, ready to be registered.
@@ -22,6 +22,8 @@ pub struct NewModel {
     pub leg: Option<String>,
     pub nnef: Vec<u8>,
     pub onnx: Option<Vec<u8>>,
+    /// `policy.json`, checked against the kind.
+    pub interface: Option<Vec<u8>>,
     pub card: Value,
     pub kind: crate::records::ModelKind,
 }
@@ -113,6 +115,9 @@ impl Store {
         write_atomic(&scratch.join(NNEF_FILE), &new.nnef)?;
         if let Some(onnx) = &new.onnx {
             write_atomic(&scratch.join(ONNX_FILE), onnx)?;
+        }
+        if let Some(interface) = &new.interface {
+            write_atomic(&scratch.join(INTERFACE_FILE), interface)?;
         }
         let card = serde_json::to_vec_pretty(&new.card).expect("cards serialise");
         write_atomic(&scratch.join(CARD_FILE), &card)?;
@@ -237,6 +242,7 @@ impl Store {
                 job_id: None,
                 leg: card["leg"].as_str().map(str::to_owned),
                 onnx: std::fs::read(folder.join(ONNX_FILE)).ok(),
+                interface: std::fs::read(folder.join(INTERFACE_FILE)).ok(),
                 nnef,
                 card,
                 kind,

@@ -7,7 +7,7 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 use ftcpg_env::EnvConfig;
 use ftcpg_env::FaultSampling;
-use ftcpg_env::interface::{INTERFACE_FILE, PolicyInterface};
+use ftcpg_env::interface::{INTERFACE_FILE, PolicyInterface, robot_sha256};
 use ftcpg_robot::Leg;
 use ftcpg_train::average::average_snapshots;
 use ftcpg_train::checkpoint::{Checkpoint, write_atomic};
@@ -29,15 +29,6 @@ const MODEL_FILES: [(&str, &str); 3] = [
     ("onnx", ONNX_FILE),
     ("interface", INTERFACE_FILE),
 ];
-
-/// The sha256 of the robot description every model was trained on, for `policy.json`.
-fn robot_sha256() -> String {
-    use sha2::Digest;
-    sha2::Sha256::digest(ftcpg_robot::GO1_URDF.as_bytes())
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect()
-}
 
 /// `policy.json` of a model of `kind` trained in `env`, checked against its network's sizes.
 fn interface_json(

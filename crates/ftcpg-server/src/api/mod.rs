@@ -46,6 +46,7 @@ pub fn router(state: AppState, own_origins: &[String]) -> Router {
         .route("/models/{id}", get(models::get).delete(models::delete))
         .route("/models/{id}/nnef", get(models::download_nnef))
         .route("/models/{id}/onnx", get(models::download_onnx))
+        .route("/models/{id}/interface", get(models::download_interface))
         .route("/presets", get(jobs::presets))
         .route("/jobs", get(jobs::list).post(jobs::create))
         .route("/jobs/{id}", get(jobs::get))

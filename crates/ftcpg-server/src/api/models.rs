@@ -5,8 +5,8 @@
 
 use axum::Json;
 use axum::body::Bytes;
-use axum::extract::rejection::BytesRejection;
-use axum::extract::{Path, Query, State};
+use axum::extract::multipart::MultipartError;
+use axum::extract::{FromRequest, Multipart, Path, Query, Request, State};
 use axum::http::{StatusCode, header};
 use axum::response::IntoResponse;
 use serde::{Deserialize, Serialize};
@@ -16,7 +16,9 @@ use utoipa::{IntoParams, ToSchema};
 use super::{AppState, Authorized, checked_id, query_error};
 use crate::data_dir::{IdKind, is_valid_name};
 use crate::error::{ApiError, ErrorBody};
-use crate::models::{NNEF_FILE, ONNX_FILE, onnx_to_nnef, validate_nnef};
+use crate::models::{
+    INTERFACE_FILE, NNEF_FILE, ONNX_FILE, check_interface, onnx_to_nnef, validate_nnef,
+};
 use crate::records::{ModelKind, ModelRecord, ModelSource, now};
 use crate::store::NewModel;
 
@@ -103,12 +105,20 @@ async fn download(
     }
     let path = state.store.model_file(id, file);
     let bytes = tokio::fs::read(&path).await.map_err(|e| {
+        if file == INTERFACE_FILE && e.kind() == std::io::ErrorKind::NotFound {
+            return ApiError::not_found(format!("model {id} has no {INTERFACE_FILE}"));
+        }
         ApiError::internal("cannot read the model", format!("{}: {e}", path.display()))
     })?;
     let disposition = format!("attachment; filename=\"{}-{file}\"", record.name);
+    let content_type = if file == INTERFACE_FILE {
+        "application/json"
+    } else {
+        "application/octet-stream"
+    };
     Ok((
         [
-            (header::CONTENT_TYPE, "application/octet-stream".to_owned()),
+            (header::CONTENT_TYPE, content_type.to_owned()),
             (header::CONTENT_DISPOSITION, disposition),
         ],
         bytes,
@@ -123,6 +133,16 @@ pub async fn download_nnef(
     Path(id): Path<String>,
 ) -> Result<impl IntoResponse, ApiError> {
     download(&state, &id, NNEF_FILE).await
+}
+
+/// The model's `policy.json` (its inputs, outputs, joints, gains and rates), when it has one.
+#[utoipa::path(get, path = "/api/models/{id}/interface", params(("id" = String, Path)),
+    responses((status = 200, content_type = "application/json", body = Object), (status = 404, body = ErrorBody)))]
+pub async fn download_interface(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<impl IntoResponse, ApiError> {
+    download(&state, &id, INTERFACE_FILE).await
 }
 
 /// The ONNX file, when the model has one.
@@ -149,15 +169,86 @@ pub struct UploadQuery {
     pub format: Option<String>,
 }
 
+/// The form `POST /api/models` also takes (for the API document).
+#[derive(ToSchema)]
+#[allow(dead_code)]
+pub struct UploadForm {
+    /// The NNEF archive or ONNX file.
+    #[schema(format = Binary)]
+    model: Vec<u8>,
+    /// Its `policy.json`, as `ftcpg export` writes it.
+    #[schema(format = Binary)]
+    policy: Option<Vec<u8>>,
+}
+
 /// tar archives carry `ustar` at byte 257; gzip starts with 1f 8b.
 fn looks_like_nnef(bytes: &[u8]) -> bool {
     bytes.starts_with(&[0x1f, 0x8b]) || bytes.get(257..262) == Some(b"ustar")
 }
 
-/// Registers a model: the body is the NNEF archive or ONNX file. Nothing is stored unless
-/// tract loads it with the kind's sizes.
+/// Too large, cut off or not a form: the status the extractor chose and its reason.
+fn body_error(status: StatusCode, text: String, limit: usize) -> ApiError {
+    let message = if status == StatusCode::PAYLOAD_TOO_LARGE {
+        format!("the model is larger than the limit of {limit} bytes")
+    } else {
+        format!("cannot read the body: {text}")
+    };
+    ApiError::new(status, message)
+}
+
+/// The model's bytes and the `policy.json` sent with it: the body itself, or the `model` and
+/// `policy` fields of a `multipart/form-data` body.
+async fn read_upload(request: Request, limit: usize) -> Result<(Bytes, Option<Bytes>), ApiError> {
+    let is_form = request
+        .headers()
+        .get(header::CONTENT_TYPE)
+        .and_then(|v| v.to_str().ok())
+        .is_some_and(|t| t.starts_with("multipart/form-data"));
+    if !is_form {
+        let body = Bytes::from_request(request, &())
+            .await
+            .map_err(|e| body_error(e.status(), e.body_text(), limit))?;
+        return Ok((body, None));
+    }
+    let form_error = |e: MultipartError| body_error(e.status(), e.body_text(), limit);
+    let mut form = Multipart::from_request(request, &())
+        .await
+        .map_err(|e| body_error(e.status(), e.body_text(), limit))?;
+    let (mut model, mut policy) = (None, None);
+    while let Some(field) = form.next_field().await.map_err(form_error)? {
+        let name = field.name().unwrap_or_default().to_owned();
+        let slot = match name.as_str() {
+            "model" => &mut model,
+            "policy" => &mut policy,
+            _ => {
+                return Err(ApiError::bad_request(format!(
+                    "form field {:?} is not `model` (the NNEF or ONNX file) or `policy` (its policy.json)",
+                    name.chars().take(40).collect::<String>()
+                )));
+            }
+        };
+        if slot.is_some() {
+            return Err(ApiError::bad_request(format!(
+                "the form has two `{name}` fields"
+            )));
+        }
+        *slot = Some(field.bytes().await.map_err(form_error)?);
+    }
+    let model = model.ok_or_else(|| {
+        ApiError::bad_request("the form has no `model` field: send the NNEF or ONNX file in it")
+    })?;
+    Ok((model, policy))
+}
+
+/// Registers a model: the body is the NNEF archive or ONNX file, or a `multipart/form-data`
+/// form with the file as `model` and, optionally, its `policy.json` as `policy`, which must
+/// match how ftcpg runs a model of the kind. Nothing is stored unless tract loads the model
+/// with the kind's sizes.
 #[utoipa::path(post, path = "/api/models", params(UploadQuery),
-    request_body(content = Vec<u8>, content_type = "application/octet-stream"),
+    request_body(content(
+        (Vec<u8> = "application/octet-stream"),
+        (UploadForm = "multipart/form-data"),
+    )),
     security(("token" = [])),
     responses((status = 201, body = ModelRecord), (status = 400, body = ErrorBody), (status = 401, body = ErrorBody),
         (status = 409, body = ErrorBody), (status = 413, body = ErrorBody), (status = 422, body = ErrorBody)))]
@@ -165,21 +256,10 @@ pub async fn upload(
     _auth: Authorized,
     State(state): State<AppState>,
     query: Result<Query<UploadQuery>, axum::extract::rejection::QueryRejection>,
-    body: Result<Bytes, BytesRejection>,
+    request: Request,
 ) -> Result<(StatusCode, Json<ModelRecord>), ApiError> {
     let Query(q) = query.map_err(|r| query_error(&r))?;
-    let body = body.map_err(|e| {
-        let status = e.status();
-        let message = if status == StatusCode::PAYLOAD_TOO_LARGE {
-            format!(
-                "the model is larger than the limit of {} bytes",
-                state.options.max_upload_bytes
-            )
-        } else {
-            format!("cannot read the body: {}", e.body_text())
-        };
-        ApiError::new(status, message)
-    })?;
+    let (body, interface) = read_upload(request, state.options.max_upload_bytes).await?;
     let kind = parse_kind(&q.kind)?;
     let leg = q.leg.as_deref().map(parse_leg).transpose()?;
     match (kind.has_leg(), &leg) {
@@ -224,6 +304,10 @@ pub async fn upload(
             )));
         }
     };
+    let interface = interface.map(|b| b.to_vec());
+    if let Some(json) = &interface {
+        check_interface(json, kind, leg.as_deref()).map_err(ApiError::unprocessable)?;
+    }
     let bytes = body.to_vec();
     // tract's loading is CPU work of up to a second: keep it off the async workers.
     let checked =
@@ -245,6 +329,9 @@ pub async fn upload(
     if onnx_bytes.is_some() {
         files.push(json!(["onnx", ONNX_FILE]));
     }
+    if interface.is_some() {
+        files.push(json!(["interface", INTERFACE_FILE]));
+    }
     let card = json!({
         "name": q.name, "kind": kind.as_str(), "leg": leg,
         "input_dim": input_dim, "output_dim": output_dim, "files": files,
@@ -257,6 +344,7 @@ pub async fn upload(
         leg,
         nnef,
         onnx: onnx_bytes,
+        interface,
         card,
         kind,
     })?;

@@ -18,6 +18,7 @@ use super::{jobs, models};
         models::get,
         models::download_nnef,
         models::download_onnx,
+        models::download_interface,
         models::upload,
         models::delete,
         jobs::presets,
