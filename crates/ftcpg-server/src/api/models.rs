@@ -187,7 +187,7 @@ fn looks_like_nnef(bytes: &[u8]) -> bool {
 }
 
 /// Too large, cut off or not a form: the status the extractor chose and its reason.
-fn body_error(status: StatusCode, text: String, limit: usize) -> ApiError {
+fn body_error(status: StatusCode, text: &str, limit: usize) -> ApiError {
     let message = if status == StatusCode::PAYLOAD_TOO_LARGE {
         format!("the model is larger than the limit of {limit} bytes")
     } else {
@@ -207,13 +207,13 @@ async fn read_upload(request: Request, limit: usize) -> Result<(Bytes, Option<By
     if !is_form {
         let body = Bytes::from_request(request, &())
             .await
-            .map_err(|e| body_error(e.status(), e.body_text(), limit))?;
+            .map_err(|e| body_error(e.status(), &e.body_text(), limit))?;
         return Ok((body, None));
     }
-    let form_error = |e: MultipartError| body_error(e.status(), e.body_text(), limit);
+    let form_error = |e: MultipartError| body_error(e.status(), &e.body_text(), limit);
     let mut form = Multipart::from_request(request, &())
         .await
-        .map_err(|e| body_error(e.status(), e.body_text(), limit))?;
+        .map_err(|e| body_error(e.status(), &e.body_text(), limit))?;
     let (mut model, mut policy) = (None, None);
     while let Some(field) = form.next_field().await.map_err(form_error)? {
         let name = field.name().unwrap_or_default().to_owned();
