@@ -393,6 +393,9 @@ async fn uploads_need_the_token_and_are_validated_before_anything_is_stored() {
     );
 }
 
+/// A form's fields: name and bytes.
+type FormParts = Vec<(&'static str, Vec<u8>)>;
+
 /// A `multipart/form-data` body of `parts` and its content type.
 fn form(parts: &[(&str, &[u8])]) -> (String, Vec<u8>) {
     let boundary = "ftcpg-test-boundary";
@@ -425,7 +428,7 @@ async fn an_onnx_upload_with_its_policy_json_is_checked_against_it_and_serves_it
     let interface = shipped("fault_HR", "policy.json");
     let healthy_interface = shipped("healthy", "policy.json");
     let before = f.stored();
-    let refused: Vec<(&str, Vec<(&str, Vec<u8>)>, StatusCode, &str)> = vec![
+    let refused: Vec<(&str, FormParts, StatusCode, &str)> = vec![
         (
             "/api/models?kind=fault&leg=FL&name=hr_as_fl",
             vec![("model", onnx.clone()), ("policy", interface.clone())],
