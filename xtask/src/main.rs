@@ -24,8 +24,9 @@ const USAGE: &str =
               the wasm targets, chromium, npm tools and the wasm-bindgen test runner if missing
   bench-sim   physics speed: rapier settings, parallel scaling, wasm/native, MuJoCo ratio
   bench-server  server load on loopback with a job running (wrk, 50 SSE subscribers)
-  bench-web   the playground in headless Chromium: first frame, frame time at 1280x720,
-              tick cost per controller, gzipped bundle size
+  bench-web   the playground in headless Chromium: first frame, frame time at 1280x720 and
+              the app's CPU per frame part by part, tick cost per controller, gzipped
+              bundle size (--baseline REV: REV's bundle too, in alternating rounds)
   wasm-check  only the wasm32 builds and the determinism digest under Node";
 
 fn main() -> ExitCode {
@@ -36,7 +37,7 @@ fn main() -> ExitCode {
         Some("build-web") => web::build_web(args.iter().any(|a| a == "--wasm-opt")).map(|_| ()),
         Some("bench-sim") => bench::bench_sim(&args[1..]),
         Some("bench-server") => bench_server::bench_server(),
-        Some("bench-web") => bench_web::bench_web(),
+        Some("bench-web") => bench_web::bench_web(&args[1..]),
         Some("wasm-check") => tasks::wasm_check(),
         Some("-h" | "--help" | "help") => {
             println!("{USAGE}");

@@ -9,12 +9,13 @@ use ftcpg_robot::{JointHealth, JointId};
 use glam::Vec3;
 
 use crate::camera::{OrbitCamera, Ray};
+use crate::frame_profile::{FramePart, FrameProfile};
 use crate::gamepad::{Pad, Presses};
 use crate::hook::{HookRequest, Snapshot, TestHook};
 use crate::models::{Models, PageModels};
 use crate::pick::PickScene;
 use crate::playground::Playground;
-use crate::render::{Globals, GroundMesh, SceneFrame};
+use crate::render::{Globals, GroundMesh, SceneFrame, SceneTiming};
 use crate::scene;
 use ftcpg_scenario::{PushDirection, Scenario, ScenarioError, Session};
 
@@ -45,6 +46,12 @@ pub struct PlaygroundApp {
     pad: Pad,
     /// The page's address without its fragment, for shared links (empty natively).
     pub page_base: String,
+    /// Where this frame's CPU time goes, part by part.
+    pub profile: FrameProfile,
+    /// Physics steps the page ran between frames ([`Self::step_between_frames`]).
+    steps_between_frames: u64,
+    /// The 3D view's uploads and draw calls, timed where eframe paints.
+    scene_timing: Arc<SceneTiming>,
 }
 
 impl std::fmt::Debug for PlaygroundApp {
@@ -102,6 +109,9 @@ impl PlaygroundApp {
             steered: VelocityCommand::default(),
             pad: Pad::default(),
             page_base: String::new(),
+            profile: FrameProfile::default(),
+            steps_between_frames: 0,
+            scene_timing: Arc::default(),
         }
     }
 
@@ -410,14 +420,22 @@ impl PlaygroundApp {
             },
             instances: scene::robot_instances(sim, self.playground.spec(), self.hovered),
             ground: self.ground.clone(),
+            timing: self.scene_timing.clone(),
         };
         ui.painter()
             .add(egui_wgpu::Callback::new_paint_callback(rect, frame));
     }
 
+    /// Catches physics up to `now` (the page's clock, s) between frames.
+    pub fn step_between_frames(&mut self, now: f64) {
+        self.steps_between_frames += self.playground.advance_to(now);
+    }
+
     fn publish_snapshot(&self, fps: f32, cpu_seconds: Option<f32>) {
         let mut snapshot = Snapshot::of(self, fps);
         snapshot.frame_cpu_ms = cpu_seconds.map(|s| s * 1000.0);
+        snapshot.frame_parts_ms = self.profile.means();
+        snapshot.steps_between_frames = self.steps_between_frames;
         if let Ok(mut h) = self.hook.lock() {
             h.snapshot = snapshot;
             h.scenario = Some(self.playground.scenario());
@@ -500,22 +518,35 @@ pub fn health_name(h: JointHealth) -> &'static str {
 impl eframe::App for PlaygroundApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
+        self.profile.begin();
+        self.profile
+            .add(FramePart::SceneGpu, self.scene_timing.take_ms());
         self.apply_hook_requests();
         crate::server_panel::install_downloads(self);
         self.steering(&ctx);
         self.dropped_files(&ctx);
-        let dt = ctx.input(|i| i.unstable_dt) as f64;
-        self.playground.advance(dt);
+        self.profile.lap(FramePart::Input);
+        let (now, dt) = ctx.input(|i| (i.time, f64::from(i.unstable_dt)));
+        let ticks = self.playground.advance_to(now);
+        self.profile.add_ticks(ticks);
+        self.profile.lap(FramePart::Physics);
         crate::panels::top_bar(self, ui);
+        self.profile.lap(FramePart::TopBar);
         crate::panels::left_panel(self, ui);
         if std::mem::take(&mut self.panels.share.use_bundled) {
             self.replay_with_bundled_models();
         }
+        self.profile.lap(FramePart::LeftPanel);
         crate::panels::right_panel(self, ui);
+        self.profile.lap(FramePart::RightPanel);
         crate::timeline::timeline(self, ui);
+        self.profile.lap(FramePart::Timeline);
         egui::CentralPanel::no_frame().show(ui, |ui| self.view_3d(ui));
+        self.profile.lap(FramePart::View3d);
         self.frames += 1;
         self.publish_snapshot(1.0 / (dt as f32).max(1e-3), frame.info().cpu_usage);
+        self.profile.lap(FramePart::Snapshot);
+        self.profile.end();
         ctx.request_repaint();
     }
 

@@ -16,6 +16,10 @@ pub struct Snapshot {
     /// What the previous frame cost on the CPU (simulation, UI and tessellation), as eframe
     /// measures it; the rest of a frame's time is the browser's and the GPU's.
     pub frame_cpu_ms: Option<f32>,
+    /// The app's part of `frame_cpu_ms`, part by part (interquartile means over the last frames).
+    pub frame_parts_ms: crate::frame_profile::FrameParts,
+    /// Physics steps run between frames since the page opened (the rest ran in frames).
+    pub steps_between_frames: u64,
     /// Simulated seconds.
     pub time: f64,
     pub paused: bool,
@@ -174,6 +178,8 @@ impl Snapshot {
             frames: app.frames(),
             fps,
             frame_cpu_ms: None,
+            frame_parts_ms: Default::default(),
+            steps_between_frames: 0,
             time: s.time,
             paused: p.paused,
             controller: p.choice().label().to_owned(),

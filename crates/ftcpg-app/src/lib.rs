@@ -6,6 +6,7 @@
 pub mod app;
 pub mod camera;
 pub mod estimate_panel;
+pub mod frame_profile;
 pub mod gamepad;
 pub mod history;
 pub mod hook;

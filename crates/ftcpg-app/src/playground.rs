@@ -15,9 +15,9 @@ pub use ftcpg_scenario::{
     ControllerChoice, DECIMATION, LabSettings, ReplayStatus, SuddenFault, SuddenPhase,
 };
 
-/// At most this much wall clock is caught up per frame, so a stalled tab does not freeze on
-/// catch-up; half a second keeps real time in a software-rendered browser (about 4 fps in
-/// headless Chromium on 2 cores, where 0.25 s let the simulation fall to 0.89× real time).
+/// At most this much wall clock is caught up at once, so a tab the browser stopped (hidden,
+/// or held in a debugger) does not freeze on catch-up when it comes back. The page steps
+/// physics between frames too ([`Playground::advance_to`]), so a slow frame never needs more.
 const MAX_FRAME_SECONDS: f64 = 0.5;
 
 /// A session, its clock and what the plots show.
@@ -26,6 +26,8 @@ pub struct Playground {
     pub time_scale: f64,
     pub paused: bool,
     accumulator: f64,
+    /// The wall clock [`Self::advance_to`] last caught up to, s.
+    caught_up_to: Option<f64>,
     pub history: History,
     /// The last problem worth telling the user (a model that failed to run, say).
     pub message: Option<String>,
@@ -66,6 +68,7 @@ impl Playground {
             time_scale: 1.0,
             paused: false,
             accumulator: 0.0,
+            caught_up_to: None,
             history: History::default(),
             message: None,
         }
@@ -127,6 +130,19 @@ impl Playground {
             steps += 1;
         }
         steps
+    }
+
+    /// Catches up to `now` on a wall clock in seconds: advances by the time since the last
+    /// call (none on the first, or when `now` is not later). The page calls this from its
+    /// frames and from a timer between them, so physics keeps real time off the render path
+    /// whatever the frame rate; who calls first does the steps. Returns the steps taken.
+    pub fn advance_to(&mut self, now: f64) -> u64 {
+        let since = self.caught_up_to.map_or(0.0, |last| now - last);
+        if self.caught_up_to.is_some_and(|last| now <= last) {
+            return 0;
+        }
+        self.caught_up_to = Some(now);
+        self.advance(since)
     }
 
     /// Runs `ticks` physics steps (the controller on every 4th) as fast as they go and times

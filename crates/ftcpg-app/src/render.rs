@@ -3,6 +3,9 @@
 //! buffer) are used, so the same code runs on WebGL2, WebGPU, Vulkan and Metal.
 
 use eframe::egui_wgpu::{self, CallbackResources, CallbackTrait, RenderState};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
+
 use glam::{Mat4, Vec3};
 use wgpu::util::DeviceExt;
 
@@ -226,7 +229,26 @@ fn instance_buffer(device: &wgpu::Device, capacity: usize) -> wgpu::Buffer {
 }
 
 /// The terrain mesh for one version of the ground (a new one after a reset).
-pub type GroundMesh = std::sync::Arc<(u64, Vec<[f32; 3]>, Vec<[f32; 3]>, Vec<u32>)>;
+pub type GroundMesh = Arc<(u64, Vec<[f32; 3]>, Vec<[f32; 3]>, Vec<u32>)>;
+
+/// What the 3D view's callback cost on the CPU last frame (its uploads and draw calls, which
+/// run in eframe's paint after the app), for the app's frame profile.
+#[derive(Debug, Default)]
+pub struct SceneTiming {
+    nanos: AtomicU64,
+}
+
+impl SceneTiming {
+    fn add(&self, since: web_time::Instant) {
+        let nanos = u64::try_from(since.elapsed().as_nanos()).unwrap_or(u64::MAX);
+        self.nanos.fetch_add(nanos, Ordering::Relaxed);
+    }
+
+    /// The time since the last call, ms.
+    pub fn take_ms(&self) -> f32 {
+        self.nanos.swap(0, Ordering::Relaxed) as f32 * 1e-6
+    }
+}
 
 /// One frame of the 3D view.
 #[derive(Debug)]
@@ -234,6 +256,7 @@ pub struct SceneFrame {
     pub globals: Globals,
     pub instances: Vec<Instance>,
     pub ground: GroundMesh,
+    pub timing: Arc<SceneTiming>,
 }
 
 impl CallbackTrait for SceneFrame {
@@ -245,8 +268,33 @@ impl CallbackTrait for SceneFrame {
         _encoder: &mut wgpu::CommandEncoder,
         resources: &mut CallbackResources,
     ) -> Vec<wgpu::CommandBuffer> {
+        let start = web_time::Instant::now();
+        self.write_buffers(device, queue, resources);
+        self.timing.add(start);
+        Vec::new()
+    }
+
+    fn paint(
+        &self,
+        info: eframe::egui::PaintCallbackInfo,
+        pass: &mut wgpu::RenderPass<'static>,
+        resources: &CallbackResources,
+    ) {
+        let start = web_time::Instant::now();
+        self.draw(info, pass, resources);
+        self.timing.add(start);
+    }
+}
+
+impl SceneFrame {
+    fn write_buffers(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        resources: &mut CallbackResources,
+    ) {
         let Some(r) = resources.get_mut::<SceneResources>() else {
-            return Vec::new();
+            return;
         };
         queue.write_buffer(&r.globals, 0, bytemuck::cast_slice(&self.globals.to_gpu()));
         let version = self.ground.0;
@@ -277,10 +325,9 @@ impl CallbackTrait for SceneFrame {
             r.instances = instance_buffer(device, r.instance_capacity);
         }
         queue.write_buffer(&r.instances, 0, bytemuck::cast_slice(&data));
-        Vec::new()
     }
 
-    fn paint(
+    fn draw(
         &self,
         _info: eframe::egui::PaintCallbackInfo,
         pass: &mut wgpu::RenderPass<'static>,

@@ -307,5 +307,34 @@ pub async fn start(canvas_id: &str) -> Result<WebHandle, JsValue> {
             }),
         )
         .await?;
+    step_between_frames(&runner)?;
     Ok(WebHandle { runner, hook })
+}
+
+/// How often the page catches physics up between frames, ms: a tick's 5 ms, so a frame
+/// finds at most a step or two left to do however long the browser takes to draw it.
+const BETWEEN_FRAMES_MS: i32 = 5;
+
+/// Steps physics from a timer as well as from frames ([`crate::Playground::advance_to`]), so
+/// that a frame that takes the browser long to draw (software rendering) neither carries a
+/// large catch-up nor lets the robot fall behind real time. While eframe runs a frame the
+/// runner is locked and the timer skips.
+fn step_between_frames(runner: &eframe::WebRunner) -> Result<(), JsValue> {
+    let window = web_sys::window().ok_or_else(|| JsValue::from_str("no window"))?;
+    let performance = window
+        .performance()
+        .ok_or_else(|| JsValue::from_str("no performance clock"))?;
+    let runner = runner.clone();
+    let tick = Closure::<dyn FnMut()>::new(move || {
+        if let Some(mut app) = runner.app_mut::<PlaygroundApp>() {
+            app.step_between_frames(performance.now() / 1000.0);
+        }
+    });
+    window.set_interval_with_callback_and_timeout_and_arguments_0(
+        tick.as_ref().unchecked_ref(),
+        BETWEEN_FRAMES_MS,
+    )?;
+    // The timer runs as long as the page does.
+    tick.forget();
+    Ok(())
 }

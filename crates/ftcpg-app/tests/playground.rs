@@ -1,7 +1,8 @@
 //! The playground's logic without a window: the bundled π^h walks where the keyboard says,
 //! FT-CPG names a faulty FL leg and walks on (and FR with the same models mirrored),
-//! faults take effect at once, the accumulator keeps physics on its fixed step, and the CPG
-//! lab retunes the open-loop gait; models for any leg guard every leg.
+//! faults take effect at once, the accumulator keeps physics on its fixed step from frames and
+//! a timer alike, and the CPG lab retunes the open-loop gait; models for any leg guard every
+//! leg.
 #![cfg(not(target_arch = "wasm32"))]
 
 use ftcpg_app::models::{FaultScope, ModelRole};
@@ -204,6 +205,41 @@ fn measured_ticks_move_the_simulation_and_are_timed() {
     assert!(p.guarded_leg().is_some());
     let err = "ft_cpg".parse::<ControllerChoice>().unwrap_err();
     assert!(err.contains("ft-cpg, healthy or open-loop"), "{err}");
+}
+
+#[test]
+fn a_wall_clock_caught_up_from_frames_and_a_timer_steps_each_interval_once() {
+    let mut p = Playground::new(Models::none());
+    assert_eq!(
+        p.advance_to(100.0),
+        0,
+        "the first reading only starts the clock"
+    );
+    // A timer every 5 ms and a slow frame at 300 ms: the frame finds nothing left to do.
+    let mut steps = 0;
+    for i in 1..=60 {
+        steps += p.advance_to(100.0 + f64::from(i) * 0.005);
+    }
+    assert_eq!(
+        p.advance_to(100.3),
+        0,
+        "the timer already caught up to the frame"
+    );
+    assert!((59..=60).contains(&steps), "{steps} steps for 0.3 s");
+    assert_eq!(
+        p.advance_to(100.2),
+        0,
+        "a reading from the past steps nothing"
+    );
+    assert_eq!(
+        p.advance_to(100.3 + 0.0501),
+        10,
+        "then on from where it was"
+    );
+    // A tab the browser stopped for a minute catches up half a second, not the minute.
+    let before = p.sim().time();
+    p.advance_to(160.0);
+    assert!((p.sim().time() - before - 0.5).abs() < 0.006);
 }
 
 #[test]
