@@ -1,7 +1,7 @@
-//! `cargo xtask bench-web [--baseline REV]`: the playground in headless Chromium — first frame,
-//! frame time at 1280×720 and where the app's part of it goes, tick cost per controller
+//! `cargo xtask bench-web [--baseline REV]...`: the playground in headless Chromium — first
+//! frame, frame time at 1280×720 and where the app's part of it goes, tick cost per controller
 //! against the open-loop CPG of the same run, bundle size; with `--baseline`, the same
-//! figures for a bundle built from REV, measured in alternating rounds in the same run.
+//! figures for bundles built from each REV, measured in alternating rounds in the same run.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -13,15 +13,18 @@ use crate::serve_process::ServeProcess;
 use crate::tasks::{root, run};
 
 pub fn bench_web(args: &[String]) -> Result<()> {
-    let baseline = match args {
-        [] => None,
-        [flag, rev] if flag == "--baseline" => Some(rev.as_str()),
-        _ => bail!("usage: cargo xtask bench-web [--baseline REV]"),
-    };
+    let usage = "usage: cargo xtask bench-web [--baseline REV]...";
+    let mut baselines = Vec::new();
+    for pair in args.chunks(2) {
+        match pair {
+            [flag, rev] if flag == "--baseline" => baselines.push(rev.as_str()),
+            _ => bail!("{usage}"),
+        }
+    }
     ensure_chromium()?;
     ensure_npm_tools()?;
     let mut bundles = Vec::new();
-    if let Some(rev) = baseline {
+    for rev in baselines {
         bundles.push((rev.to_owned(), baseline_bundle(rev)?));
     }
     // The bundle as `cargo xtask serve` ships it.

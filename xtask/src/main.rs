@@ -26,7 +26,7 @@ const USAGE: &str =
   bench-server  server load on loopback with a job running (wrk, 50 SSE subscribers)
   bench-web   the playground in headless Chromium: first frame, frame time at 1280x720 and
               the app's CPU per frame part by part, tick cost per controller, gzipped
-              bundle size (--baseline REV: REV's bundle too, in alternating rounds)
+              bundle size (--baseline REV, repeatable: REV's bundle too, in alternating rounds)
   wasm-check  only the wasm32 builds and the determinism digest under Node";
 
 fn main() -> ExitCode {
