@@ -104,7 +104,11 @@ try {
   // weaker in the ranges training drew from, and nothing outside them.
   const pushedFrom = await state();
   await page.evaluate(() => window.ftcpg.push("left"));
-  await page.waitForFunction((t) => window.ftcpg.state().time > t + 1.0, pushedFrom.time, { timeout: 30_000 });
+  // The next frame applies the push; physics also runs between frames, so that frame's
+  // snapshot (not the one before the push) says when the push began.
+  await page.waitForFunction((f) => window.ftcpg.state().frames > f, pushedFrom.frames, { timeout: 30_000 });
+  const pushedAt = (await state()).time;
+  await page.waitForFunction((t) => window.ftcpg.state().time > t + 1.0, pushedAt, { timeout: 30_000 });
   const pushedTo = await state();
   const [px, py] = [pushedTo.base_position[0] - pushedFrom.base_position[0],
     pushedTo.base_position[1] - pushedFrom.base_position[1]];
