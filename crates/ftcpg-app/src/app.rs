@@ -438,7 +438,6 @@ impl PlaygroundApp {
         snapshot.steps_between_frames = self.steps_between_frames;
         if let Ok(mut h) = self.hook.lock() {
             h.snapshot = snapshot;
-            h.scenario = Some(self.playground.scenario());
         }
     }
 

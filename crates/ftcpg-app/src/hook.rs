@@ -271,8 +271,6 @@ pub enum HookRequest {
 pub struct TestHook {
     pub snapshot: Snapshot,
     pub requests: Vec<HookRequest>,
-    /// The run so far as a scenario, as of the last frame (what "Copy link" shares).
-    pub scenario: Option<ftcpg_scenario::Scenario>,
 }
 
 impl TestHook {
@@ -321,14 +319,6 @@ impl TestHook {
         ftcpg_scenario::check_physics(&physics)?;
         self.requests.push(HookRequest::SetPhysics(physics));
         Ok(())
-    }
-
-    /// The last frame's run as a link on `base` (the page's address).
-    pub fn share_link(&self, base: &str) -> Result<String, String> {
-        self.scenario
-            .as_ref()
-            .map(|s| ftcpg_scenario::link::link(base, s))
-            .ok_or_else(|| "the playground has not drawn a frame yet".to_owned())
     }
 
     pub fn state_json(&self) -> String {

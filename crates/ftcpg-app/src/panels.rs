@@ -417,5 +417,10 @@ fn leg_state(app: &PlaygroundApp, ui: &mut egui::Ui) {
             }
         });
     }
-    ui.label(RichText::new("The discriminator's Ẑ appears beside the true Z once its models are trained (FT-CPG issue).").italics());
+    ui.label(
+        RichText::new(
+            "Under FT-CPG, the discriminator's Ẑ for the leg it guards is beside its Z in the left panel.",
+        )
+        .italics(),
+    );
 }

@@ -19,7 +19,15 @@ fn color_of(input: &Input) -> Color32 {
 
 /// Drawn only while the playground replays (or replayed) a scenario.
 pub fn timeline(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
-    let Some(scenario) = app.playground.replayed_scenario().cloned() else {
+    // What the rail shows, read before the buttons below borrow the playground mutably.
+    let Some((steps, marks)) = app.playground.replayed_scenario().map(|s| {
+        let marks: Vec<(u64, Color32)> = s
+            .events
+            .iter()
+            .map(|e| (e.step, color_of(&e.input)))
+            .collect();
+        (s.steps, marks)
+    }) else {
         return;
     };
     let Some(status) = app.playground.replay_status().cloned() else {
@@ -44,23 +52,22 @@ pub fn timeline(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
             ui.label(format!(
                 "{state}: {:.2} s of {:.2} s",
                 now as f64 * dt,
-                scenario.steps as f64 * dt
+                steps as f64 * dt
             ));
-            let mut target = now.min(scenario.steps);
+            let mut target = now.min(steps);
             let width = (ui.available_width() - 16.0).max(100.0);
             let slider = ui.add_sized(
                 [width, 18.0],
-                egui::Slider::new(&mut target, 0..=scenario.steps.max(1)).show_value(false),
+                egui::Slider::new(&mut target, 0..=steps.max(1)).show_value(false),
             );
             // Each input a tick on the slider's rail.
             let rail = slider.rect.shrink2(egui::vec2(6.0, 0.0));
             let painter = ui.painter_at(slider.rect);
-            for event in &scenario.events {
-                let x = rail.left()
-                    + rail.width() * event.step as f32 / scenario.steps.max(1) as f32;
+            for (step, color) in marks {
+                let x = rail.left() + rail.width() * step as f32 / steps.max(1) as f32;
                 painter.line_segment(
                     [egui::pos2(x, rail.top()), egui::pos2(x, rail.top() + 5.0)],
-                    Stroke::new(2.0, color_of(&event.input)),
+                    Stroke::new(2.0, color),
                 );
             }
             if (slider.drag_stopped() || (slider.changed() && !slider.dragged()))

@@ -98,16 +98,18 @@ impl WebHandle {
         self.request(crate::hook::HookRequest::OpenLink(link.to_owned()))
     }
 
-    /// The run as of the last frame (from its last reset) as a link to this page that
-    /// replays it, as "copy link" makes it.
+    /// The run so far (from its last reset) as a link to this page that replays it, as "copy
+    /// link" makes it; built when asked, not every frame.
     #[wasm_bindgen(js_name = shareLink)]
     pub fn share_link(&self) -> Result<String, JsValue> {
-        let hook = self
-            .hook
-            .lock()
-            .map_err(|_| JsValue::from_str("the app stopped"))?;
-        hook.share_link(&page_base())
-            .map_err(|e| JsValue::from_str(&e))
+        let app = self
+            .runner
+            .app_mut::<PlaygroundApp>()
+            .ok_or_else(|| JsValue::from_str("the app stopped"))?;
+        Ok(ftcpg_scenario::link::link(
+            &page_base(),
+            &app.playground.scenario(),
+        ))
     }
 
     /// Replays the inputs of the last opened run that named a model the page cannot get
