@@ -6,6 +6,7 @@
 //
 // usage: FTCPG_TOOLS=<dir with node_modules> node e2e.mjs <url> <screenshot.png>
 
+import zlib from "node:zlib";
 import { execFileSync } from "node:child_process";
 import { launchChromium } from "./chromium.mjs";
 
@@ -142,6 +143,31 @@ try {
     fail(`the page replayed to ${JSON.stringify(replayed)}, ftcpg replay to ${native.digest}`);
   }
   console.log(`e2e: a ${link.length}-character link of ${native.steps} steps replayed in a fresh page to ${replayed.digest}, as ftcpg replay`);
+
+  // The same run said to need a healthy model only some other server has: the page says so,
+  // offers the bundled models, and with them replays to the same digest (the run used the
+  // bundled π^h).
+  const fragment = link.split("#scenario=")[1];
+  const shared = JSON.parse(zlib.inflateRawSync(Buffer.from(fragment, "base64url")).toString("utf8"));
+  shared.models.healthy = "sha256:" + "ab".repeat(32);
+  const missing = url.split("#")[0] + "#scenario="
+    + zlib.deflateRawSync(Buffer.from(JSON.stringify(shared)), { level: 9 }).toString("base64url");
+  const other = await browser.newPage({ viewport: { width: 1000, height: 700 } });
+  other.on("pageerror", (e) => console.log(`[other page error] ${e}`));
+  await other.goto(missing);
+  await other.waitForFunction(() => window.ftcpg && window.ftcpg.state && window.ftcpg.state().bundled_fallback,
+    null, { timeout: 120_000, polling: 250 }).catch(async () =>
+    fail(`a link naming a missing model offered no fallback: ${JSON.stringify(await other.evaluate(() => window.ftcpg.state && window.ftcpg.state().message))}`));
+  const refusal = (await other.evaluate(() => window.ftcpg.state())).message;
+  await other.evaluate(() => window.ftcpg.replayWithBundledModels());
+  await other.waitForFunction(() => { const r = window.ftcpg.state().replay; return r && (r.done || r.interrupted); },
+    null, { timeout: 240_000, polling: 500 });
+  const fallback = (await other.evaluate(() => window.ftcpg.state())).replay;
+  await other.close();
+  if (!fallback.done || fallback.digest !== native.digest) {
+    fail(`with the bundled models the page replayed to ${JSON.stringify(fallback)}, not ${native.digest}`);
+  }
+  console.log(`e2e: a link naming a missing model said "${refusal}"; with the bundled models it replayed to the same digest`);
 
   // A phone held upright (390 x 844): the view is not covered by panels, the on-screen stick
   // shows; a gamepad (a stand-in for navigator.getGamepads) steers with its left stick and
