@@ -27,6 +27,8 @@ pub struct Sample {
 #[derive(Clone, Debug, Default)]
 pub struct History {
     samples: VecDeque<Sample>,
+    /// How many samples have left the front: the first kept one's index since the start.
+    dropped: u64,
 }
 
 impl History {
@@ -57,11 +59,27 @@ impl History {
             .is_some_and(|f| s.time - f.time > HISTORY_SECONDS)
         {
             self.samples.pop_front();
+            self.dropped += 1;
         }
     }
 
     pub fn samples(&self) -> &VecDeque<Sample> {
         &self.samples
+    }
+
+    /// At most about `max_points` of the samples, evenly spaced, and always the last: a plot
+    /// a few hundred pixels wide looks the same, and its lines cost a fraction of the
+    /// vertices to tessellate and upload. Which samples are kept depends on their index since
+    /// the start, not on the window, so the lines do not shimmer as the window scrolls.
+    pub fn thinned(&self, max_points: usize) -> impl Iterator<Item = &Sample> {
+        let stride = self.samples.len().div_ceil(max_points.max(1)).max(1) as u64;
+        let last = self.samples.len().saturating_sub(1);
+        let dropped = self.dropped;
+        self.samples
+            .iter()
+            .enumerate()
+            .filter(move |(i, _)| (dropped + *i as u64).is_multiple_of(stride) || *i == last)
+            .map(|(_, s)| s)
     }
 
     pub fn last(&self) -> Option<&Sample> {
@@ -86,5 +104,39 @@ impl History {
             out.push([t0, last.time]);
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn with_times(n: usize, dropped: u64) -> History {
+        let samples = (0..n)
+            .map(|i| Sample {
+                time: (dropped + i as u64) as f64 * 0.02,
+                ..Sample::default()
+            })
+            .collect();
+        History { samples, dropped }
+    }
+
+    #[test]
+    fn thinning_keeps_the_same_samples_as_the_window_scrolls_and_always_the_last() {
+        let times = |h: &History, max| h.thinned(max).map(|s| s.time).collect::<Vec<_>>();
+        let a = with_times(500, 0);
+        let kept = times(&a, 250);
+        assert_eq!(kept.len(), 251, "every second one, and the last");
+        assert_eq!(kept.last(), Some(&(499.0 * 0.02)));
+        // One sample later the window starts one further on: the same ones are kept.
+        let b = with_times(500, 1);
+        let later = times(&b, 250);
+        assert!(later.iter().all(|t| kept.contains(t) || *t == 500.0 * 0.02));
+        assert_eq!(
+            times(&with_times(100, 7), 250).len(),
+            100,
+            "few samples: all"
+        );
+        assert_eq!(times(&with_times(0, 0), 250).len(), 0);
     }
 }

@@ -291,17 +291,27 @@ pub fn right_panel(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
         });
 }
 
-fn series(app: &PlaygroundApp, f: impl Fn(&crate::history::Sample) -> f32) -> PlotPoints<'static> {
+/// One line's points, at most `max_points` of them ([`crate::history::History::thinned`]).
+fn series(
+    app: &PlaygroundApp,
+    max_points: usize,
+    f: impl Fn(&crate::history::Sample) -> f32,
+) -> PlotPoints<'static> {
     app.playground
         .history
-        .samples()
-        .iter()
+        .thinned(max_points)
         .map(|s| [s.time, f(s) as f64])
         .collect()
 }
 
+/// About one point per physical pixel of a plot as wide as `ui`.
+fn points_for(ui: &egui::Ui) -> usize {
+    (ui.available_width() * ui.ctx().pixels_per_point()) as usize
+}
+
 fn velocity_plots(app: &PlaygroundApp, ui: &mut egui::Ui) {
     let h = ((ui.available_height() - 40.0) / 3.0).max(80.0);
+    let n = points_for(ui);
     for (axis, name, unit) in [(0, "v_x", "m/s"), (1, "v_y", "m/s"), (2, "ω_z", "rad/s")] {
         ui.label(format!("{name} ({unit}): command vs measured"));
         Plot::new(format!("vel{axis}"))
@@ -314,11 +324,11 @@ fn velocity_plots(app: &PlaygroundApp, ui: &mut egui::Ui) {
             .allow_scroll(false)
             .show(ui, |plot| {
                 plot.line(
-                    Line::new("command", series(app, |s| s.command[axis]))
+                    Line::new("command", series(app, n, |s| s.command[axis]))
                         .color(Color32::LIGHT_GRAY),
                 );
                 plot.line(
-                    Line::new("measured", series(app, |s| s.measured[axis]))
+                    Line::new("measured", series(app, n, |s| s.measured[axis]))
                         .color(Color32::from_rgb(90, 170, 250)),
                 );
             });
@@ -333,6 +343,7 @@ pub const LEG_COLORS: [Color32; 4] = [
 ];
 
 fn cpg_plots(app: &PlaygroundApp, ui: &mut egui::Ui) {
+    let n = points_for(ui);
     ui.label("amplitude r_x per leg (eq. 1)");
     Plot::new("amp")
         .height(140.0)
@@ -342,7 +353,8 @@ fn cpg_plots(app: &PlaygroundApp, ui: &mut egui::Ui) {
         .show(ui, |plot| {
             for (l, leg) in Leg::ALL.into_iter().enumerate() {
                 plot.line(
-                    Line::new(leg.code(), series(app, |s| s.amplitude_x[l])).color(LEG_COLORS[l]),
+                    Line::new(leg.code(), series(app, n, |s| s.amplitude_x[l]))
+                        .color(LEG_COLORS[l]),
                 );
             }
         });
@@ -353,7 +365,9 @@ fn cpg_plots(app: &PlaygroundApp, ui: &mut egui::Ui) {
         .include_y(6.3)
         .show(ui, |plot| {
             for (l, leg) in Leg::ALL.into_iter().enumerate() {
-                plot.line(Line::new(leg.code(), series(app, |s| s.phase[l])).color(LEG_COLORS[l]));
+                plot.line(
+                    Line::new(leg.code(), series(app, n, |s| s.phase[l])).color(LEG_COLORS[l]),
+                );
             }
         });
     crate::lab::phase_circle(app, ui);
