@@ -12,6 +12,11 @@ use serde::{Deserialize, Serialize};
 use crate::EnvConfig;
 use crate::layout::*;
 
+/// A model folder's files, as `ftcpg export` writes them and `ftcpg serve` keeps them: the
+/// network (NNEF, which ftcpg runs, and ONNX, for other runtimes), its card and this interface.
+pub const NNEF_FILE: &str = "policy.nnef.tar";
+pub const ONNX_FILE: &str = "policy.onnx";
+pub const CARD_FILE: &str = "card.json";
 /// The file beside a model's NNEF and ONNX.
 pub const INTERFACE_FILE: &str = "policy.json";
 /// The interface format this build writes.

@@ -8,11 +8,7 @@ use tract_onnx::prelude::*;
 
 use crate::records::{ModelFigures, ModelKind};
 
-/// File names inside a model folder, the same as `ftcpg export` writes.
-pub const NNEF_FILE: &str = "policy.nnef.tar";
-pub const ONNX_FILE: &str = "policy.onnx";
-pub const CARD_FILE: &str = "card.json";
-pub use ftcpg_env::interface::INTERFACE_FILE;
+pub use ftcpg_env::interface::{CARD_FILE, INTERFACE_FILE, NNEF_FILE, ONNX_FILE};
 
 /// Checks that the controllers' runtime loads `nnef` and that it maps [1, n] → [1, m] with the kind's sizes.
 pub fn validate_nnef(nnef: &[u8], kind: ModelKind) -> Result<(), String> {

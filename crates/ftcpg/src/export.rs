@@ -20,9 +20,7 @@ use ftcpg_train::phase::Phase;
 use ftcpg_train::runner::{CHECKPOINT_FILE, COMMANDS_FILE};
 use serde::Serialize;
 
-pub const NNEF_FILE: &str = "policy.nnef.tar";
-pub const ONNX_FILE: &str = "policy.onnx";
-pub const CARD_FILE: &str = "card.json";
+pub use ftcpg_env::interface::{CARD_FILE, NNEF_FILE, ONNX_FILE};
 /// What a card's `files` lists: the network twice and its interface.
 const MODEL_FILES: [(&str, &str); 3] = [
     ("nnef", NNEF_FILE),
