@@ -93,16 +93,21 @@ try {
   await page.keyboard.press("p");
   await page.waitForFunction(() => !window.ftcpg.state().paused, null, { timeout: 10_000 });
 
-  // The same FT-CPG models guard FR through the left-right mirror; then back to FL.
-  for (const leg of ["FR", "FL"]) {
-    await page.evaluate((l) => window.ftcpg.setGuardedLeg(l), leg);
-    await page.waitForFunction((l) => window.ftcpg.state().guarded_leg === l, leg,
-      { timeout: 10_000 }).catch(async () => fail(`FT-CPG does not guard ${leg}: ${(await state()).guarded_leg}`));
-  }
-  console.log("e2e: FT-CPG guarded FR through the mirror, then FL again");
 
   // A push to the left (as the left arrow key) moves the trunk sideways; heavier, grippier and
   // weaker in the ranges training drew from, and nothing outside them.
+  // A robot lying on the ground hardly slides, so push a standing one. (It stands: natively,
+  // FT-CPG survives an FL calf lock at each of 60 moments after a stop; guarding FR meanwhile,
+  // as the mirror check below does, fells it at some.)
+  const fell = await state();
+  if (fell.fallen) {
+    console.log(`e2e: the robot fell after the FL calf locked (t = ${fell.time.toFixed(2)} s); R resets it for the push`);
+    await page.keyboard.press("r");
+    await page.waitForFunction((t) => window.ftcpg.state().time < t, fell.time, { timeout: 30_000, polling: 50 })
+      .catch(() => fail("R did not reset the fallen robot"));
+    await page.waitForFunction(() => { const s = window.ftcpg.state(); return !s.fallen && s.time > 1.0; },
+      null, { timeout: 30_000, polling: 100 }).catch(async () => fail(`the reset robot does not stand: ${JSON.stringify(await state())}`));
+  }
   const pushedFrom = await state();
   await page.evaluate(() => window.ftcpg.push("left"));
   // The next frame applies the push; physics also runs between frames, so that frame's
@@ -114,7 +119,12 @@ try {
   const [px, py] = [pushedTo.base_position[0] - pushedFrom.base_position[0],
     pushedTo.base_position[1] - pushedFrom.base_position[1]];
   const leftward = -px * Math.sin(pushedFrom.yaw) + py * Math.cos(pushedFrom.yaw);
-  if (!(leftward > 0.03)) fail(`a push to the left moved the trunk ${leftward.toFixed(3)} m left`);
+  if (!(leftward > 0.03)) {
+    fail(`a push to the left moved the trunk ${leftward.toFixed(3)} m left between t = ` +
+      `${pushedFrom.time.toFixed(2)} s and ${pushedTo.time.toFixed(2)} s (pushed at ${pushedAt.toFixed(2)} s; ` +
+      `fallen before ${pushedFrom.fallen}, after ${pushedTo.fallen}; yaw ${pushedFrom.yaw.toFixed(2)} -> ` +
+      `${pushedTo.yaw.toFixed(2)}; paused ${pushedTo.paused}; controller ${pushedTo.controller})`);
+  }
   const outside = await page.evaluate(() => {
     try { window.ftcpg.setPhysics(0.1, 0, 1); return null; } catch (e) { return String(e); }
   });
@@ -123,7 +133,15 @@ try {
   await page.waitForFunction(() => window.ftcpg.state().physics.added_trunk_mass === 1.0, null, { timeout: 10_000 });
   console.log(`e2e: a push moved the trunk ${leftward.toFixed(3)} m left; physics set to friction 1.1, +1 kg, 0.95 × gains`);
 
-  // Share the run so far (W, the click, the guard switches, the push and the physics): a fresh page opened on the link
+  // The same FT-CPG models guard FR through the left-right mirror; then back to FL.
+  for (const leg of ["FR", "FL"]) {
+    await page.evaluate((l) => window.ftcpg.setGuardedLeg(l), leg);
+    await page.waitForFunction((l) => window.ftcpg.state().guarded_leg === l, leg,
+      { timeout: 10_000 }).catch(async () => fail(`FT-CPG does not guard ${leg}: ${(await state()).guarded_leg}`));
+  }
+  console.log("e2e: FT-CPG guarded FR through the mirror, then FL again");
+
+  // Share the run so far (W, the click, the push, the physics and the guard switches): a fresh page opened on the link
   // replays it step for step, and ends on the digest that `ftcpg replay` of the link prints.
   const link = await page.evaluate(() => window.ftcpg.shareLink());
   if (!link.startsWith(url.split("#")[0] + "#scenario=")) fail(`shareLink gave ${link.slice(0, 80)}…`);
