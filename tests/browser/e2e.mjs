@@ -31,6 +31,12 @@ try {
   if (error) fail(`the page reported: ${error}`);
   const first = await state();
   console.log(`e2e: first frames drawn (${first.frames} frames, t = ${first.time.toFixed(2)} s, ${first.controller})`);
+  for (const [joint, health] of [["HR_knee", "power"], ["HR_thigh", "broken"]]) {
+    const refused = await page.evaluate(([j, h]) => {
+      try { window.ftcpg.setJointHealth(j, h); return null; } catch (e) { return String(e); }
+    }, [joint, health]);
+    if (!refused) fail(`setJointHealth("${joint}", "${health}") was not refused`);
+  }
 
   // Let the robot settle, then drive forward with W held for 3 s of wall clock.
   await page.waitForFunction(() => window.ftcpg.state().time > 0.5, null, { timeout: 60_000 });

@@ -1,6 +1,5 @@
-//! The browser tests: wasm-bindgen-test in headless Chrome, and the Playwright end-to-end test
-//! against the served bundle. Installs what they need (Debian chromium, npm playwright-core,
-//! the wasm-bindgen test runner of the pinned version) when it is missing.
+//! The browser test: Playwright driving headless Chromium through the served playground, end
+//! to end. Installs what it needs (Debian chromium, npm playwright-core) when it is missing.
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -8,9 +7,8 @@ use std::process::Command;
 use anyhow::{Context, Result, bail};
 
 use crate::serve_process::ServeProcess;
+use crate::stages::Stages;
 use crate::tasks::{root, run, run_with_env};
-
-const WASM_BINDGEN_VERSION: &str = "0.2.130";
 
 pub fn tools() -> PathBuf {
     root().join("target/tools")
@@ -23,11 +21,9 @@ fn is_root() -> bool {
         .is_ok_and(|o| String::from_utf8_lossy(&o.stdout).trim() == "0")
 }
 
-/// Debian's chromium and chromedriver (headless Chrome for both tests).
+/// Debian's chromium (headless, for the browser test and `cargo xtask bench-web`).
 pub fn ensure_chromium() -> Result<()> {
-    if PathBuf::from("/usr/bin/chromium").exists()
-        && PathBuf::from("/usr/bin/chromedriver").exists()
-    {
+    if PathBuf::from("/usr/bin/chromium").exists() {
         return Ok(());
     }
     let (program, prefix): (&str, &[&str]) = if is_root() {
@@ -45,7 +41,7 @@ pub fn ensure_chromium() -> Result<()> {
         &update.iter().map(String::as_str).collect::<Vec<_>>(),
         &env,
     )?;
-    let install = with(&["install", "-y", "-qq", "chromium", "chromium-driver"]);
+    let install = with(&["install", "-y", "-qq", "chromium"]);
     run_with_env(
         program,
         &install.iter().map(String::as_str).collect::<Vec<_>>(),
@@ -76,58 +72,22 @@ pub fn ensure_npm_tools() -> Result<()> {
     )
 }
 
-/// wasm-bindgen-test-runner of exactly the wasm-bindgen version the app links.
-fn ensure_test_runner() -> Result<PathBuf> {
-    let runner = tools().join("bin/wasm-bindgen-test-runner");
-    let version = Command::new(&runner).arg("--version").output().ok();
-    if version.is_some_and(|o| String::from_utf8_lossy(&o.stdout).contains(WASM_BINDGEN_VERSION)) {
-        return Ok(runner);
-    }
-    let root_dir = tools();
-    run(
-        "cargo",
-        &[
-            "install",
-            "wasm-bindgen-cli",
-            "--version",
-            WASM_BINDGEN_VERSION,
-            "--root",
-            root_dir.to_str().context("utf-8 path")?,
-        ],
-    )?;
-    Ok(runner)
+/// Builds the bundle and runs the end-to-end test against `ftcpg serve`; returns how many
+/// browser tests passed.
+pub fn browser_tests(stages: &mut Stages) -> Result<u64> {
+    stages.run("browser tools (chromium, npm)", || {
+        ensure_chromium()?;
+        ensure_npm_tools()
+    })?;
+    let bundle = stages.run("the playground's bundle (web profile)", || {
+        crate::web::build_web(false)
+    })?;
+    stages.run("end-to-end browser test", || end_to_end(&bundle))?;
+    Ok(1)
 }
 
-/// Runs both browser tests; returns how many passed.
-pub fn browser_tests() -> Result<u64> {
-    ensure_chromium()?;
-    ensure_npm_tools()?;
-    let runner = ensure_test_runner()?;
-
-    let runner_s = runner.to_str().context("utf-8 path")?;
-    run_with_env(
-        "cargo",
-        &[
-            "test",
-            "-p",
-            "ftcpg-app",
-            "--target",
-            "wasm32-unknown-unknown",
-            // The bundle's profile: its wasm32 dependencies are built once for both.
-            "--profile",
-            "web",
-            "--test",
-            "web",
-        ],
-        &[
-            ("CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER", runner_s),
-            ("CHROMEDRIVER", "/usr/bin/chromedriver"),
-            ("WASM_BINDGEN_TEST_TIMEOUT", "180"),
-        ],
-    )?;
-
-    let dir = crate::web::build_web(false)?;
-    let web = dir.to_str().context("utf-8 path")?;
+fn end_to_end(bundle: &std::path::Path) -> Result<()> {
+    let web = bundle.to_str().context("utf-8 path")?;
     // The debug `ftcpg` the workspace tests built (a no-op after them).
     run("cargo", &["test", "--workspace", "--no-run"])?;
     let server = ServeProcess::start(
@@ -162,5 +122,5 @@ pub fn browser_tests() -> Result<u64> {
         bail!("the end-to-end browser test failed ({status})");
     }
     eprintln!("screenshot kept in {}", shot.display());
-    Ok(2)
+    Ok(())
 }

@@ -6,6 +6,7 @@ mod bench_server;
 mod bench_web;
 mod browser;
 mod serve_process;
+mod stages;
 mod tasks;
 mod web;
 
@@ -21,7 +22,7 @@ const USAGE: &str =
   build-web   only the browser bundle, into target/playground (--wasm-opt)
   test        formatting, clippy (native and wasm rules), all tests, the wasm32 builds, the
               native/wasm determinism check and the browser tests (headless Chromium); installs
-              the wasm targets, chromium, npm tools and the wasm-bindgen test runner if missing
+              the wasm targets, chromium and npm tools if missing; prints each stage's time
   bench-sim   physics speed: rapier settings, parallel scaling, wasm/native, MuJoCo ratio
   bench-server  server load on loopback with a job running (wrk, 50 SSE subscribers)
   bench-web   the playground in headless Chromium: first frame, frame time at 1280x720 and

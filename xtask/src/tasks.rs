@@ -199,50 +199,65 @@ fn cargo_test(args: &[&str]) -> Result<(u64, u64)> {
 }
 
 pub fn test() -> Result<()> {
-    run("cargo", &["fmt", "--all", "--", "--check"])?;
-    let clippy = [
-        "clippy",
-        "--workspace",
-        "--all-targets",
-        "--",
-        "-D",
-        "warnings",
-    ];
-    run("cargo", &clippy)?;
-    let (passed, failed) = cargo_test(&["test", "--workspace"])?;
+    let mut stages = crate::stages::Stages::new();
+    stages.run("fmt", || run("cargo", &["fmt", "--all", "--", "--check"]))?;
+    stages.run("clippy (native, all targets)", || {
+        run(
+            "cargo",
+            &[
+                "clippy",
+                "--workspace",
+                "--all-targets",
+                "--",
+                "-D",
+                "warnings",
+            ],
+        )
+    })?;
+    let (passed, failed) = stages.run("cargo test --workspace (build and run)", || {
+        cargo_test(&["test", "--workspace"])
+    })?;
     // The vendored rapier3d (vendor/README.md) is outside the workspace: its patch's tests and
     // the multibody tests around them.
-    let (vendored, _) = cargo_test(&[
-        "test",
-        "--manifest-path",
-        "vendor/rapier3d/Cargo.toml",
-        "--target-dir",
-        "target/vendor",
-        "--lib",
-        "--features",
-        "enhanced-determinism",
-        "multibody",
-    ])?;
+    let (vendored, _) = stages.run("vendored rapier3d tests", || {
+        cargo_test(&[
+            "test",
+            "--manifest-path",
+            "vendor/rapier3d/Cargo.toml",
+            "--target-dir",
+            "target/vendor",
+            "--lib",
+            "--features",
+            "enhanced-determinism",
+            "multibody",
+        ])
+    })?;
     let passed = passed + vendored;
-    wasm_check()?;
-    // The playground itself is not on the deterministic path, so ordinary clippy rules.
-    run(
-        "cargo",
-        &[
-            "clippy",
-            "-p",
-            "ftcpg-app",
-            "--target",
-            "wasm32-unknown-unknown",
-            "--all-targets",
-            "--",
-            "-D",
-            "warnings",
-        ],
+    stages.run(
+        "wasm32: clippy, wasi builds, digests under Node",
+        wasm_check,
     )?;
-    let browser = crate::browser::browser_tests()?;
+    // The playground itself is not on the deterministic path, so ordinary clippy rules.
+    stages.run("clippy (the playground for wasm32)", || {
+        run(
+            "cargo",
+            &[
+                "clippy",
+                "-p",
+                "ftcpg-app",
+                "--target",
+                "wasm32-unknown-unknown",
+                "--all-targets",
+                "--",
+                "-D",
+                "warnings",
+            ],
+        )
+    })?;
+    let browser = crate::browser::browser_tests(&mut stages)?;
+    eprintln!("{}", stages.table());
     // The closing line CI reads: every cargo test binary's totals, the wasm determinism
-    // check, and the two browser tests.
+    // check, and the browser test.
     println!("tests: {} passed, {failed} failed", passed + 1 + browser);
     Ok(())
 }

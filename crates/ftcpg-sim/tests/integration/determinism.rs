@@ -1,6 +1,6 @@
 //! The pinned determinism scenario, and replays after reset.
 
-mod common;
+use crate::common;
 
 use common::{DT, sim, trot};
 use ftcpg_sim::TerrainKind;

@@ -1,7 +1,5 @@
 //! Helpers shared by the export tests.
 
-#![allow(dead_code, reason = "each test file uses its own subset")]
-
 /// A small deterministic generator so the tests need no dependencies.
 pub fn values(n: usize, seed: u32, scale: f32) -> Vec<f32> {
     let mut s = seed.wrapping_mul(2_654_435_761).wrapping_add(1);

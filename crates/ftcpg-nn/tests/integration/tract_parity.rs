@@ -2,7 +2,7 @@
 //! the graphs tract writes when it converts their ONNX files (what the server stores for an
 //! ONNX upload).
 
-mod common;
+use crate::common;
 
 use common::values;
 use ftcpg_nn::Network;

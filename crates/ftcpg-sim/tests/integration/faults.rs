@@ -1,6 +1,6 @@
 //! Fault behaviour: locked joints hold, unpowered joints get no torque, restoring restores PD.
 
-mod common;
+use crate::common;
 
 use common::{DT, sim, stand, trot};
 use ftcpg_robot::{JointHealth, JointId, RobotHealth};

@@ -1,7 +1,7 @@
 //! The exported discriminator graphs (NNEF for tract, ONNX for other runtimes) compute what the
 //! encoder's weights say, and inconsistent weights are refused.
 
-mod common;
+use crate::common;
 
 use common::values;
 use ftcpg_nn::{DenseLayer, EncoderWeights, LayerNormWeights, Network, write_encoder_nnef};

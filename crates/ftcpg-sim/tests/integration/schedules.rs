@@ -1,7 +1,7 @@
 //! Property test: random fault schedules over all 3^12 joint-state combinations never give NaN,
 //! runaway velocities or a robot inside the ground.
 
-mod common;
+use crate::common;
 
 use common::{DT, sim, trot};
 use ftcpg_robot::{JointHealth, JointId};

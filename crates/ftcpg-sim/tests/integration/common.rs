@@ -1,5 +1,4 @@
 //! Helpers shared by the simulation's integration tests.
-#![allow(dead_code, reason = "each test binary uses a different subset")]
 
 use ftcpg_cpg::{CpgParams, Modulation, OpenLoopGait};
 use ftcpg_robot::RobotSpec;

@@ -1,7 +1,7 @@
 //! The exported NNEF graph, run by our interpreter, computes what the weights say, and bad
 //! bytes are errors.
 
-mod common;
+use crate::common;
 
 use common::values;
 use ftcpg_nn::{DenseLayer, MlpWeights, Network, write_nnef};

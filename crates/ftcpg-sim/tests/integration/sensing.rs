@@ -1,6 +1,6 @@
 //! Sensors and kinematics agree with the robot description; standing is physical.
 
-mod common;
+use crate::common;
 
 use common::{DT, sim, stand, trot};
 use ftcpg_robot::Leg;
