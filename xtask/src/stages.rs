@@ -34,10 +34,10 @@ impl Stages {
     pub fn table(&self) -> String {
         let mut out = String::from("stage times (wall clock):\n");
         for (name, took) in &self.done {
-            out.push_str(&format!("  {name:<44} {:>6.1} min\n", minutes(*took)));
+            out.push_str(&format!("  {name:<48} {:>6.1} min\n", minutes(*took)));
         }
         out.push_str(&format!(
-            "  {:<44} {:>6.1} min",
+            "  {:<48} {:>6.1} min",
             "total",
             minutes(self.start.elapsed())
         ));
