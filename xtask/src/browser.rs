@@ -88,9 +88,8 @@ pub fn browser_tests(stages: &mut Stages) -> Result<u64> {
 
 fn end_to_end(bundle: &std::path::Path) -> Result<()> {
     let web = bundle.to_str().context("utf-8 path")?;
-    // The debug `ftcpg` the workspace tests built (a no-op after them, with their build's env).
-    let linted = crate::tasks::linted_build_env()?;
-    run_with_env("cargo", &["test", "--workspace", "--no-run"], &linted)?;
+    // The debug `ftcpg` the workspace tests built (a no-op after them).
+    run("cargo", &["test", "--workspace", "--no-run"])?;
     let server = ServeProcess::start(
         &root().join("target/debug/ftcpg"),
         &root().join("target/e2e-data"),

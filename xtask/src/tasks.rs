@@ -27,18 +27,14 @@ pub fn root() -> PathBuf {
 
 /// Runs a command in the workspace root, echoing it, and fails on a non-zero exit.
 pub fn run(program: &str, args: &[&str]) -> Result<()> {
-    run_with_env::<&str>(program, args, &[])
+    run_with_env(program, args, &[])
 }
 
-pub fn run_with_env<V: AsRef<std::ffi::OsStr>>(
-    program: &str,
-    args: &[&str],
-    env: &[(&str, V)],
-) -> Result<()> {
+pub fn run_with_env(program: &str, args: &[&str], env: &[(&str, &str)]) -> Result<()> {
     eprintln!("+ {program} {}", args.join(" "));
     let status = Command::new(program)
         .args(args)
-        .envs(env.iter().map(|(k, v)| (k, v)))
+        .envs(env.iter().copied())
         .current_dir(root())
         .status()
         .with_context(|| format!("cannot start {program}"))?;
@@ -163,44 +159,13 @@ pub fn wasm_check() -> Result<()> {
     Ok(())
 }
 
-/// What `cargo clippy -- -D warnings` gives cargo (clippy-driver as the workspace's rustc,
-/// the lint arguments joined by its separator), for a build that also compiles: the
-/// workspace's crates are linted as they are built, dependencies are built as usual. Every
-/// native workspace build of `cargo xtask test` runs with it, so that none rebuilds another's
-/// crates (cargo keeps the wrapper in their fingerprints).
-pub fn linted_build_env() -> Result<[(&'static str, String); 2]> {
-    // Beside the toolchain's cargo that runs xtask, where `cargo clippy` finds it too.
-    let driver = match std::env::var_os("CARGO") {
-        Some(cargo) => PathBuf::from(cargo).with_file_name("clippy-driver"),
-        None => PathBuf::from(output("rustc", &["--print", "sysroot"])?.trim())
-            .join("bin/clippy-driver"),
-    };
-    if !driver.exists() {
-        bail!(
-            "no clippy-driver in {}: rust-toolchain.toml's clippy component is missing",
-            driver.display()
-        );
-    }
-    Ok([
-        (
-            "RUSTC_WORKSPACE_WRAPPER",
-            driver.to_str().context("utf-8 path")?.to_owned(),
-        ),
-        (
-            "CLIPPY_ARGS",
-            "-D__CLIPPY_HACKERY__warnings__CLIPPY_HACKERY__".to_owned(),
-        ),
-    ])
-}
-
 /// Runs `cargo test`, echoing its output, and returns the (passed, failed) totals of its
 /// `test result:` lines.
-fn cargo_test<V: AsRef<std::ffi::OsStr>>(args: &[&str], env: &[(&str, V)]) -> Result<(u64, u64)> {
+fn cargo_test(args: &[&str]) -> Result<(u64, u64)> {
     use std::io::{BufRead, BufReader};
     eprintln!("+ cargo {}", args.join(" "));
     let mut child = Command::new("cargo")
         .args(args)
-        .envs(env.iter().map(|(k, v)| (k, v)))
         .current_dir(root())
         .stdout(std::process::Stdio::piped())
         .spawn()
@@ -236,38 +201,36 @@ fn cargo_test<V: AsRef<std::ffi::OsStr>>(args: &[&str], env: &[(&str, V)]) -> Re
 pub fn test() -> Result<()> {
     let mut stages = crate::stages::Stages::new();
     stages.run("fmt", || run("cargo", &["fmt", "--all", "--", "--check"]))?;
-    // Clippy lints the workspace while the tests are built, instead of in a check pass of its
-    // own that type-checks every dependency once more (a third of a cold run's time).
-    let linted = linted_build_env()?;
-    // Not `--all-targets`: that builds the examples a second time, as tests.
-    stages.run("build every target, linted (clippy-driver)", || {
-        run_with_env("cargo", &["test", "--workspace", "--no-run"], &linted)?;
-        run_with_env(
+    stages.run("clippy (native, all targets)", || {
+        run(
             "cargo",
-            &["test", "--workspace", "--benches", "--no-run"],
-            &linted,
+            &[
+                "clippy",
+                "--workspace",
+                "--all-targets",
+                "--",
+                "-D",
+                "warnings",
+            ],
         )
     })?;
-    let (passed, failed) = stages.run("cargo test --workspace", || {
-        cargo_test(&["test", "--workspace"], &linted)
+    let (passed, failed) = stages.run("cargo test --workspace (build and run)", || {
+        cargo_test(&["test", "--workspace"])
     })?;
     // The vendored rapier3d (vendor/README.md) is outside the workspace: its patch's tests and
     // the multibody tests around them.
     let (vendored, _) = stages.run("vendored rapier3d tests", || {
-        cargo_test(
-            &[
-                "test",
-                "--manifest-path",
-                "vendor/rapier3d/Cargo.toml",
-                "--target-dir",
-                "target/vendor",
-                "--lib",
-                "--features",
-                "enhanced-determinism",
-                "multibody",
-            ],
-            &[] as &[(&str, &str)],
-        )
+        cargo_test(&[
+            "test",
+            "--manifest-path",
+            "vendor/rapier3d/Cargo.toml",
+            "--target-dir",
+            "target/vendor",
+            "--lib",
+            "--features",
+            "enhanced-determinism",
+            "multibody",
+        ])
     })?;
     let passed = passed + vendored;
     stages.run(
