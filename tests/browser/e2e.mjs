@@ -104,7 +104,7 @@ try {
   // weaker in the ranges training drew from, and nothing outside them.
   // A robot lying on the ground hardly slides, so push a standing one. (It stands: natively,
   // FT-CPG survives an FL calf lock at each of 60 moments after a stop; guarding FR meanwhile,
-  // as the mirror check below does, fells it at some.)
+  // as the mirror check below does, fells it at some: docs/benchmarks/e2e_push.)
   const fell = await state();
   if (fell.fallen) {
     console.log(`e2e: the robot fell after the FL calf locked (t = ${fell.time.toFixed(2)} s); R resets it for the push`);
