@@ -88,7 +88,7 @@ try {
     fail(`pointing at (${calf.screen}) highlights ${(await state()).hovered}, not the FL calf`));
   await page.mouse.click(calf.screen[0], calf.screen[1]);
   await page.waitForFunction(
-    () => window.ftcpg.state().joints.find((j) => j.name === "FL_calf").health === "locked",
+    () => window.ftcpg.state().joints.find((j) => j.name === "FL_calf").health === "lock",
     null, { timeout: 20_000, polling: 100 }).catch(async (e) => {
     await page.screenshot({ path: screenshotPath });
     const joints = (await state()).joints.filter((j) => j.health !== "healthy");
@@ -233,7 +233,7 @@ try {
     null, { timeout: 20_000 }).catch(async () => fail(`the sudden fault never struck: ${JSON.stringify((await state()).sudden)}`));
   s = await state();
   const calfHealth = s.joints.find((j) => j.name === "FL_calf").health;
-  if (calfHealth !== "power loss") fail(`the sudden fault left the FL calf ${calfHealth}`);
+  if (calfHealth !== "power") fail(`the sudden fault left the FL calf ${calfHealth}`);
   console.log(`e2e: a sudden FL calf power loss struck at ${s.sudden.struck_at.toFixed(2)} s (${s.sudden.phase})`);
   await page.evaluate(() => window.ftcpg.reset());
 

@@ -386,7 +386,7 @@ impl PlaygroundApp {
             let health = self.playground.sim().health().joint(id);
             response
                 .clone()
-                .on_hover_text(format!("{id}: {} (click to change)", health_name(health)));
+                .on_hover_text(format!("{id}: {} (click to change)", health_label(health)));
         }
         let ctx = ui.ctx().clone();
         self.panels.touch_seen |= ctx.input(|i| i.any_touches());
@@ -506,7 +506,9 @@ fn sky(painter: &egui::Painter, rect: egui::Rect) {
     painter.add(egui::Shape::mesh(mesh));
 }
 
-pub fn health_name(h: JointHealth) -> &'static str {
+/// A joint's health in the UI's words ("power loss"); the test hook and scenario files use
+/// [`JointHealth::name`] ("power"), which is what `setJointHealth` takes.
+pub fn health_label(h: JointHealth) -> &'static str {
     match h {
         JointHealth::Healthy => "healthy",
         JointHealth::Locked => "locked",

@@ -4,9 +4,9 @@
 use ftcpg_robot::{JointHealth, JointId, Leg, LegState};
 use serde::Serialize;
 
-use crate::app::{PlaygroundApp, health_name};
+use crate::app::PlaygroundApp;
 use crate::playground::{ControllerChoice, SuddenFault, SuddenPhase, TickCost};
-use crate::server_client::{FollowedJob, RemoteModel};
+use crate::server_client::{FollowedJob, ModelRecord};
 
 /// What the app did last frame.
 #[derive(Clone, Debug, Default, Serialize)]
@@ -112,6 +112,8 @@ impl SuddenSnapshot {
 #[derive(Clone, Debug, Serialize)]
 pub struct JointSnapshot {
     pub name: String,
+    /// `healthy`, `lock` or `power`: the names `setJointHealth`, scenario files and the
+    /// command line's `--fault` take.
     pub health: &'static str,
     /// Position on the page, in CSS pixels (points); `null` when behind the camera.
     pub screen: Option<[f32; 2]>,
@@ -119,11 +121,18 @@ pub struct JointSnapshot {
     pub visible: bool,
 }
 
+impl JointSnapshot {
+    /// The name `state()` gives a joint's health.
+    pub fn health_name(health: JointHealth) -> &'static str {
+        health.name()
+    }
+}
+
 #[derive(Clone, Debug, Serialize)]
 pub struct JobSnapshot {
     pub id: String,
     /// queued, running, evaluating, succeeded, failed, cancelled, interrupted.
-    pub status: String,
+    pub status: &'static str,
     pub step: f64,
     pub total_steps: u64,
     /// Metrics events received.
@@ -135,10 +144,10 @@ pub struct JobSnapshot {
 }
 
 impl JobSnapshot {
-    fn of(job: &FollowedJob, models: &[RemoteModel]) -> Self {
+    fn of(job: &FollowedJob, models: &[ModelRecord]) -> Self {
         JobSnapshot {
             id: job.id.clone(),
-            status: job.status.clone(),
+            status: job.status.as_str(),
             step: job.step(),
             total_steps: job.total_steps,
             metrics: job.events,
@@ -202,7 +211,7 @@ impl Snapshot {
                 .zip(screen)
                 .map(|(id, screen)| JointSnapshot {
                     name: id.to_string(),
-                    health: health_name(health.joint(id)),
+                    health: JointSnapshot::health_name(health.joint(id)),
                     visible: screen.is_some_and(|[x, y]| {
                         picks.pick(&app.ray_at(eframe::egui::pos2(x, y))) == Some(id)
                     }),
@@ -323,5 +332,30 @@ impl TestHook {
 
     pub fn state_json(&self) -> String {
         serde_json::to_string(&self.snapshot).unwrap_or_else(|e| format!("{{\"error\":\"{e}\"}}"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// What `state()` says of a joint's health, `setJointHealth` takes back (it once said
+    /// "power loss", which it refused).
+    #[test]
+    fn every_health_state_reports_is_accepted_back() {
+        for health in JointHealth::ALL {
+            let mut hook = TestHook::default();
+            hook.request_health("FL_calf", JointSnapshot::health_name(health))
+                .unwrap();
+            match hook.requests.as_slice() {
+                [HookRequest::SetJointHealth(id, h)] => {
+                    assert_eq!((id.to_string().as_str(), *h), ("FL_calf", health));
+                }
+                other => panic!("{other:?}"),
+            }
+        }
+        let mut hook = TestHook::default();
+        let e = hook.request_health("FL_calf", "broken").unwrap_err();
+        assert!(e.contains("healthy, lock or power"), "{e}");
     }
 }

@@ -10,10 +10,9 @@ fn answer(result: ehttp::Result<ehttp::Response>) -> Answer {
     if response.ok {
         return Ok(response.bytes);
     }
-    let message = serde_json::from_slice::<serde_json::Value>(&response.bytes)
-        .ok()
-        .and_then(|v| v["error"].as_str().map(str::to_owned))
-        .unwrap_or_else(|| response.status_text.clone());
+    let message = serde_json::from_slice::<ftcpg_schema::ErrorBody>(&response.bytes)
+        .map(|b| b.error)
+        .unwrap_or_else(|_| response.status_text.clone());
     Err(format!("{} {message}", response.status))
 }
 

@@ -1,6 +1,9 @@
 //! A training job's Server-Sent Events: the byte stream split into events, and what they say
 //! about the job (status, metrics curves, its model) as the server panel shows it.
 
+use ftcpg_schema::JobStatus;
+use ftcpg_schema::metrics::{METRICS_EVENT, MetricsPoint, STATUS_EVENT, StatusChange};
+
 /// One SSE event: its name and data.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SseEvent {
@@ -44,7 +47,7 @@ impl SseParser {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct FollowedJob {
     pub id: String,
-    pub status: String,
+    pub status: JobStatus,
     /// Metrics events received.
     pub events: usize,
     /// (step, mean reward per policy step), (step, mean tracking RMSE) for a policy and
@@ -64,45 +67,44 @@ impl FollowedJob {
     pub fn queued(id: &str) -> Self {
         Self {
             id: id.to_owned(),
-            status: "queued".into(),
+            status: JobStatus::Queued,
             ..Self::default()
         }
     }
 
-    /// Takes in one event of `GET /api/jobs/{id}/events`.
+    /// Takes in one event of `GET /api/jobs/{id}/events`; one whose data is not what its name
+    /// says is dropped.
     pub fn apply(&mut self, event: &SseEvent) {
-        let Ok(v) = serde_json::from_str::<serde_json::Value>(&event.data) else {
-            return;
-        };
         match event.name.as_str() {
-            "metrics" => {
-                let step = v["step"].as_f64().unwrap_or(0.0);
+            METRICS_EVENT => {
+                let Ok(point) = serde_json::from_str::<MetricsPoint>(&event.data) else {
+                    return;
+                };
+                let step = point.step as f64;
                 self.events += 1;
                 self.last_step = step;
-                self.total_steps = v["total_steps"].as_u64().unwrap_or(self.total_steps);
-                self.eta_seconds = v["eta_seconds"].as_f64();
-                if let Some(r) = v["step_reward"].as_f64() {
+                self.total_steps = point.total_steps;
+                self.eta_seconds = point.eta_seconds;
+                if let Some(r) = point.step_reward {
                     self.reward.push([step, r]);
                 }
-                if let Some(a) = v["accuracy"].as_f64() {
+                if let Some(a) = point.accuracy {
                     self.accuracy.push([step, a]);
                 }
-                if let Some(rmse) = v["tracking_rmse"].as_array() {
-                    let values: Vec<f64> =
-                        rmse.iter().filter_map(serde_json::Value::as_f64).collect();
-                    if !values.is_empty() {
-                        self.rmse
-                            .push([step, values.iter().sum::<f64>() / values.len() as f64]);
-                    }
+                if let Some(rmse) = point.mean_tracking_rmse() {
+                    self.rmse.push([step, rmse]);
                 }
-                if self.status.is_empty() || self.status == "queued" {
-                    self.status = "running".into();
+                if self.status == JobStatus::Queued {
+                    self.status = JobStatus::Running;
                 }
             }
-            "status" => {
-                self.status = v["status"].as_str().unwrap_or("?").to_owned();
-                self.model_id = v["model_id"].as_str().map(str::to_owned);
-                self.error = v["error"].as_str().map(str::to_owned);
+            STATUS_EVENT => {
+                let Ok(change) = serde_json::from_str::<StatusChange>(&event.data) else {
+                    return;
+                };
+                self.status = change.status;
+                self.model_id = change.model_id;
+                self.error = change.error;
             }
             _ => {}
         }
@@ -125,7 +127,7 @@ mod tests {
             p.push(b"event: metrics\nid: 0\ndata: {\"step\":1,")
                 .is_empty()
         );
-        let events = p.push(b"\"step_reward\":0.5}\n\nevent: status\r\ndata: {\"status\":\"succeeded\",\"model_id\":\"m_1\"}\r\n\r\n: keep-alive\n\n");
+        let events = p.push(b"\"total_steps\":2,\"step_reward\":0.5,\"wall_seconds\":1.0}\n\nevent: status\r\ndata: {\"status\":\"succeeded\",\"model_id\":\"m_1\",\"error\":null}\r\n\r\n: keep-alive\n\n");
         assert_eq!(events.len(), 2);
         let mut job = FollowedJob::default();
         for e in &events {
@@ -133,8 +135,8 @@ mod tests {
         }
         assert_eq!(job.reward, vec![[1.0, 0.5]]);
         assert_eq!(
-            (job.status.as_str(), job.model_id.as_deref()),
-            ("succeeded", Some("m_1"))
+            (job.status, job.model_id.as_deref()),
+            (JobStatus::Succeeded, Some("m_1"))
         );
     }
 
@@ -146,11 +148,11 @@ mod tests {
         for (step, data) in [
             (
                 1,
-                r#"{"step":1,"total_steps":2,"step_reward":0.01,"reward":null,"tracking_rmse":null}"#,
+                r#"{"step":1,"total_steps":2,"step_reward":0.01,"reward":null,"tracking_rmse":null,"wall_seconds":1.0}"#,
             ),
             (
                 2,
-                r#"{"step":2,"total_steps":2,"step_reward":null,"reward":null,"accuracy":0.9}"#,
+                r#"{"step":2,"total_steps":2,"step_reward":null,"reward":null,"accuracy":0.9,"wall_seconds":2.0}"#,
             ),
         ] {
             job.apply(&SseEvent {

@@ -5,7 +5,7 @@ use egui_plot::{Legend, Line, Plot, PlotPoints};
 use ftcpg_robot::{JointHealth, JointId, JointKind, Leg, LegState};
 use ftcpg_sim::TerrainKind;
 
-use crate::app::{MAX_COMMAND, PlaygroundApp, health_name};
+use crate::app::{MAX_COMMAND, PlaygroundApp, health_label};
 use crate::models::FaultScope;
 use crate::playground::ControllerChoice;
 use crate::scene::health_color;
@@ -166,7 +166,7 @@ pub fn left_panel(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
                             let id = JointId::new(leg, kind);
                             let h = p.sim().health().joint(id);
                             let cell = egui::Button::new(
-                                RichText::new(health_name(h)).color(Color32::BLACK).small(),
+                                RichText::new(health_label(h)).color(Color32::BLACK).small(),
                             )
                             .fill(color_of(h))
                             .min_size(egui::vec2(62.0, 22.0));
@@ -192,7 +192,7 @@ pub fn left_panel(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
                         JointHealth::PowerLoss,
                     ] {
                         ui.colored_label(color_of(h), "●");
-                        ui.label(health_name(h));
+                        ui.label(health_label(h));
                     }
                 });
                 ui.separator();

@@ -8,34 +8,16 @@ use std::sync::{Arc, Mutex};
 use serde::Deserialize;
 
 pub use crate::job_events::{FollowedJob, SseEvent, SseParser};
+use ftcpg_schema::JobStatus;
 
-/// A model as `GET /api/models` lists it.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
-pub struct RemoteModel {
-    pub id: String,
-    pub name: String,
-    pub kind: String,
-    pub leg: Option<String>,
-    #[serde(default)]
-    pub figures: Figures,
-}
+pub use ftcpg_schema::{ModelFigures, ModelRecord};
 
-#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
-pub struct Figures {
-    pub survival_pct: Option<f64>,
-    pub rmse_avg: Option<f64>,
-    pub joint_accuracy: Option<f64>,
-}
-
-impl RemoteModel {
-    /// "survival 100 %, RMSE 0.177" or "accuracy 98.7 %".
-    pub fn figures_text(&self) -> String {
-        let f = &self.figures;
-        match (f.survival_pct, f.rmse_avg, f.joint_accuracy) {
-            (Some(s), Some(r), _) => format!("survival {s:.0} %, RMSE {r:.3}"),
-            (_, _, Some(a)) => format!("accuracy {:.1} %", a * 100.0),
-            _ => "not evaluated".into(),
-        }
+/// "survival 100 %, RMSE 0.177" or "accuracy 98.7 %".
+pub fn figures_text(f: &ModelFigures) -> String {
+    match (f.survival_pct, f.rmse_avg, f.joint_accuracy) {
+        (Some(s), Some(r), _) => format!("survival {s:.0} %, RMSE {r:.3}"),
+        (_, _, Some(a)) => format!("accuracy {:.1} %", a * 100.0),
+        _ => "not evaluated".into(),
     }
 }
 
@@ -63,11 +45,11 @@ pub enum Connection {
 #[derive(Debug, Default)]
 pub struct Shared {
     pub connection: Connection,
-    pub models: Vec<RemoteModel>,
+    pub models: Vec<ModelRecord>,
     pub presets: Vec<Preset>,
     pub job: Option<FollowedJob>,
     /// Downloaded NNEF archives waiting to be installed: (model, bytes).
-    pub downloads: Vec<(RemoteModel, Vec<u8>)>,
+    pub downloads: Vec<(ModelRecord, Vec<u8>)>,
     pub message: Option<String>,
 }
 
@@ -88,7 +70,7 @@ pub(crate) fn lock(shared: &Arc<Mutex<Shared>>) -> std::sync::MutexGuard<'_, Sha
 
 impl ServerClient {
     /// The server's model of this name, as last listed.
-    pub fn model_named(&self, name: &str) -> Option<RemoteModel> {
+    pub fn model_named(&self, name: &str) -> Option<ModelRecord> {
         lock(&self.shared)
             .models
             .iter()
@@ -97,7 +79,7 @@ impl ServerClient {
     }
 
     /// The model the followed job registered, once the model list has it.
-    pub fn job_model(&self) -> Option<RemoteModel> {
+    pub fn job_model(&self) -> Option<ModelRecord> {
         let s = lock(&self.shared);
         let id = s.job.as_ref()?.model_id.as_ref()?;
         s.models.iter().find(|m| &m.id == id).cloned()
@@ -135,9 +117,9 @@ impl ServerClient {
         let repaint = Arc::new(repaint);
         crate::http::get("/api/health", move |result| {
             let online = result.and_then(|r| {
-                serde_json::from_slice::<serde_json::Value>(&r)
+                serde_json::from_slice::<ftcpg_schema::Health>(&r)
                     .ok()
-                    .filter(|v| v["status"] == "ok")
+                    .filter(|h| h.status == "ok")
                     .map(|_| ())
                     .ok_or_else(|| "no ftcpg server behind this page".to_owned())
             });
@@ -157,7 +139,7 @@ impl ServerClient {
     }
 
     /// Downloads a model's NNEF; the app installs it when it arrives.
-    pub fn load(&self, model: &RemoteModel, repaint: impl Fn() + Send + Sync + 'static) {
+    pub fn load(&self, model: &ModelRecord, repaint: impl Fn() + Send + Sync + 'static) {
         let shared = self.shared.clone();
         let model = model.clone();
         lock(&shared).message = Some(format!("downloading {}…", model.name));
@@ -188,20 +170,18 @@ impl ServerClient {
         lock(&shared).message = Some(format!("starting a {} job…", preset.name));
         crate::http::post_json("/api/jobs", &body.to_string(), &self.token, move |result| {
             let job = result.and_then(|bytes| {
-                serde_json::from_slice::<serde_json::Value>(&bytes).map_err(|e| e.to_string())
+                serde_json::from_slice::<ftcpg_schema::JobRecord>(&bytes)
+                    .map_err(|e| format!("the server's answer is not a job: {e}"))
             });
-            match job.as_ref().map(|v| v["id"].as_str()) {
-                Ok(Some(id)) => {
-                    let id = id.to_owned();
+            match job {
+                Ok(job) => {
+                    let id = job.id;
                     {
                         let mut s = lock(&shared);
                         s.message = None;
                         s.job = Some(FollowedJob::queued(&id));
                     }
                     follow(&shared, &id, repaint.clone());
-                }
-                Ok(None) => {
-                    lock(&shared).message = Some("the server answered without a job id".into())
                 }
                 Err(e) => lock(&shared).message = Some(format!("the job was refused: {e}")),
             }
@@ -214,7 +194,7 @@ fn refresh(shared: &Arc<Mutex<Shared>>, repaint: Arc<dyn Fn() + Send + Sync>) {
     let (a, r) = (shared.clone(), repaint.clone());
     crate::http::get("/api/models", move |result| {
         match result
-            .and_then(|b| serde_json::from_slice::<Vec<RemoteModel>>(&b).map_err(|e| e.to_string()))
+            .and_then(|b| serde_json::from_slice::<Vec<ModelRecord>>(&b).map_err(|e| e.to_string()))
         {
             Ok(models) => lock(&a).models = models,
             Err(e) => lock(&a).message = Some(format!("cannot list the server's models: {e}")),
@@ -246,12 +226,12 @@ fn follow(shared: &Arc<Mutex<Shared>>, id: &str, repaint: Arc<dyn Fn() + Send + 
                     .lock()
                     .unwrap_or_else(|e| e.into_inner())
                     .push(&bytes);
-                let finished_now = events
-                    .iter()
-                    .any(|e| e.name == "status" && e.data.contains("\"succeeded\""));
+                let before = job.status;
                 for e in &events {
                     job.apply(e);
                 }
+                let finished_now =
+                    job.status == JobStatus::Succeeded && before != JobStatus::Succeeded;
                 if finished_now {
                     drop(s);
                     refresh(&shared, repaint.clone());
@@ -269,10 +249,12 @@ mod tests {
 
     #[test]
     fn model_figures_read_as_text() {
-        let m: RemoteModel = serde_json::from_str(
-            r#"{"id":"m_1","name":"h","kind":"healthy","leg":null,"figures":{"survival_pct":100.0,"rmse_avg":0.1770}}"#,
+        let m: ModelRecord = serde_json::from_str(
+            r#"{"id":"m_1","name":"h","kind":"healthy","leg":null,"input_dim":73,"output_dim":12,"source":"shipped","job_id":null,"has_onnx":true,"figures":{"survival_pct":100.0,"rmse_avg":0.1770,"joint_accuracy":null,"command":null},"created_at":0}"#,
         )
         .unwrap();
-        assert_eq!(m.figures_text(), "survival 100 %, RMSE 0.177");
+        assert_eq!(figures_text(&m.figures), "survival 100 %, RMSE 0.177");
+        let none = ModelFigures::default();
+        assert_eq!(figures_text(&none), "not evaluated");
     }
 }

@@ -7,7 +7,8 @@ use ftcpg_robot::Leg;
 
 use crate::app::PlaygroundApp;
 use crate::models::{FaultScope, ModelRole};
-use crate::server_client::{Connection, RemoteModel, lock};
+use crate::server_client::{Connection, ModelRecord, figures_text, lock};
+use ftcpg_schema::ModelKind;
 
 fn leg_of(name: Option<&str>) -> Option<Leg> {
     match name? {
@@ -20,16 +21,17 @@ fn leg_of(name: Option<&str>) -> Option<Leg> {
 }
 
 /// The network a server model replaces in the playground.
-pub fn role_of(model: &RemoteModel) -> Option<ModelRole> {
-    match model.kind.as_str() {
-        "healthy" | "baseline" => Some(ModelRole::Healthy),
-        "fault" => leg_of(model.leg.as_deref()).map(|l| ModelRole::Fault(FaultScope::Leg(l))),
-        "discriminator" => {
+pub fn role_of(model: &ModelRecord) -> Option<ModelRole> {
+    match model.kind {
+        ModelKind::Healthy | ModelKind::Baseline => Some(ModelRole::Healthy),
+        ModelKind::Fault => {
+            leg_of(model.leg.as_deref()).map(|l| ModelRole::Fault(FaultScope::Leg(l)))
+        }
+        ModelKind::Discriminator => {
             leg_of(model.leg.as_deref()).map(|l| ModelRole::Discriminator(FaultScope::Leg(l)))
         }
-        "fault_any_leg" => Some(ModelRole::Fault(FaultScope::AnyLeg)),
-        "discriminator_any_leg" => Some(ModelRole::Discriminator(FaultScope::AnyLeg)),
-        _ => None,
+        ModelKind::FaultAnyLeg => Some(ModelRole::Fault(FaultScope::AnyLeg)),
+        ModelKind::DiscriminatorAnyLeg => Some(ModelRole::Discriminator(FaultScope::AnyLeg)),
     }
 }
 
@@ -94,9 +96,9 @@ fn online(app: &mut PlaygroundApp, ui: &mut egui::Ui, ctx: &egui::Context) {
                 ui.label(&m.name);
                 ui.label(match &m.leg {
                     Some(leg) => format!("{} {leg}", m.kind),
-                    None => m.kind.clone(),
+                    None => m.kind.to_string(),
                 });
-                ui.label(RichText::new(m.figures_text()).small());
+                ui.label(RichText::new(figures_text(&m.figures)).small());
                 let usable = role_of(m).is_some();
                 if ui.add_enabled(usable, egui::Button::new("load")).clicked() {
                     app.server.load(m, repaint(ctx));
@@ -156,9 +158,7 @@ fn online(app: &mut PlaygroundApp, ui: &mut egui::Ui, ctx: &egui::Context) {
             "0: no time limit; a job that hits it stops with a checkpoint and can resume",
         );
     });
-    let busy = job
-        .as_ref()
-        .is_some_and(|j| matches!(j.status.as_str(), "queued" | "running" | "evaluating"));
+    let busy = job.as_ref().is_some_and(|j| !j.status.is_finished());
     if ui
         .add_enabled(
             !busy && !presets.is_empty(),
@@ -175,7 +175,7 @@ fn online(app: &mut PlaygroundApp, ui: &mut egui::Ui, ctx: &egui::Context) {
         ui.label(format!(
             "job {}: {} — step {:.0}/{}{eta}",
             job.id,
-            job.status,
+            job.status.as_str(),
             job.step(),
             job.total_steps
         ));

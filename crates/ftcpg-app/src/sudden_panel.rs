@@ -4,7 +4,7 @@
 use eframe::egui::{self, Color32, RichText};
 use ftcpg_robot::{JointHealth, JointKind, Leg, LegState};
 
-use crate::app::health_name;
+use crate::app::health_label;
 use crate::panels::color_of;
 use crate::playground::{Playground, SuddenPhase};
 
@@ -43,7 +43,7 @@ pub fn sudden_section(ui: &mut egui::Ui, p: &mut Playground, choice: &mut Sudden
         for (j, kind) in JointKind::ALL.into_iter().enumerate() {
             let h = choice.state.0[j];
             let cell = egui::Button::new(
-                RichText::new(format!("{} {}", kind.name(), health_name(h)))
+                RichText::new(format!("{} {}", kind.name(), health_label(h)))
                     .color(Color32::BLACK)
                     .small(),
             )

@@ -8,10 +8,12 @@ use ftcpg_env::layout::HEALTHY_OBS_DIM;
 use ftcpg_nn::Network;
 use ftcpg_robot::{JointHealth, LegState, NUM_JOINTS, RobotHealth};
 
+use ftcpg_schema::ModelKind;
+
 use crate::{ControlError, check_shape};
 
 /// Steps of s^h history the discriminator reads.
-pub const DISCRIMINATOR_HISTORY: usize = 10;
+pub use ftcpg_schema::kind::HISTORY_LEN as DISCRIMINATOR_HISTORY;
 
 /// Per joint (hip, thigh, calf): probabilities of healthy, locked, power loss.
 pub type JointProbabilities = [[f32; 3]; 3];
@@ -21,23 +23,15 @@ pub const HEALTHY_PROBABILITIES: JointProbabilities = [[1.0, 0.0, 0.0]; 3];
 
 /// Checks that `net` maps the flattened window (730) to 9 logits (3 joints × 3).
 pub fn check_discriminator(net: &Network) -> Result<(), ControlError> {
-    check_shape(
-        net,
-        "discriminator",
-        DISCRIMINATOR_HISTORY * HEALTHY_OBS_DIM,
-        9,
-    )
+    let (inputs, outputs) = ModelKind::Discriminator.dims();
+    check_shape(net, "discriminator", inputs, outputs)
 }
 
 /// Checks that `net`, a discriminator for any leg, maps the window (730) to 36 logits (12
 /// joints × 3, in s^h's joint order).
 pub fn check_any_leg_discriminator(net: &Network) -> Result<(), ControlError> {
-    check_shape(
-        net,
-        "discriminator for any leg",
-        DISCRIMINATOR_HISTORY * HEALTHY_OBS_DIM,
-        3 * NUM_JOINTS,
-    )
+    let (inputs, outputs) = ModelKind::DiscriminatorAnyLeg.dims();
+    check_shape(net, "discriminator for any leg", inputs, outputs)
 }
 
 /// The last [`DISCRIMINATOR_HISTORY`] s^h of one robot, oldest first.

@@ -7,18 +7,12 @@ use core::ops::Range;
 
 use ftcpg_cpg::CpgParams;
 use ftcpg_robot::{JointId, Leg, RobotSpec};
+use ftcpg_schema::ModelKind;
 use serde::{Deserialize, Serialize};
 
 use crate::EnvConfig;
 use crate::layout::*;
 
-/// A model folder's files, as `ftcpg export` writes them and `ftcpg serve` keeps them: the
-/// network (NNEF, which ftcpg runs, and ONNX, for other runtimes), its card and this interface.
-pub const NNEF_FILE: &str = "policy.nnef.tar";
-pub const ONNX_FILE: &str = "policy.onnx";
-pub const CARD_FILE: &str = "card.json";
-/// The file beside a model's NNEF and ONNX.
-pub const INTERFACE_FILE: &str = "policy.json";
 /// The interface format this build writes.
 pub const INTERFACE_VERSION: u32 = 1;
 
@@ -28,8 +22,8 @@ pub const INTERFACE_VERSION: u32 = 1;
 pub struct PolicyInterface {
     pub format: String,
     pub version: u32,
-    /// healthy, fault, fault_any_leg, discriminator or discriminator_any_leg (the card's).
-    pub kind: String,
+    /// The card's kind: healthy, fault, fault_any_leg, discriminator, …
+    pub kind: ModelKind,
     /// The leg a fault policy or discriminator of one leg was trained for.
     pub leg: Option<Leg>,
     pub input: VectorLayout,
@@ -234,9 +228,8 @@ fn fault_action(cpg: &CpgParams) -> Vec<Field> {
 }
 
 impl PolicyInterface {
-    /// The interface of a model of `kind` (the card's) trained in `env`, or `None` for a kind
-    /// this build does not know.
-    pub fn new(kind: &str, leg: Option<Leg>, env: &EnvConfig, robot_sha256: &str) -> Option<Self> {
+    /// The interface of a model of `kind` (the card's) trained in `env`.
+    pub fn new(kind: ModelKind, leg: Option<Leg>, env: &EnvConfig, robot_sha256: &str) -> Self {
         let spec = RobotSpec::go1();
         let cpg = env.cpg;
         let sim = env.sim;
@@ -270,7 +263,7 @@ impl PolicyInterface {
             }
         };
         let (input, output) = match kind {
-            "healthy" | "baseline" => (
+            ModelKind::Healthy | ModelKind::Baseline => (
                 VectorLayout {
                     size: HEALTHY_OBS_DIM,
                     scaling: inside.into(),
@@ -281,8 +274,8 @@ impl PolicyInterface {
                     ..policy_out(healthy_action(&cpg))
                 },
             ),
-            "fault" | "fault_any_leg" => {
-                let any = kind == "fault_any_leg";
+            ModelKind::Fault | ModelKind::FaultAnyLeg => {
+                let any = kind == ModelKind::FaultAnyLeg;
                 (
                     VectorLayout {
                         size: if any {
@@ -296,28 +289,27 @@ impl PolicyInterface {
                     policy_out(fault_action(&cpg)),
                 )
             }
-            "discriminator" => (
+            ModelKind::Discriminator => (
                 VectorLayout {
-                    size: HISTORY_LEN * HEALTHY_OBS_DIM,
+                    size: DISCRIMINATOR_INPUT_DIM,
                     scaling: history,
                     fields: history_fields(),
                 },
                 logits(vec!["hip".into(), "thigh".into(), "calf".into()]),
             ),
-            "discriminator_any_leg" => (
+            ModelKind::DiscriminatorAnyLeg => (
                 VectorLayout {
-                    size: HISTORY_LEN * HEALTHY_OBS_DIM,
+                    size: DISCRIMINATOR_INPUT_DIM,
                     scaling: history,
                     fields: history_fields(),
                 },
                 logits(JointId::all().map(|j| j.to_string()).collect()),
             ),
-            _ => return None,
         };
-        Some(Self {
+        Self {
             format: "ftcpg-policy-interface".into(),
             version: INTERFACE_VERSION,
-            kind: kind.into(),
+            kind,
             leg,
             input,
             output,
@@ -338,7 +330,7 @@ impl PolicyInterface {
                 description: "assets/go1/go1.urdf".into(),
                 sha256: robot_sha256.into(),
             },
-        })
+        }
     }
 
     /// Why this interface does not fit a network of `inputs` → `outputs`, if it does not.
@@ -364,7 +356,7 @@ pub fn robot_sha256() -> String {
 impl PolicyInterface {
     /// How this build runs a model of `kind` for `leg`: the interface a `policy.json` that
     /// comes with an uploaded model must match.
-    pub fn expected(kind: &str, leg: Option<Leg>) -> Option<Self> {
+    pub fn expected(kind: ModelKind, leg: Option<Leg>) -> Self {
         Self::new(kind, leg, &EnvConfig::default(), &robot_sha256())
     }
 
@@ -443,14 +435,9 @@ mod tests {
     #[test]
     fn every_kind_tiles_its_vectors_and_round_trips() {
         let env = EnvConfig::default();
-        for kind in [
-            "healthy",
-            "fault",
-            "fault_any_leg",
-            "discriminator",
-            "discriminator_any_leg",
-        ] {
-            let i = PolicyInterface::new(kind, Some(Leg::HindRight), &env, "00").unwrap();
+        for kind in ModelKind::ALL {
+            let i = PolicyInterface::new(kind, Some(Leg::HindRight), &env, "00");
+            assert_eq!((i.input.size, i.output.size), kind.dims(), "{kind}");
             for v in [&i.input, &i.output] {
                 let mut next = 0;
                 for f in &v.fields {
@@ -462,8 +449,7 @@ mod tests {
             let json = serde_json::to_string(&i).unwrap();
             assert_eq!(serde_json::from_str::<PolicyInterface>(&json).unwrap(), i);
         }
-        assert!(PolicyInterface::new("mystery", None, &env, "00").is_none());
-        let fault = PolicyInterface::new("fault", Some(Leg::HindRight), &env, "00").unwrap();
+        let fault = PolicyInterface::new(ModelKind::Fault, Some(Leg::HindRight), &env, "00");
         assert_eq!(fault.mismatch(106, 24), None);
         assert!(fault.mismatch(73, 12).unwrap().contains("106 → 24"));
         assert_eq!(fault.rates.decimation, 4);
@@ -472,7 +458,7 @@ mod tests {
 
     #[test]
     fn differences_name_each_part_that_would_run_the_network_wrongly() {
-        let expected = PolicyInterface::expected("fault", Some(Leg::HindRight)).unwrap();
+        let expected = PolicyInterface::expected(ModelKind::Fault, Some(Leg::HindRight));
         assert_eq!(expected.robot.sha256.len(), 64);
         let mut same = expected.clone();
         same.input.fields[0].meaning = "reworded".into();
@@ -494,7 +480,7 @@ mod tests {
             "{found:#?}"
         );
         assert!(found[3].contains("\"kp\":31.0"), "{}", found[3]);
-        let healthy = PolicyInterface::expected("healthy", None).unwrap();
+        let healthy = PolicyInterface::expected(ModelKind::Healthy, None);
         let found = healthy.differences(&expected);
         assert!(found.iter().any(|d| d.starts_with("kind")));
         assert!(found.iter().any(|d| d.starts_with("input")));

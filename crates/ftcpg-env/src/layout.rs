@@ -27,13 +27,12 @@
 
 use core::ops::Range;
 
-pub const HEALTHY_OBS_DIM: usize = 73;
-pub const FAULT_OBS_DIM: usize = 106;
-pub const ANY_LEG_FAULT_OBS_DIM: usize = 133;
-pub const HEALTHY_ACTION_DIM: usize = 12;
-pub const FAULT_ACTION_DIM: usize = 24;
-/// Steps of s^h history the discriminator sees.
-pub const HISTORY_LEN: usize = 10;
+// The sizes are the model formats' (the server checks uploads against them), so they are
+// defined with the model kinds; the ranges below tile them.
+pub use ftcpg_schema::kind::{
+    ANY_LEG_FAULT_OBS_DIM, DISCRIMINATOR_INPUT_DIM, FAULT_ACTION_DIM, FAULT_OBS_DIM,
+    HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM, HISTORY_LEN,
+};
 
 pub const BASE_ANGULAR_VELOCITY: Range<usize> = 0..3;
 pub const PROJECTED_GRAVITY: Range<usize> = 3..6;

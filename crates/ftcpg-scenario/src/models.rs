@@ -4,12 +4,10 @@
 use std::fmt;
 use std::str::FromStr;
 
-use ftcpg_control::{DISCRIMINATOR_HISTORY, check_shape};
-use ftcpg_env::layout::{
-    ANY_LEG_FAULT_OBS_DIM, FAULT_ACTION_DIM, FAULT_OBS_DIM, HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM,
-};
+use ftcpg_control::check_shape;
 use ftcpg_nn::Network;
 use ftcpg_robot::Leg;
+use ftcpg_schema::ModelKind;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
@@ -75,11 +73,11 @@ impl From<FaultScope> for String {
 }
 
 impl FaultScope {
-    /// π^f's inputs and the discriminator's logits for this scope.
-    fn sizes(self) -> (usize, usize) {
+    /// The kinds of π^f and of the discriminator for this scope.
+    fn kinds(self) -> (ModelKind, ModelKind) {
         match self {
-            FaultScope::Leg(_) => (FAULT_OBS_DIM, 9),
-            FaultScope::AnyLeg => (ANY_LEG_FAULT_OBS_DIM, 36),
+            FaultScope::Leg(_) => (ModelKind::Fault, ModelKind::Discriminator),
+            FaultScope::AnyLeg => (ModelKind::FaultAnyLeg, ModelKind::DiscriminatorAnyLeg),
         }
     }
 }
@@ -207,24 +205,22 @@ impl Models {
     ) -> Result<(), String> {
         match role {
             ModelRole::Healthy => {
-                let n = checked(bytes, "healthy policy", HEALTHY_OBS_DIM, HEALTHY_ACTION_DIM)?;
+                let (inputs, outputs) = ModelKind::Healthy.dims();
+                let n = checked(bytes, "healthy policy", inputs, outputs)?;
                 self.healthy = Some(n);
                 self.names.healthy = name.to_owned();
                 self.refs.healthy = Some(model);
             }
             ModelRole::Fault(scope) => {
-                let n = checked(bytes, "fault policy", scope.sizes().0, FAULT_ACTION_DIM)?;
+                let (inputs, outputs) = scope.kinds().0.dims();
+                let n = checked(bytes, "fault policy", inputs, outputs)?;
                 self.fault = Some((scope, n));
                 self.names.fault = name.to_owned();
                 self.refs.fault = Some(ScopedRef { model, scope });
             }
             ModelRole::Discriminator(scope) => {
-                let n = checked(
-                    bytes,
-                    "discriminator",
-                    DISCRIMINATOR_HISTORY * HEALTHY_OBS_DIM,
-                    scope.sizes().1,
-                )?;
+                let (inputs, outputs) = scope.kinds().1.dims();
+                let n = checked(bytes, "discriminator", inputs, outputs)?;
                 self.discriminator = Some((scope, n));
                 self.names.discriminator = name.to_owned();
                 self.refs.discriminator = Some(ScopedRef { model, scope });

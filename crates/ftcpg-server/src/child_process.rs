@@ -7,7 +7,7 @@ use std::process::Stdio;
 use tokio::io::{AsyncReadExt, AsyncSeekExt};
 use tokio::process::Command;
 
-use crate::progress::MetricsPoint;
+use crate::progress::{MetricsPoint, metrics_point};
 use crate::state::ServerState;
 use crate::supervisor::{JOB_LOG_FILE, cancel_requested};
 
@@ -27,7 +27,7 @@ pub(crate) async fn tail(path: &Path, offset: &mut u64, total: u64) -> Vec<Metri
     *offset += complete as u64;
     text[..complete]
         .lines()
-        .filter_map(|l| MetricsPoint::from_line(l, total))
+        .filter_map(|l| metrics_point(l, total))
         .collect()
 }
 

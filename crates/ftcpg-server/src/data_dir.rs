@@ -1,6 +1,5 @@
 //! The server's data folder: where each file lives, atomic writes, identifiers and the token.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use crate::error::StoreError;
@@ -123,23 +122,7 @@ impl DataDir {
 /// Writes `bytes` to `path` through a temporary file in the same folder and a rename, with
 /// fsync of file and folder, so a crash leaves either the old or the new file.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), StoreError> {
-    let dir = path.parent().unwrap_or(Path::new("."));
-    let mut tmp = tempfile_in(dir)?;
-    tmp.1.write_all(bytes).map_err(StoreError::io(&tmp.0))?;
-    tmp.1.sync_all().map_err(StoreError::io(&tmp.0))?;
-    drop(tmp.1);
-    std::fs::rename(&tmp.0, path).map_err(StoreError::io(path))?;
-    sync_dir(dir)
-}
-
-fn tempfile_in(dir: &Path) -> Result<(PathBuf, std::fs::File), StoreError> {
-    let path = dir.join(format!(".tmp-{}", new_id(IdKind::Model)));
-    let file = std::fs::OpenOptions::new()
-        .write(true)
-        .create_new(true)
-        .open(&path)
-        .map_err(StoreError::io(&path))?;
-    Ok((path, file))
+    ftcpg_schema::files::write_atomic(path, bytes).map_err(StoreError::io(path))
 }
 
 /// Makes a rename inside `dir` durable.

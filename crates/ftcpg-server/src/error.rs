@@ -5,7 +5,6 @@ use std::path::Path;
 use axum::Json;
 use axum::http::StatusCode;
 use axum::response::{IntoResponse, Response};
-use serde::Serialize;
 
 /// A failure of the data folder or the database.
 #[derive(Debug, thiserror::Error)]
@@ -38,11 +37,7 @@ pub struct ApiError {
     pub message: String,
 }
 
-#[derive(Serialize, utoipa::ToSchema)]
-pub struct ErrorBody {
-    /// What went wrong, in words.
-    pub error: String,
-}
+pub use ftcpg_schema::ErrorBody;
 
 impl ApiError {
     pub fn new(status: StatusCode, message: impl Into<String>) -> Self {

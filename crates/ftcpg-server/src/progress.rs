@@ -5,70 +5,15 @@ use std::collections::HashMap;
 use std::path::Path;
 use std::sync::{Arc, Mutex, RwLock};
 
-use serde::Serialize;
-use serde_json::Value;
+use ftcpg_schema::metrics::{METRICS_EVENT, MetricsLine, STATUS_EVENT};
 use tokio::sync::watch;
-use utoipa::ToSchema;
 
-use crate::records::JobStatus;
+pub use ftcpg_schema::metrics::{MetricsPoint, StatusChange};
 
-/// One point of the training curve, from a line of the run's `metrics.jsonl`.
-#[derive(Clone, Debug, PartialEq, Serialize, ToSchema)]
-pub struct MetricsPoint {
-    /// PPO iteration or discriminator epoch.
-    pub step: u64,
-    pub total_steps: u64,
-    /// Mean reward per policy step of the iteration's batch (PPO, every iteration).
-    pub step_reward: Option<f64>,
-    /// Mean episode reward (PPO, when an episode ended).
-    pub reward: Option<f64>,
-    /// RMS tracking error of v_x, v_y, ω_z (PPO).
-    pub tracking_rmse: Option<[f64; 3]>,
-    pub fall_rate: Option<f64>,
-    /// Validation loss and mean settled joint accuracy (discriminator).
-    pub loss: Option<f64>,
-    pub accuracy: Option<f64>,
-    /// Training seconds so far, and the estimate of the rest at the rate so far.
-    pub wall_seconds: f64,
-    pub eta_seconds: Option<f64>,
-}
-
-impl MetricsPoint {
-    /// Reads a metrics line of either trainer; `None` for a line that is neither.
-    pub fn from_line(line: &str, total_steps: u64) -> Option<Self> {
-        let v: Value = serde_json::from_str(line).ok()?;
-        let step = v["iteration"].as_u64().or_else(|| v["epoch"].as_u64())?;
-        let wall_seconds = v["wall_seconds"].as_f64().unwrap_or(0.0);
-        let rmse = v["tracking_rmse"].as_array().and_then(|a| {
-            let x: Vec<f64> = a.iter().filter_map(Value::as_f64).collect();
-            <[f64; 3]>::try_from(x).ok()
-        });
-        let accuracy = v["validation"]["settled_joint_accuracy"]
-            .as_array()
-            .map(|a| a.iter().filter_map(Value::as_f64).sum::<f64>() / a.len().max(1) as f64);
-        let eta_seconds = (step > 0)
-            .then(|| wall_seconds / step as f64 * total_steps.saturating_sub(step) as f64);
-        Some(Self {
-            step,
-            total_steps,
-            step_reward: v["mean_step_reward"].as_f64(),
-            reward: v["mean_episode_reward"].as_f64(),
-            tracking_rmse: rmse,
-            fall_rate: v["fall_rate"].as_f64(),
-            loss: v["validation"]["loss"].as_f64(),
-            accuracy,
-            wall_seconds,
-            eta_seconds,
-        })
-    }
-}
-
-/// A status change, with the model a finished job registered or why it failed.
-#[derive(Clone, Debug, PartialEq, Serialize, ToSchema)]
-pub struct StatusChange {
-    pub status: JobStatus,
-    pub model_id: Option<String>,
-    pub error: Option<String>,
+/// The point of a line of a run's `metrics.jsonl` (either trainer's) in a job of
+/// `total_steps`; `None` for a line that is neither.
+pub fn metrics_point(line: &str, total_steps: u64) -> Option<MetricsPoint> {
+    MetricsLine::parse(line).map(|l| MetricsPoint::of(&l, total_steps))
 }
 
 /// An event as sent over SSE: its name (`metrics` or `status`) and JSON data.
@@ -81,14 +26,14 @@ pub struct JobEvent {
 impl JobEvent {
     pub fn metrics(point: &MetricsPoint) -> Self {
         Self {
-            name: "metrics",
+            name: METRICS_EVENT,
             data: serde_json::to_string(point).expect("metrics serialise"),
         }
     }
 
     pub fn status(change: &StatusChange) -> Self {
         Self {
-            name: "status",
+            name: STATUS_EVENT,
             data: serde_json::to_string(change).expect("status serialises"),
         }
     }
@@ -216,10 +161,7 @@ impl ProgressHub {
         }
         let log = Arc::new(EventLog::new());
         let text = std::fs::read_to_string(metrics_file).unwrap_or_default();
-        for point in text
-            .lines()
-            .filter_map(|l| MetricsPoint::from_line(l, total_steps))
-        {
+        for point in text.lines().filter_map(|l| metrics_point(l, total_steps)) {
             log.push_metrics(&point);
         }
         let finished = current.status.is_finished();
@@ -235,26 +177,34 @@ impl ProgressHub {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::records::JobStatus;
 
+    /// Lines as the two trainers write them (a PPO iteration of runs/fault_FL, an epoch of
+    /// a discriminator run) parse; others do not.
     #[test]
     fn both_trainers_metrics_lines_parse() {
-        let ppo = r#"{"iteration":4,"samples":100,"mean_step_reward":0.1,"mean_episode_reward":2.5,"fall_rate":0.25,"tracking_rmse":[0.1,0.2,0.3],"wall_seconds":8.0}"#;
-        let p = MetricsPoint::from_line(ppo, 10).unwrap();
+        let ppo = r#"{"iteration":3000,"samples":18432000,"mean_step_reward":0.03450213,"episodes":1,"mean_episode_reward":31.557077,"mean_episode_steps":1000.0,"fall_rate":0.0,"tracking_rmse":[0.14110179,0.13332844,0.34357303],"loss":{"loss":-0.0017178342,"surrogate":-0.010305432,"value":0.0035675098,"entropy":-5.0200872,"kl":0.01365305,"clip_fraction":0.18896498},"learning_rate":0.00001,"mean_noise_std":0.21180218,"collect_seconds":1.8086875660000001,"learn_seconds":0.353915551,"wall_seconds":10356.061494488,"samples_per_second":2841.0205976781635}"#;
+        let p = metrics_point(ppo, 6000).unwrap();
         assert_eq!(
-            (p.step, p.step_reward, p.reward, p.eta_seconds),
-            (4, Some(0.1), Some(2.5), Some(12.0))
+            (p.step, p.reward.map(|r| r as f32)),
+            (3000, Some(31.557077))
         );
-        assert_eq!(p.tracking_rmse, Some([0.1, 0.2, 0.3]));
-        let disc = r#"{"epoch":1,"train_loss":0.08,"wall_seconds":70.0,"validation":{"loss":0.04,"settled_joint_accuracy":[0.9,1.0,0.95]}}"#;
-        let d = MetricsPoint::from_line(disc, 6).unwrap();
-        assert_eq!((d.step, d.loss), (1, Some(0.04)));
-        assert!((d.accuracy.unwrap() - 0.95).abs() < 1e-12);
-        assert!(MetricsPoint::from_line("{\"x\":1}", 3).is_none());
-        assert!(MetricsPoint::from_line("{\"iteration\":", 3).is_none());
+        assert!((p.eta_seconds.unwrap() - 10356.061494488).abs() < 1e-6);
+        assert!(p.tracking_rmse.is_some() && p.fall_rate == Some(0.0));
+        let disc = r#"{"epoch":1,"train_loss":0.08,"wall_seconds":70.0,"validation":{"windows":10,"loss":0.04,"joint_accuracy":[0.9,1.0,0.95],"settled_joint_accuracy":[0.9,1.0,0.95],"settled_leg_accuracy":0.9,"settled_other_legs_faulty":0.0,"confusion":[],"sudden_faults":0,"sudden_detected":0,"detection_steps_mean":null,"detection_steps_median":null,"detection_steps_p95":null}}"#;
+        let d = metrics_point(disc, 6).unwrap();
+        assert_eq!((d.step, d.loss.map(|l| l as f32)), (1, Some(0.04)));
+        assert!((d.accuracy.unwrap() - 0.95).abs() < 1e-6);
+        assert!(metrics_point("{\"x\":1}", 3).is_none());
+        assert!(metrics_point("{\"iteration\":", 3).is_none());
     }
 
     fn point(step: u64) -> MetricsPoint {
-        MetricsPoint::from_line(&format!("{{\"iteration\":{step}}}"), 10).unwrap()
+        MetricsPoint {
+            step,
+            total_steps: 10,
+            ..MetricsPoint::default()
+        }
     }
 
     #[test]

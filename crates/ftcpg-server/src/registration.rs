@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use crate::child_process::run_step;
-use crate::models::{CARD_FILE, INTERFACE_FILE, NNEF_FILE, ONNX_FILE, kind_of};
+use crate::models::{CARD_FILE, INTERFACE_FILE, NNEF_FILE, ONNX_FILE};
 use crate::records::{JobRecord, ModelKind, ModelSource};
 use crate::state::ServerState;
 use crate::store::NewModel;
@@ -98,12 +98,11 @@ pub(crate) async fn register(state: &Arc<ServerState>, job: &JobRecord) -> Resul
         run_step(state, id, args).await?;
     }
     let read = |file: &str| std::fs::read(out.join(file));
-    let card: serde_json::Value = read(CARD_FILE)
-        .ok()
-        .and_then(|b| serde_json::from_slice(&b).ok())
-        .ok_or("the export wrote no readable card.json")?;
+    let card_bytes = read(CARD_FILE).map_err(|e| format!("the export wrote no card.json: {e}"))?;
+    let card = ftcpg_schema::ModelCard::from_json(&card_bytes)
+        .map_err(|e| format!("the export wrote a card.json that is not a model card: {e}"))?;
     let nnef = read(NNEF_FILE).map_err(|e| format!("the export wrote no NNEF: {e}"))?;
-    let kind = kind_of(&card).unwrap_or(job.kind);
+    let kind = card.kind;
     crate::models::validate_nnef(&nnef, kind)?;
     let record = state
         .store

@@ -5,12 +5,13 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::{Mutex, RwLock};
 
+use ftcpg_schema::ModelCard;
 use serde_json::Value;
 
 use crate::data_dir::{DataDir, IdKind, new_id, sync_dir, write_atomic};
 use crate::db::Database;
 use crate::error::StoreError;
-use crate::models::{CARD_FILE, INTERFACE_FILE, NNEF_FILE, ONNX_FILE, figures_of, kind_of};
+use crate::models::{CARD_FILE, INTERFACE_FILE, NNEF_FILE, ONNX_FILE};
 use crate::records::{JobRecord, ModelRecord, ModelSource, now};
 
 /// A model's files, validated, ready to be registered.
@@ -24,7 +25,7 @@ pub struct NewModel {
     pub onnx: Option<Vec<u8>>,
     /// `policy.json`, checked against the kind.
     pub interface: Option<Vec<u8>>,
-    pub card: Value,
+    pub card: ModelCard,
     pub kind: crate::records::ModelKind,
 }
 
@@ -108,7 +109,7 @@ impl Store {
             source: new.record_source,
             job_id: new.job_id,
             has_onnx: new.onnx.is_some(),
-            figures: figures_of(&new.card),
+            figures: new.card.figures(),
             created_at: now(),
         };
         let scratch = self.dir.scratch()?;
@@ -119,8 +120,7 @@ impl Store {
         if let Some(interface) = &new.interface {
             write_atomic(&scratch.join(INTERFACE_FILE), interface)?;
         }
-        let card = serde_json::to_vec_pretty(&new.card).expect("cards serialise");
-        write_atomic(&scratch.join(CARD_FILE), &card)?;
+        write_atomic(&scratch.join(CARD_FILE), new.card.to_json().as_bytes())?;
         let target = self.dir.model(&record.id);
         std::fs::rename(&scratch, &target).map_err(StoreError::io(&target))?;
         sync_dir(&self.dir.models())?;
@@ -223,14 +223,17 @@ impl Store {
             ) else {
                 continue;
             };
-            let Ok(card) = serde_json::from_slice::<Value>(&card) else {
+            let card = match ModelCard::from_json(&card) {
+                Ok(card) => card,
+                Err(e) => {
+                    tracing::warn!("{} is not registered: its card: {e}", folder.display());
+                    continue;
+                }
+            };
+            let Some(name) = folder.file_name().and_then(|n| n.to_str()) else {
                 continue;
             };
-            let (Some(kind), Some(name)) =
-                (kind_of(&card), folder.file_name().and_then(|n| n.to_str()))
-            else {
-                continue;
-            };
+            let kind = card.kind;
             if crate::models::validate_nnef(&nnef, kind).is_err()
                 || self.model_by_name(name).is_some()
             {
@@ -240,7 +243,7 @@ impl Store {
                 name: name.to_owned(),
                 record_source: ModelSource::Shipped,
                 job_id: None,
-                leg: card["leg"].as_str().map(str::to_owned),
+                leg: card.leg.map(|l| l.code().to_owned()),
                 onnx: std::fs::read(folder.join(ONNX_FILE)).ok(),
                 interface: std::fs::read(folder.join(INTERFACE_FILE)).ok(),
                 nnef,

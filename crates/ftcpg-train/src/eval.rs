@@ -9,6 +9,8 @@ use ftcpg_sim::{SimConfig, Simulation, SplitMix64, TerrainKind};
 use rayon::prelude::*;
 use serde::Serialize;
 
+pub use ftcpg_schema::eval::{EvalReport, Fall, GroupResult, Recovery, StateResult};
+
 /// Length of each command segment, s.
 pub const SEGMENT_SECONDS: f32 = 5.0;
 const POLICY_DT: f32 = 0.02;
@@ -80,73 +82,6 @@ pub struct EvalSpec {
     pub onset: Option<FaultOnset>,
     /// A constant command instead of the protocol's schedule (e.g. 0.5 m/s forward).
     pub command: Option<VelocityCommand>,
-}
-
-/// How robots recovered from a sudden fault.
-#[derive(Clone, Debug, Default, Serialize)]
-pub struct Recovery {
-    /// Robots whose 0.5 s mean planar velocity error fell below 0.15 m/s after the fault.
-    pub recovered: usize,
-    pub robots: usize,
-    /// Seconds from the fault to recovery, over the robots that recovered.
-    pub mean_seconds: Option<f64>,
-    pub median_seconds: Option<f64>,
-    /// The 95th percentile (nearest rank).
-    pub p95_seconds: Option<f64>,
-    pub max_seconds: Option<f64>,
-}
-
-/// One leg state's figures.
-#[derive(Clone, Debug, Serialize)]
-pub struct StateResult {
-    pub state: String,
-    pub robots: usize,
-    #[serde(flatten)]
-    pub figures: GroupResult,
-    /// Only with sudden faults.
-    pub recovery: Option<Recovery>,
-    /// Every robot that fell: when, and what it was told to do then.
-    pub falls: Vec<Fall>,
-}
-
-/// One robot's fall.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct Fall {
-    pub robot: usize,
-    /// Seconds from the start.
-    pub at_s: f32,
-    /// v_x, v_y (m/s), ω_z (rad/s) commanded at the fall.
-    pub command: [f32; 3],
-}
-
-/// States grouped by how many joints failed (the rows of Tables I and II).
-#[derive(Clone, Debug, Serialize)]
-pub struct GroupResult {
-    /// `None` for the total over every evaluated state.
-    pub faulty_joints: Option<usize>,
-    pub states: usize,
-    pub survival_pct: f64,
-    /// The 95 % Wilson score interval of the survival share, in percent.
-    pub survival_ci95_pct: [f64; 2],
-    /// RMSE of v_x, v_y (m/s) and ω_z (rad/s), pooled over robots while they stand.
-    pub rmse: [f64; 3],
-    pub rmse_avg: f64,
-}
-
-#[derive(Clone, Debug, Serialize)]
-pub struct EvalReport {
-    pub controller: String,
-    pub leg: Leg,
-    pub robots_per_state: usize,
-    pub seed: u64,
-    pub terrain: String,
-    /// When sudden faults struck (absent: from the first step).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub onset: Option<String>,
-    pub states: Vec<StateResult>,
-    pub groups: Vec<GroupResult>,
-    /// Over every evaluated state.
-    pub total: GroupResult,
 }
 
 /// One robot's run.
@@ -309,7 +244,7 @@ fn group(faulty_joints: Option<usize>, parts: &[(usize, usize, [f64; 3], usize)]
         faulty_joints,
         states: parts.len(),
         survival_pct: 100.0 * survived as f64 / robots.max(1) as f64,
-        survival_ci95_pct: wilson_interval_pct(survived, robots),
+        survival_ci95_pct: Some(wilson_interval_pct(survived, robots)),
         rmse,
         rmse_avg: rmse.iter().sum::<f64>() / 3.0,
     }

@@ -43,11 +43,12 @@ impl Phase {
         }
     }
 
-    pub fn kind(self) -> &'static str {
+    pub fn kind(self) -> ftcpg_schema::ModelKind {
+        use ftcpg_schema::ModelKind;
         match self {
-            Phase::Healthy => "healthy",
-            Phase::Fault => "fault",
-            Phase::AnyLegFault => "fault_any_leg",
+            Phase::Healthy => ModelKind::Healthy,
+            Phase::Fault => ModelKind::Fault,
+            Phase::AnyLegFault => ModelKind::FaultAnyLeg,
         }
     }
 }

@@ -7,6 +7,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use ftcpg_env::VecEnv;
+use ftcpg_schema::metrics::IterationLine;
 use serde::Serialize;
 
 use crate::checkpoint::{Checkpoint, CheckpointError};
@@ -16,14 +17,9 @@ use crate::estimated::{DISCRIMINATOR_FILE, load_discriminator, read_discriminato
 use crate::phase::{FaultPhaseEnv, HEALTHY_POLICY_FILE, Phase, load_healthy_policy};
 use crate::ppo::{IterationStats, Ppo, VecEnvironment};
 
-/// Files of a run folder.
-pub const CHECKPOINT_FILE: &str = "checkpoint.bin";
-pub const METRICS_FILE: &str = "metrics.jsonl";
-pub const CONFIG_FILE: &str = "config.toml";
-/// Every `ftcpg train` invocation of the run, one per line.
-pub const COMMANDS_FILE: &str = "commands.txt";
-/// The leg-state curriculum's counts (phase 2 with `[curriculum]`), saved with each checkpoint.
-pub const CURRICULUM_FILE: &str = "curriculum.json";
+pub use ftcpg_schema::files::{
+    CHECKPOINT_FILE, COMMANDS_FILE, CONFIG_FILE, CURRICULUM_FILE, METRICS_FILE,
+};
 
 #[derive(Debug, thiserror::Error)]
 pub enum TrainError {
@@ -56,15 +52,6 @@ pub enum StopReason {
     Finished,
     TimeLimit,
     Interrupted,
-}
-
-/// One metrics line: the iteration's stats plus throughput.
-#[derive(Serialize)]
-struct MetricsLine<'a> {
-    #[serde(flatten)]
-    stats: &'a IterationStats,
-    wall_seconds: f64,
-    samples_per_second: f64,
 }
 
 /// A run in progress.
@@ -290,8 +277,8 @@ impl Run {
                 self.curriculum = e.curriculum().cloned();
             }
             let wall = self.prior_seconds + clock.elapsed().as_secs_f64();
-            let line = MetricsLine {
-                stats: &stats,
+            let line = IterationLine {
+                stats: stats.clone(),
                 wall_seconds: wall,
                 samples_per_second: (run.num_envs * self.config.ppo.steps_per_env) as f64
                     / (stats.collect_seconds + stats.learn_seconds),

@@ -231,7 +231,7 @@ pub fn eval(args: &EvalArgs) -> Result<()> {
     if args.json {
         println!("{}", serde_json::to_string(&report)?);
     } else {
-        println!("{}", report.markdown());
+        println!("{}", ftcpg_train::eval_table::markdown(&report));
         eprintln!("evaluated in {seconds:.1} s");
     }
     if args.update_card {
@@ -246,7 +246,11 @@ pub fn eval(args: &EvalArgs) -> Result<()> {
             .map(|(i, a)| if i == 0 { "ftcpg".to_owned() } else { a })
             .collect::<Vec<_>>()
             .join(" ");
-        let entry = serde_json::json!({ "command": command, "report": report, "seconds": seconds });
+        let entry = ftcpg_schema::Evaluation {
+            command,
+            report,
+            seconds: Some(seconds),
+        };
         let path = crate::model_dir::record_evaluation(dir, entry)?;
         eprintln!("recorded in {}", path.display());
     }

@@ -7,37 +7,38 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 use ftcpg_env::EnvConfig;
 use ftcpg_env::FaultSampling;
-use ftcpg_env::interface::{INTERFACE_FILE, PolicyInterface, robot_sha256};
+use ftcpg_env::interface::{PolicyInterface, robot_sha256};
+use ftcpg_env::layout::{HEALTHY_OBS_DIM, HISTORY_LEN};
 use ftcpg_robot::Leg;
-use ftcpg_train::average::average_snapshots;
-use ftcpg_train::checkpoint::{Checkpoint, write_atomic};
-use ftcpg_train::config::TrainConfig;
-use ftcpg_train::discriminator::{
-    DISCRIMINATOR_CHECKPOINT_FILE, DiscriminatorConfig, DiscriminatorRun,
+use ftcpg_schema::files::{
+    CARD_FILE, CHECKPOINT_FILE, COMMANDS_FILE, DISCRIMINATOR_CHECKPOINT_FILE, INTERFACE_FILE,
+    MODEL_FILES, NNEF_FILE, ONNX_FILE, write_atomic,
 };
+use ftcpg_schema::{AveragedSnapshot, ModelCard, ModelKind, Training, TrainingLength};
+use ftcpg_train::average::average_snapshots;
+use ftcpg_train::checkpoint::Checkpoint;
+use ftcpg_train::config::TrainConfig;
+use ftcpg_train::discriminator::{DiscriminatorConfig, DiscriminatorRun};
 use ftcpg_train::export::{encoder_weights, policy_weights};
 use ftcpg_train::phase::Phase;
-use ftcpg_train::runner::{CHECKPOINT_FILE, COMMANDS_FILE};
-use serde::Serialize;
 
-pub use ftcpg_env::interface::{CARD_FILE, NNEF_FILE, ONNX_FILE};
 /// What a card's `files` lists: the network twice and its interface.
-const MODEL_FILES: [(&str, &str); 3] = [
-    ("nnef", NNEF_FILE),
-    ("onnx", ONNX_FILE),
-    ("interface", INTERFACE_FILE),
-];
+fn model_files() -> Vec<(String, String)> {
+    MODEL_FILES
+        .iter()
+        .map(|(role, file)| ((*role).to_owned(), (*file).to_owned()))
+        .collect()
+}
 
 /// `policy.json` of a model of `kind` trained in `env`, checked against its network's sizes.
 fn interface_json(
-    kind: &str,
+    kind: ModelKind,
     leg: Option<Leg>,
     env: &EnvConfig,
     inputs: usize,
     outputs: usize,
 ) -> Result<String> {
-    let interface = PolicyInterface::new(kind, leg, env, &robot_sha256())
-        .with_context(|| format!("no interface is known for models of kind {kind}"))?;
+    let interface = PolicyInterface::new(kind, leg, env, &robot_sha256());
     if let Some(mismatch) = interface.mismatch(inputs, outputs) {
         bail!("{mismatch}");
     }
@@ -48,28 +49,21 @@ fn interface_json(
 /// interface was part of one) and lists it in the card's `files`.
 pub fn write_interface(model: &Path) -> Result<()> {
     let card_path = model.join(CARD_FILE);
-    let text = std::fs::read_to_string(&card_path)
+    let bytes = std::fs::read(&card_path)
         .with_context(|| format!("cannot read {}", card_path.display()))?;
-    let mut card: serde_json::Value = serde_json::from_str(&text)
-        .with_context(|| format!("{} is not JSON", card_path.display()))?;
-    let field = |name: &str| {
-        card.get(name)
-            .with_context(|| format!("{} has no {name:?}", card_path.display()))
-    };
-    let kind = field("kind")?.as_str().unwrap_or_default().to_owned();
-    let leg: Option<Leg> = serde_json::from_value(field("leg")?.clone())?;
+    let mut card = ModelCard::from_json(&bytes)
+        .with_context(|| format!("{} is not a model card", card_path.display()))?;
     let env: EnvConfig = serde_json::from_value(
-        field("config")?
-            .get("env")
+        card.config
+            .as_ref()
+            .and_then(|c| c.get("env"))
             .cloned()
             .with_context(|| format!("{} has no config.env", card_path.display()))?,
     )
     .with_context(|| format!("{}: config.env", card_path.display()))?;
-    let dim =
-        |name: &str| -> Result<usize> { Ok(field(name)?.as_u64().unwrap_or_default() as usize) };
-    let interface = interface_json(&kind, leg, &env, dim("input_dim")?, dim("output_dim")?)?;
-    card["files"] = serde_json::to_value(MODEL_FILES)?;
-    let card_json = serde_json::to_string_pretty(&card)?;
+    let interface = interface_json(card.kind, card.leg, &env, card.input_dim, card.output_dim)?;
+    card.files = model_files();
+    let card_json = card.to_json();
     write_model(
         model,
         &[
@@ -91,45 +85,6 @@ pub struct ExportArgs {
     /// checkpoint: a policy less tied to the noise of the iteration the run stopped at.
     #[arg(long = "average", value_name = "CHECKPOINT")]
     pub average: Vec<PathBuf>,
-}
-
-/// A snapshot that went into an averaged policy.
-#[derive(Serialize)]
-struct AveragedSnapshot {
-    checkpoint: String,
-    iteration: u64,
-}
-
-#[derive(Serialize)]
-struct Training {
-    /// Every `ftcpg train` invocation that made the run (a first one, then each --resume).
-    commands: Vec<String>,
-    seed: u64,
-    iterations: u64,
-    samples: u64,
-    wall_seconds: f64,
-    machine: String,
-}
-
-/// The model card: what the model is and how it was made.
-#[derive(Serialize)]
-struct Card {
-    name: String,
-    kind: &'static str,
-    /// The leg a fault policy was trained for.
-    leg: Option<Leg>,
-    input_dim: usize,
-    output_dim: usize,
-    files: [(&'static str, &'static str); 3],
-    git_revision: String,
-    training: Training,
-    config: toml::Value,
-    /// The snapshots whose uniform average this policy is (`ftcpg export --average`), the
-    /// run's checkpoint last; empty for a policy exported as trained.
-    #[serde(skip_serializing_if = "Vec::is_empty")]
-    averaged: Vec<AveragedSnapshot>,
-    /// `ftcpg eval --update-card` adds one entry per distinct command.
-    evaluations: Vec<serde_json::Value>,
 }
 
 /// `git describe`-like revision of the working tree, with `-dirty` when it has changes.
@@ -189,37 +144,6 @@ fn write_model(out: &Path, files: &[(&str, &[u8])]) -> Result<()> {
     Ok(())
 }
 
-/// The discriminator's card: how it was made and its validation figures.
-#[derive(Serialize)]
-struct DiscriminatorCard<'a> {
-    name: String,
-    kind: &'static str,
-    leg: Option<Leg>,
-    input_dim: usize,
-    output_dim: usize,
-    /// Input: the last 10 s^h, oldest first; output: logits per joint (hip, thigh, calf) of
-    /// healthy / locked / power loss.
-    layout: &'static str,
-    files: [(&'static str, &'static str); 3],
-    git_revision: String,
-    training: DiscriminatorTraining,
-    config: toml::Value,
-    /// The figures on the validation recording after the last epoch.
-    validation: Option<&'a ftcpg_train::discriminator::DiscriminatorReport>,
-}
-
-#[derive(Serialize)]
-struct DiscriminatorTraining {
-    commands: Vec<String>,
-    seed: u64,
-    epochs: u32,
-    updates: u64,
-    train_steps: usize,
-    validation_steps: usize,
-    wall_seconds: f64,
-    machine: String,
-}
-
 fn export_discriminator(args: &ExportArgs) -> Result<()> {
     let state = DiscriminatorRun::load_checkpoint(&args.run.join(DISCRIMINATOR_CHECKPOINT_FILE))?;
     let config = DiscriminatorConfig::from_toml(&state.config_toml)?;
@@ -231,37 +155,43 @@ fn export_discriminator(args: &ExportArgs) -> Result<()> {
         FaultSampling::Leg(leg) => Some(leg),
         FaultSampling::None | FaultSampling::AnyLeg => None,
     };
-    let card = DiscriminatorCard {
+    let any_leg = config.env.faults == FaultSampling::AnyLeg;
+    let card = ModelCard {
         name: model_name(&args.out),
-        kind: if config.env.faults == FaultSampling::AnyLeg {
-            "discriminator_any_leg"
+        kind: if any_leg {
+            ModelKind::DiscriminatorAnyLeg
         } else {
-            "discriminator"
+            ModelKind::Discriminator
         },
         leg,
         input_dim: weights.input_dim(),
         output_dim: weights.output_dim(),
-        layout: if config.env.faults == FaultSampling::AnyLeg {
-            "input [1, 730] = 10 × s^h (73), oldest first; output [1, 36] = FL, FR, HL, HR × hip, thigh, calf × (healthy, locked, power loss) logits"
-        } else {
-            "input [1, 730] = 10 × s^h (73), oldest first; output [1, 9] = hip, thigh, calf × (healthy, locked, power loss) logits"
-        },
-        files: MODEL_FILES,
-        git_revision: git_revision(),
-        training: DiscriminatorTraining {
+        layout: Some(discriminator_layout(
+            any_leg,
+            weights.input_dim(),
+            weights.output_dim(),
+        )),
+        files: model_files(),
+        git_revision: Some(git_revision()),
+        training: Some(Training {
             commands: run_commands(&args.run)?,
             seed: config.run.seed,
-            epochs: state.epoch,
-            updates: state.updates,
-            train_steps: config.discriminator.train_steps,
-            validation_steps: config.discriminator.validation_steps,
+            length: TrainingLength::Discriminator {
+                epochs: state.epoch,
+                updates: state.updates,
+                train_steps: config.discriminator.train_steps,
+                validation_steps: config.discriminator.validation_steps,
+            },
             wall_seconds: state.wall_seconds,
             machine: machine(),
-        },
-        config: toml::from_str(&state.config_toml)?,
-        validation: state.report.as_ref(),
+        }),
+        config: Some(config_json(&state.config_toml)?),
+        averaged: Vec::new(),
+        evaluations: Vec::new(),
+        validation: state.report.clone(),
+        uploaded: None,
     };
-    let card_json = serde_json::to_string_pretty(&card)?;
+    let card_json = card.to_json();
     let interface = interface_json(card.kind, leg, &config.env, card.input_dim, card.output_dim)?;
     write_model(
         &args.out,
@@ -318,7 +248,6 @@ pub fn export(args: &ExportArgs) -> Result<()> {
     // Refuse to write what tract cannot load.
     ftcpg_nn::Network::from_nnef(&nnef).context("the exported NNEF does not load back")?;
     let onnx = ftcpg_nn::write_onnx(&weights)?;
-    let config: toml::Value = toml::from_str(&checkpoint.config_toml)?;
     let train_config = TrainConfig::from_toml(&checkpoint.config_toml)?;
     let phase = Phase::of(&train_config);
     let leg = match train_config.env.faults {
@@ -327,27 +256,32 @@ pub fn export(args: &ExportArgs) -> Result<()> {
     };
     let commands = run_commands(&args.run)?;
     let name = model_name(&args.out);
-    let card = Card {
+    let card = ModelCard {
         name,
         kind: phase.kind(),
         leg,
         input_dim: weights.input_dim(),
         output_dim: weights.output_dim(),
-        files: MODEL_FILES,
-        git_revision: git_revision(),
-        training: Training {
+        layout: None,
+        files: model_files(),
+        git_revision: Some(git_revision()),
+        training: Some(Training {
             commands,
             seed: train_config.run.seed,
-            iterations: checkpoint.ppo.iteration,
-            samples: checkpoint.ppo.samples,
+            length: TrainingLength::Ppo {
+                iterations: checkpoint.ppo.iteration,
+                samples: checkpoint.ppo.samples,
+            },
             wall_seconds: checkpoint.wall_seconds,
             machine: machine(),
-        },
-        config,
+        }),
+        config: Some(config_json(&checkpoint.config_toml)?),
         averaged,
         evaluations: Vec::new(),
+        validation: None,
+        uploaded: None,
     };
-    let card_json = serde_json::to_string_pretty(&card)?;
+    let card_json = card.to_json();
     let interface = interface_json(
         card.kind,
         leg,
@@ -369,7 +303,7 @@ pub fn export(args: &ExportArgs) -> Result<()> {
         display(&args.out),
         card.input_dim,
         card.output_dim,
-        card.training.iterations,
+        checkpoint.ppo.iteration,
         if card.averaged.is_empty() {
             String::new()
         } else {
@@ -377,6 +311,24 @@ pub fn export(args: &ExportArgs) -> Result<()> {
         }
     );
     Ok(())
+}
+
+/// A run's TOML config as the card's JSON.
+fn config_json(toml_text: &str) -> Result<serde_json::Value> {
+    let value: toml::Value = toml::from_str(toml_text)?;
+    Ok(serde_json::to_value(value)?)
+}
+
+/// What a discriminator's input and output hold, in words.
+fn discriminator_layout(any_leg: bool, inputs: usize, outputs: usize) -> String {
+    let joints = if any_leg {
+        "FL, FR, HL, HR × hip, thigh, calf"
+    } else {
+        "hip, thigh, calf"
+    };
+    format!(
+        "input [1, {inputs}] = {HISTORY_LEN} × s^h ({HEALTHY_OBS_DIM}), oldest first; output [1, {outputs}] = {joints} × (healthy, locked, power loss) logits"
+    )
 }
 
 fn display(p: &Path) -> String {

@@ -6,9 +6,8 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use ftcpg_nn::Network;
 use ftcpg_robot::Leg;
-use ftcpg_train::checkpoint::write_atomic;
-
-use crate::export::{CARD_FILE, NNEF_FILE};
+use ftcpg_schema::files::{CARD_FILE, NNEF_FILE, write_atomic};
+use ftcpg_schema::{Evaluation, ModelCard};
 
 pub fn load_network(dir: &Path) -> Result<Network> {
     let path = dir.join(NNEF_FILE);
@@ -17,43 +16,30 @@ pub fn load_network(dir: &Path) -> Result<Network> {
 }
 
 /// A model folder's card, or none if it has no card.
-fn read_card(dir: &Path) -> Result<Option<serde_json::Value>> {
+fn read_card(dir: &Path) -> Result<Option<ModelCard>> {
     let path = dir.join(CARD_FILE);
-    let text = match std::fs::read_to_string(&path) {
-        Ok(text) => text,
+    let bytes = match std::fs::read(&path) {
+        Ok(bytes) => bytes,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
         Err(e) => return Err(e).with_context(|| format!("cannot read {}", path.display())),
     };
     let card =
-        serde_json::from_str(&text).with_context(|| format!("bad card {}", path.display()))?;
+        ModelCard::from_json(&bytes).with_context(|| format!("bad card {}", path.display()))?;
     Ok(Some(card))
 }
 
 /// The leg a model folder's card says it was trained for (none without a card or a leg).
 fn trained_leg(dir: &Path) -> Result<Option<Leg>> {
-    let Some(card) = read_card(dir)? else {
-        return Ok(None);
-    };
-    card.get("leg")
-        .and_then(|l| l.as_str())
-        .map(|code| code.parse::<Leg>())
-        .transpose()
-        .with_context(|| format!("bad leg in {}", dir.join(CARD_FILE).display()))
+    Ok(read_card(dir)?.and_then(|card| card.leg))
 }
 
-/// Adds `entry` (with a `command`) to the card's `evaluations`, replacing one of the same
-/// command; returns the card's path.
-pub fn record_evaluation(dir: &Path, entry: serde_json::Value) -> Result<PathBuf> {
+/// Adds `evaluation` to the card's, replacing one of the same command; returns the card's
+/// path.
+pub fn record_evaluation(dir: &Path, evaluation: Evaluation) -> Result<PathBuf> {
     let path = dir.join(CARD_FILE);
     let mut card = read_card(dir)?.with_context(|| format!("{} is missing", path.display()))?;
-    let mut list: Vec<serde_json::Value> = card
-        .get("evaluations")
-        .and_then(|v| v.as_array().cloned())
-        .unwrap_or_default();
-    list.retain(|e| e["command"] != entry["command"]);
-    list.push(entry);
-    card["evaluations"] = serde_json::Value::Array(list);
-    write_atomic(&path, serde_json::to_string_pretty(&card)?.as_bytes())
+    card.record_evaluation(evaluation);
+    write_atomic(&path, card.to_json().as_bytes())
         .with_context(|| format!("cannot write {}", path.display()))?;
     Ok(path)
 }
@@ -95,6 +81,14 @@ pub fn serves_mirrored(
 mod tests {
     use super::*;
 
+    /// A card of a fault policy for `leg` (or of none), as `ftcpg export` writes one.
+    fn card(leg: Option<&str>) -> String {
+        let leg = leg.map_or("null".to_owned(), |l| format!("\"{l}\""));
+        format!(
+            r#"{{"name": "m", "kind": "fault", "leg": {leg}, "input_dim": 106, "output_dim": 24}}"#
+        )
+    }
+
     fn folder(card: Option<&str>) -> tempfile::TempDir {
         let dir = tempfile::tempdir().unwrap();
         if let Some(text) = card {
@@ -105,7 +99,7 @@ mod tests {
 
     #[test]
     fn a_model_serves_its_leg_and_mirrored_the_other_side() {
-        let fl = folder(Some(r#"{"leg": "FL"}"#));
+        let fl = folder(Some(&card(Some("FL"))));
         assert!(!serves_mirrored(fl.path(), None, Leg::FrontLeft).unwrap());
         assert!(serves_mirrored(fl.path(), None, Leg::FrontRight).unwrap());
         let err = serves_mirrored(fl.path(), None, Leg::HindLeft)
@@ -116,7 +110,7 @@ mod tests {
             "{err}"
         );
 
-        let hr = folder(Some(r#"{"leg": "HR"}"#));
+        let hr = folder(Some(&card(Some("HR"))));
         let err = serves_mirrored(fl.path(), Some(hr.path()), Leg::FrontLeft)
             .unwrap_err()
             .to_string();
@@ -126,28 +120,46 @@ mod tests {
         assert!(serves_mirrored(bare.path(), Some(fl.path()), Leg::FrontRight).unwrap());
         assert!(serves_mirrored(bare.path(), Some(fl.path()), Leg::HindLeft).is_err());
         assert!(!serves_mirrored(bare.path(), None, Leg::HindLeft).unwrap());
-        let legless = folder(Some("{}"));
+        let legless = folder(Some(&card(None)));
         assert!(!serves_mirrored(legless.path(), Some(bare.path()), Leg::HindLeft).unwrap());
-        let bad = folder(Some(r#"{"leg": "XX"}"#));
-        assert!(serves_mirrored(bad.path(), None, Leg::FrontLeft).is_err());
+        let bad = folder(Some(&card(Some("XX"))));
+        let err = serves_mirrored(bad.path(), None, Leg::FrontLeft).unwrap_err();
+        assert!(format!("{err:#}").contains("XX"), "{err:#}");
         let corrupt = folder(Some("{"));
         assert!(serves_mirrored(corrupt.path(), None, Leg::FrontLeft).is_err());
+        let not_a_card = folder(Some(r#"{"leg": "FL"}"#));
+        let err = serves_mirrored(not_a_card.path(), None, Leg::FrontLeft).unwrap_err();
+        assert!(format!("{err:#}").contains("missing field"), "{err:#}");
     }
 
     #[test]
     fn an_evaluation_replaces_the_one_with_its_command_and_keeps_the_rest() {
-        let dir = folder(Some(
-            r#"{"leg": "HR", "evaluations": [{"command": "a", "n": 1}]}"#,
-        ));
-        let entry = |command: &str, n: u32| serde_json::json!({ "command": command, "n": n });
+        let shipped = |name: &str| {
+            let path = format!(
+                "{}/../../models/{name}/{CARD_FILE}",
+                env!("CARGO_MANIFEST_DIR")
+            );
+            ModelCard::from_json(&std::fs::read(path).unwrap()).unwrap()
+        };
+        let evaluation = shipped("fault_HR").evaluations[0].clone();
+        let entry = |command: &str, seed: u64| {
+            let mut e = evaluation.clone();
+            e.command = command.into();
+            e.report.seed = seed;
+            e
+        };
+        let dir = folder(Some(&card(Some("HR"))));
+        record_evaluation(dir.path(), entry("a", 1)).unwrap();
         record_evaluation(dir.path(), entry("b", 2)).unwrap();
         record_evaluation(dir.path(), entry("a", 3)).unwrap();
         let card = read_card(dir.path()).unwrap().unwrap();
-        assert_eq!(card["leg"], "HR");
-        assert_eq!(
-            card["evaluations"],
-            serde_json::json!([{ "command": "b", "n": 2 }, { "command": "a", "n": 3 }])
-        );
+        assert_eq!(card.leg, Some(Leg::HindRight));
+        let kept: Vec<_> = card
+            .evaluations
+            .iter()
+            .map(|e| (e.command.as_str(), e.report.seed))
+            .collect();
+        assert_eq!(kept, [("b", 2), ("a", 3)]);
 
         let bare = folder(None);
         let err = record_evaluation(bare.path(), entry("a", 1)).unwrap_err();

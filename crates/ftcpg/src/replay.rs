@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 use ftcpg_scenario::{ModelRef, ModelSource, Outcome, Scenario, Session};
 
-use crate::export::NNEF_FILE;
+use ftcpg_schema::files::NNEF_FILE;
 
 /// NNEF archives under model folders: a bundled name is `DIR/NAME/policy.nnef.tar`, a sha256
 /// is any `policy.nnef.tar` one level below a folder (a server's data folder holds its models

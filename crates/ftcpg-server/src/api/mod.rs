@@ -13,9 +13,7 @@ use axum::extract::DefaultBodyLimit;
 use axum::extract::rejection::{JsonRejection, QueryRejection};
 use axum::http::{HeaderName, HeaderValue, Method, StatusCode, header};
 use axum::routing::{get, post};
-use serde::Serialize;
 use tower_http::cors::{AllowOrigin, CorsLayer};
-use utoipa::ToSchema;
 
 /// The SSE header a reconnecting EventSource sends (not among `http`'s constants).
 pub const LAST_EVENT_ID: HeaderName = HeaderName::from_static("last-event-id");
@@ -88,22 +86,14 @@ fn cors(state: &ServerState, own_origins: &[String]) -> CorsLayer {
         .allow_headers([header::AUTHORIZATION, header::CONTENT_TYPE, LAST_EVENT_ID])
 }
 
-#[derive(Serialize, ToSchema)]
-pub struct Health {
-    /// Always `ok` when the server answers.
-    pub status: &'static str,
-    pub version: &'static str,
-    pub models: usize,
-    pub jobs_running: usize,
-    pub jobs_queued: usize,
-}
+pub use ftcpg_schema::job::Health;
 
 /// Liveness and a few counts.
 #[utoipa::path(get, path = "/api/health", responses((status = 200, body = Health)))]
 pub async fn health(axum::extract::State(state): axum::extract::State<AppState>) -> Json<Health> {
     Json(Health {
-        status: "ok",
-        version: env!("CARGO_PKG_VERSION"),
+        status: "ok".into(),
+        version: env!("CARGO_PKG_VERSION").into(),
         models: state.store.with_models(<[_]>::len),
         jobs_running: state.store.count_jobs(|j| j.status.is_active()),
         jobs_queued: state

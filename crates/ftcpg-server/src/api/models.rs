@@ -10,7 +10,6 @@ use axum::extract::{FromRequest, Multipart, Path, Query, Request, State};
 use axum::http::{StatusCode, header};
 use axum::response::IntoResponse;
 use serde::{Deserialize, Serialize};
-use serde_json::json;
 use utoipa::{IntoParams, ToSchema};
 
 use super::{AppState, Authorized, checked_id, query_error};
@@ -21,6 +20,7 @@ use crate::models::{
 };
 use crate::records::{ModelKind, ModelRecord, ModelSource, now};
 use crate::store::NewModel;
+use ftcpg_schema::{ModelCard, Upload};
 
 const LEGS: [&str; 4] = ["FL", "FR", "HL", "HR"];
 
@@ -325,18 +325,41 @@ pub async fn upload(
         .map_err(|e| ApiError::internal("the upload check stopped", e))?;
     let (nnef, onnx_bytes) = checked.map_err(ApiError::unprocessable)?;
     let (input_dim, output_dim) = kind.dims();
-    let mut files = vec![json!(["nnef", NNEF_FILE])];
+    let mut files = vec![("nnef", NNEF_FILE)];
     if onnx_bytes.is_some() {
-        files.push(json!(["onnx", ONNX_FILE]));
+        files.push(("onnx", ONNX_FILE));
     }
     if interface.is_some() {
-        files.push(json!(["interface", INTERFACE_FILE]));
+        files.push(("interface", INTERFACE_FILE));
     }
-    let card = json!({
-        "name": q.name, "kind": kind.as_str(), "leg": leg,
-        "input_dim": input_dim, "output_dim": output_dim, "files": files,
-        "uploaded": { "at": now(), "format": if onnx { "onnx (converted to NNEF by tract)" } else { "nnef" } },
-    });
+    let card = ModelCard {
+        name: q.name.clone(),
+        kind,
+        // `parse_leg` checked it.
+        leg: leg.as_deref().and_then(|l| l.parse().ok()),
+        input_dim,
+        output_dim,
+        layout: None,
+        files: files
+            .into_iter()
+            .map(|(role, file)| (role.to_owned(), file.to_owned()))
+            .collect(),
+        git_revision: None,
+        training: None,
+        config: None,
+        averaged: Vec::new(),
+        evaluations: Vec::new(),
+        validation: None,
+        uploaded: Some(Upload {
+            at: now(),
+            format: if onnx {
+                "onnx (converted to NNEF by tract)"
+            } else {
+                "nnef"
+            }
+            .to_owned(),
+        }),
+    };
     let record = state.store.add_model(NewModel {
         name: q.name,
         record_source: ModelSource::Upload,

@@ -3,7 +3,6 @@
 //! rows of 3 joints (one leg's discriminator) or 12 (any leg's), 0 healthy, 1 locked, 2 power loss.
 
 use ftcpg_robot::{JointHealth, Leg, LegState, RobotHealth};
-use serde::{Deserialize, Serialize};
 
 use super::data::LegStateData;
 
@@ -68,125 +67,97 @@ pub fn cross_entropy(logits: &[f32], labels: &[u8]) -> (f32, Vec<f32>, Vec<u8>) 
     (loss, grad, predicted_labels(logits).collect())
 }
 
-/// The discriminator's figures on a data set.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct DiscriminatorReport {
-    pub windows: usize,
-    pub loss: f32,
-    /// Share of windows whose joint is classified right, per joint (hip, thigh, calf; for any
-    /// leg FL, FR, HL, HR × hip, thigh, calf), over every window.
-    pub joint_accuracy: Vec<f32>,
-    /// The same over windows whose state has lasted at least [`SETTLED_STEPS`].
-    pub settled_joint_accuracy: Vec<f32>,
-    /// Share of settled windows whose every joint is right.
-    pub settled_leg_accuracy: f32,
-    /// For any leg: share of settled windows that name a fault on a leg other than the one
-    /// that holds it (0 for one leg's discriminator, which names one leg only).
-    pub settled_other_legs_faulty: f32,
-    /// confusion[true][predicted] over settled windows, indexed by [`LegState::index`]: the
-    /// state of the leg that holds the fault (for any leg, as predicted on that same leg; a
-    /// fault named on another leg is in `settled_other_legs_faulty`, not here).
-    pub confusion: Vec<Vec<u32>>,
-    /// Sudden faults seen, and how many were named right within [`DETECTION_HORIZON`] steps.
-    pub sudden_faults: usize,
-    pub sudden_detected: usize,
-    /// Steps from a sudden fault to the first right leg state: mean, median, 95th percentile.
-    pub detection_steps_mean: Option<f32>,
-    pub detection_steps_median: Option<u32>,
-    pub detection_steps_p95: Option<u32>,
-}
+pub use ftcpg_schema::DiscriminatorReport;
 
-impl DiscriminatorReport {
-    /// The figures of `predictions` (labels laid out as [`LegStateData::push_labels`] lays
-    /// out the truth, [`LegStateData::joints`] per window) on `data`.
-    pub fn new(data: &LegStateData, predictions: &[u8], loss: f32) -> Self {
-        let n = data.len();
-        let joints = data.joints();
-        let (mut joint, mut settled_joint, mut settled, mut settled_leg) =
-            (vec![0u32; joints], vec![0u32; joints], 0u32, 0u32);
-        let mut other_legs_faulty = 0u32;
-        let mut confusion = vec![vec![0u32; LegState::COUNT]; LegState::COUNT];
-        let mut truth = Vec::with_capacity(joints);
-        let right_at = |i: usize, truth: &mut Vec<u8>| {
-            truth.clear();
-            data.push_labels(i, truth);
-            let predicted = &predictions[i * joints..(i + 1) * joints];
-            (
-                truth
-                    .iter()
-                    .zip(predicted)
-                    .map(|(t, p)| t == p)
-                    .collect::<Vec<_>>(),
-                predicted,
-            )
-        };
-        for i in 0..n {
-            let (right, predicted) = right_at(i, &mut truth);
-            let is_settled = data.since_change[i] >= SETTLED_STEPS;
-            for (j, r) in right.iter().enumerate() {
-                joint[j] += u32::from(*r);
-                if is_settled {
-                    settled_joint[j] += u32::from(*r);
-                }
-            }
+/// The figures of `predictions` (labels laid out as [`LegStateData::push_labels`] lays
+/// out the truth, [`LegStateData::joints`] per window) on `data`.
+pub fn report(data: &LegStateData, predictions: &[u8], loss: f32) -> DiscriminatorReport {
+    let n = data.len();
+    let joints = data.joints();
+    let (mut joint, mut settled_joint, mut settled, mut settled_leg) =
+        (vec![0u32; joints], vec![0u32; joints], 0u32, 0u32);
+    let mut other_legs_faulty = 0u32;
+    let mut confusion = vec![vec![0u32; LegState::COUNT]; LegState::COUNT];
+    let mut truth = Vec::with_capacity(joints);
+    let right_at = |i: usize, truth: &mut Vec<u8>| {
+        truth.clear();
+        data.push_labels(i, truth);
+        let predicted = &predictions[i * joints..(i + 1) * joints];
+        (
+            truth
+                .iter()
+                .zip(predicted)
+                .map(|(t, p)| t == p)
+                .collect::<Vec<_>>(),
+            predicted,
+        )
+    };
+    for i in 0..n {
+        let (right, predicted) = right_at(i, &mut truth);
+        let is_settled = data.since_change[i] >= SETTLED_STEPS;
+        for (j, r) in right.iter().enumerate() {
+            joint[j] += u32::from(*r);
             if is_settled {
-                settled += 1;
-                settled_leg += u32::from(right.iter().all(|r| *r));
-                // The leg the fault is on: its rows of the labels.
-                let at = if data.any_leg {
-                    3 * data.legs[i] as usize
-                } else {
-                    0
-                };
-                let elsewhere = predicted
+                settled_joint[j] += u32::from(*r);
+            }
+        }
+        if is_settled {
+            settled += 1;
+            settled_leg += u32::from(right.iter().all(|r| *r));
+            // The leg the fault is on: its rows of the labels.
+            let at = if data.any_leg {
+                3 * data.legs[i] as usize
+            } else {
+                0
+            };
+            let elsewhere = predicted
+                .iter()
+                .enumerate()
+                .any(|(j, p)| *p != 0 && !(at..at + 3).contains(&j));
+            other_legs_faulty += u32::from(elsewhere);
+            let state = |labels: &[u8]| {
+                labels[at..at + 3]
                     .iter()
-                    .enumerate()
-                    .any(|(j, p)| *p != 0 && !(at..at + 3).contains(&j));
-                other_legs_faulty += u32::from(elsewhere);
-                let state = |labels: &[u8]| {
-                    labels[at..at + 3]
-                        .iter()
-                        .fold(0, |acc, l| 3 * acc + *l as usize)
-                };
-                confusion[state(&truth)][state(predicted)] += 1;
-            }
+                    .fold(0, |acc, l| 3 * acc + *l as usize)
+            };
+            confusion[state(&truth)][state(predicted)] += 1;
         }
-        let share = |k: u32, of: u32| if of == 0 { 0.0 } else { k as f32 / of as f32 };
-        let mut delays = Vec::new();
-        let mut sudden_faults = 0;
-        for i in 0..n {
-            if !(data.sudden[i] && data.since_change[i] == 0 && !data.state(i).is_healthy()) {
-                continue;
-            }
-            sudden_faults += 1;
-            let found = (i..n.min(i + DETECTION_HORIZON as usize + 1))
-                .take_while(|&k| data.episode_start[k] == data.episode_start[i])
-                .find(|&k| right_at(k, &mut truth).0.iter().all(|r| *r));
-            if let Some(k) = found {
-                delays.push(data.since_change[k]);
-            }
+    }
+    let share = |k: u32, of: u32| if of == 0 { 0.0 } else { k as f32 / of as f32 };
+    let mut delays = Vec::new();
+    let mut sudden_faults = 0;
+    for i in 0..n {
+        if !(data.sudden[i] && data.since_change[i] == 0 && !data.state(i).is_healthy()) {
+            continue;
         }
-        delays.sort_unstable();
-        let quantile = |q: f32| {
-            delays
-                .get(((delays.len() as f32 - 1.0) * q).round() as usize)
-                .copied()
-        };
-        Self {
-            windows: n,
-            loss,
-            joint_accuracy: joint.iter().map(|&k| share(k, n as u32)).collect(),
-            settled_joint_accuracy: settled_joint.iter().map(|&k| share(k, settled)).collect(),
-            settled_leg_accuracy: share(settled_leg, settled),
-            settled_other_legs_faulty: share(other_legs_faulty, settled),
-            confusion,
-            sudden_faults,
-            sudden_detected: delays.len(),
-            detection_steps_mean: (!delays.is_empty())
-                .then(|| delays.iter().sum::<u32>() as f32 / delays.len() as f32),
-            detection_steps_median: quantile(0.5),
-            detection_steps_p95: quantile(0.95),
+        sudden_faults += 1;
+        let found = (i..n.min(i + DETECTION_HORIZON as usize + 1))
+            .take_while(|&k| data.episode_start[k] == data.episode_start[i])
+            .find(|&k| right_at(k, &mut truth).0.iter().all(|r| *r));
+        if let Some(k) = found {
+            delays.push(data.since_change[k]);
         }
+    }
+    delays.sort_unstable();
+    let quantile = |q: f32| {
+        delays
+            .get(((delays.len() as f32 - 1.0) * q).round() as usize)
+            .copied()
+    };
+    DiscriminatorReport {
+        windows: n,
+        loss,
+        joint_accuracy: joint.iter().map(|&k| share(k, n as u32)).collect(),
+        settled_joint_accuracy: settled_joint.iter().map(|&k| share(k, settled)).collect(),
+        settled_leg_accuracy: share(settled_leg, settled),
+        settled_other_legs_faulty: share(other_legs_faulty, settled),
+        confusion,
+        sudden_faults,
+        sudden_detected: delays.len(),
+        detection_steps_mean: (!delays.is_empty())
+            .then(|| delays.iter().sum::<u32>() as f32 / delays.len() as f32),
+        detection_steps_median: quantile(0.5),
+        detection_steps_p95: quantile(0.95),
     }
 }
 

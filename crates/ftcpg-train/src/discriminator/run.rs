@@ -19,12 +19,14 @@ use super::recording::{
     ON_POLICY_TRAIN_FILE, ON_POLICY_VALIDATION_FILE, TRAIN_DATA_FILE, VALIDATION_DATA_FILE,
     load_walkers, recorded_data,
 };
-use super::report::{CLASSES, DiscriminatorReport, JOINTS, cross_entropy, predicted_health};
+use super::report::{
+    CLASSES, DiscriminatorReport, JOINTS, cross_entropy, predicted_health, report,
+};
 use crate::checkpoint::write_atomic;
 use crate::nn::{Adam, Encoder, EncoderCache, EncoderShape, Normalizer, clip_grad_norm};
 use crate::runner::{CONFIG_FILE, METRICS_FILE, StopReason, TrainError};
 
-pub const DISCRIMINATOR_CHECKPOINT_FILE: &str = "discriminator.bin";
+pub use ftcpg_schema::files::DISCRIMINATOR_CHECKPOINT_FILE;
 /// 2: reports hold one accuracy per joint named (3 or 12); 1 held 3 (a build before
 /// discriminators of any leg, in git history before this version's reader was dropped).
 pub(super) const FORMAT_VERSION: u32 = 2;
@@ -44,15 +46,6 @@ pub struct DiscriminatorCheckpoint {
     pub wall_seconds: f64,
     /// The validation report after the last finished epoch.
     pub report: Option<DiscriminatorReport>,
-}
-
-/// One metrics line per finished epoch.
-#[derive(Serialize)]
-struct EpochLine<'a> {
-    epoch: u32,
-    train_loss: f32,
-    wall_seconds: f64,
-    validation: &'a DiscriminatorReport,
 }
 
 /// Joints a discriminator for `faults` names: one leg's 3, or all 12 for any leg.
@@ -220,7 +213,7 @@ impl DiscriminatorRun {
             loss += l * chunk.len() as f32 / data.len() as f32;
             predictions.extend(p);
         }
-        DiscriminatorReport::new(data, &predictions, loss)
+        report(data, &predictions, loss)
     }
 
     /// Records the data if needed, then trains until the configured epochs, `max_seconds` of
@@ -358,11 +351,11 @@ impl DiscriminatorRun {
             }
             let report = self.evaluate(&validation);
             self.state.wall_seconds = prior + clock.elapsed().as_secs_f64();
-            let line = EpochLine {
+            let line = ftcpg_schema::metrics::EpochLine {
                 epoch: self.state.epoch + 1,
                 train_loss: loss_sum / loss_count.max(1) as f32,
                 wall_seconds: self.state.wall_seconds,
-                validation: &report,
+                validation: report.clone(),
             };
             let text = serde_json::to_string(&line).expect("metrics serialise");
             writeln!(metrics, "{text}").map_err(io_error(&metrics_path))?;

@@ -46,18 +46,7 @@ pub struct Gradients {
     pub log_std: Vec<f32>,
 }
 
-/// Means over the minibatch.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
-pub struct LossStats {
-    pub loss: f32,
-    pub surrogate: f32,
-    pub value: f32,
-    pub entropy: f32,
-    /// KL(old ‖ new), the adaptive learning rate's signal.
-    pub kl: f32,
-    /// Fraction of samples whose ratio was clipped.
-    pub clip_fraction: f32,
-}
+pub use ftcpg_schema::LossStats;
 
 impl ActorCritic {
     pub fn new(

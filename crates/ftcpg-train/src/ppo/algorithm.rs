@@ -30,25 +30,7 @@ pub struct Ppo {
     pub samples: u64,
 }
 
-/// What one iteration measured.
-#[derive(Clone, Debug, Default, Serialize)]
-pub struct IterationStats {
-    pub iteration: u64,
-    pub samples: u64,
-    /// Mean reward per policy step of the collected batch.
-    pub mean_step_reward: f32,
-    pub episodes: usize,
-    pub mean_episode_reward: Option<f32>,
-    pub mean_episode_steps: Option<f32>,
-    pub fall_rate: Option<f32>,
-    /// Mean RMS tracking error of v_x, v_y, ω_z over finished episodes.
-    pub tracking_rmse: Option<[f32; 3]>,
-    pub loss: LossStats,
-    pub learning_rate: f32,
-    pub mean_noise_std: f32,
-    pub collect_seconds: f64,
-    pub learn_seconds: f64,
-}
+pub use ftcpg_schema::IterationStats;
 
 /// One iteration's collected data.
 struct Rollout {

@@ -2,6 +2,13 @@
 
 use std::process::Command;
 
+use ftcpg_schema::{ModelCard, ModelKind, TrainingLength};
+
+/// A model folder's card, typed.
+fn read_card(dir: &std::path::Path) -> ModelCard {
+    ModelCard::from_json(&std::fs::read(dir.join("card.json")).unwrap()).unwrap()
+}
+
 fn ftcpg(args: &[&str]) -> (i32, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_ftcpg"))
         .args(args)
@@ -112,8 +119,8 @@ fn bad_configs_models_and_states_are_named() {
         )
     };
     assert_eq!(code, 0);
-    let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
-    assert_eq!(v["robots_per_state"], 2);
+    let report: ftcpg_schema::EvalReport = serde_json::from_str(out.trim()).unwrap();
+    assert_eq!(report.robots_per_state, 2);
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -150,20 +157,17 @@ fn an_export_averages_snapshots_of_its_run_and_names_a_bad_one() {
     ]);
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("the average of 2 snapshots"), "{err}");
-    let card: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("card.json")).unwrap()).unwrap();
-    let iterations: Vec<u64> = card["averaged"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|s| s["iteration"].as_u64().unwrap())
-        .collect();
+    let card = read_card(&out);
+    let iterations: Vec<u64> = card.averaged.iter().map(|s| s.iteration).collect();
     assert_eq!(iterations, [1, 2]);
-    assert_eq!(card["training"]["iterations"], 2);
-    assert_eq!(
-        card["files"][2],
-        serde_json::json!(["interface", "policy.json"])
+    assert!(
+        matches!(
+            card.training.unwrap().length,
+            TrainingLength::Ppo { iterations: 2, .. }
+        ),
+        "trained 2 iterations"
     );
+    assert_eq!(card.files[2], ("interface".into(), "policy.json".into()));
     let interface: ftcpg_env::interface::PolicyInterface =
         serde_json::from_str(&std::fs::read_to_string(out.join("policy.json")).unwrap()).unwrap();
     assert_eq!(
@@ -250,11 +254,9 @@ fn a_fault_policy_for_any_leg_exports_as_such_and_serves_every_leg_unmirrored() 
     assert_eq!(code, 0, "{err}");
     let (code, err) = ftcpg(&["export", "--run", run_s, "--out", out_s]);
     assert_eq!(code, 0, "{err}");
-    let card: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("card.json")).unwrap()).unwrap();
-    assert_eq!(card["kind"], "fault_any_leg");
-    assert_eq!(card["input_dim"], 133);
-    assert!(card["leg"].is_null(), "{card}");
+    let card = read_card(&out);
+    assert_eq!((card.kind, card.input_dim), (ModelKind::FaultAnyLeg, 133));
+    assert_eq!(card.leg, None);
 
     let eval = |leg: &str, source: &[&str]| {
         let mut args = vec![
@@ -316,15 +318,13 @@ fn a_fault_policy_for_any_leg_exports_as_such_and_serves_every_leg_unmirrored() 
         disc_s,
     ]);
     assert_eq!(code, 0, "{err}");
-    let card: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(disc_out.join("card.json")).unwrap())
-            .unwrap();
-    assert_eq!(card["output_dim"], 36);
-    assert_eq!(card["kind"], "discriminator_any_leg");
-    assert!(
-        card["layout"].as_str().unwrap().contains("FL, FR, HL, HR"),
-        "{card}"
+    let card = read_card(&disc_out);
+    assert_eq!(
+        (card.kind, card.output_dim),
+        (ModelKind::DiscriminatorAnyLeg, 36)
     );
+    let layout = card.layout.unwrap_or_default();
+    assert!(layout.contains("FL, FR, HL, HR"), "{layout}");
     let o = eval("FR", &["--discriminator", disc_s]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 

@@ -1,0 +1,187 @@
+//! What the server's API answers and the playground reads: model and job records, job
+//! status, error bodies and the health check.
+
+use serde::{Deserialize, Serialize};
+
+use crate::kind::ModelKind;
+
+#[cfg(feature = "openapi")]
+use utoipa::ToSchema;
+
+/// Where a model came from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(ToSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum ModelSource {
+    /// The repository's `models/`, registered at first start.
+    Shipped,
+    /// A training job of this server.
+    Job,
+    Upload,
+}
+
+/// The headline figures of a model's card, for lists and pickers.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(ToSchema))]
+pub struct ModelFigures {
+    /// Mean survival over the evaluated leg states, % (policies).
+    pub survival_pct: Option<f64>,
+    /// Mean RMSE of (v_x, v_y, ω_z) averaged over the evaluated leg states (policies).
+    pub rmse_avg: Option<f64>,
+    /// Mean per-joint accuracy on settled validation windows, 0–1 (discriminators).
+    pub joint_accuracy: Option<f64>,
+    /// The command that produced the figures (for a π^f of any leg, evaluated once per leg,
+    /// the last of the four).
+    pub command: Option<String>,
+}
+
+/// A registered model.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(ToSchema))]
+pub struct ModelRecord {
+    /// `m_` and 16 hex digits, made by the server.
+    pub id: String,
+    pub name: String,
+    pub kind: ModelKind,
+    /// FL, FR, HL or HR for fault policies and discriminators of one leg; none for those of
+    /// any leg.
+    pub leg: Option<String>,
+    pub input_dim: usize,
+    pub output_dim: usize,
+    pub source: ModelSource,
+    /// The job that trained it.
+    pub job_id: Option<String>,
+    pub has_onnx: bool,
+    pub figures: ModelFigures,
+    /// Seconds since the Unix epoch.
+    pub created_at: u64,
+}
+
+/// Where a job is in its life.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(ToSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum JobStatus {
+    #[default]
+    Queued,
+    Running,
+    /// Training finished; exporting and evaluating.
+    Evaluating,
+    Succeeded,
+    Failed,
+    Cancelled,
+    /// The server stopped while it ran, or it hit its time limit: resumable.
+    Interrupted,
+}
+
+impl JobStatus {
+    pub const ALL: [JobStatus; 7] = [
+        JobStatus::Queued,
+        JobStatus::Running,
+        JobStatus::Evaluating,
+        JobStatus::Succeeded,
+        JobStatus::Failed,
+        JobStatus::Cancelled,
+        JobStatus::Interrupted,
+    ];
+
+    pub fn as_str(self) -> &'static str {
+        match self {
+            JobStatus::Queued => "queued",
+            JobStatus::Running => "running",
+            JobStatus::Evaluating => "evaluating",
+            JobStatus::Succeeded => "succeeded",
+            JobStatus::Failed => "failed",
+            JobStatus::Cancelled => "cancelled",
+            JobStatus::Interrupted => "interrupted",
+        }
+    }
+
+    pub fn parse(text: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|s| s.as_str() == text)
+    }
+
+    /// Whether a process of the job may be alive.
+    pub fn is_active(self) -> bool {
+        matches!(self, JobStatus::Running | JobStatus::Evaluating)
+    }
+
+    pub fn is_finished(self) -> bool {
+        matches!(
+            self,
+            JobStatus::Succeeded
+                | JobStatus::Failed
+                | JobStatus::Cancelled
+                | JobStatus::Interrupted
+        )
+    }
+}
+
+/// A training job.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(ToSchema))]
+pub struct JobRecord {
+    /// `j_` and 16 hex digits, made by the server.
+    pub id: String,
+    /// `run.name` of the config.
+    pub name: String,
+    /// The kind of model the job trains.
+    pub kind: ModelKind,
+    pub leg: Option<String>,
+    pub status: JobStatus,
+    /// The TOML config as submitted.
+    pub config: String,
+    /// Stop each chunk (with a checkpoint) after this many minutes.
+    pub max_minutes: Option<f64>,
+    pub created_at: u64,
+    pub started_at: Option<u64>,
+    pub finished_at: Option<u64>,
+    /// Iterations (PPO) or epochs (discriminator) done, and the config's total.
+    pub step: u64,
+    pub total_steps: u64,
+    /// The model it registered when it succeeded.
+    pub model_id: Option<String>,
+    pub error: Option<String>,
+    /// How many times the job was (re)started.
+    pub attempts: u32,
+    /// The server's child process while the job runs; not part of the API.
+    #[serde(skip)]
+    pub pid: Option<u32>,
+}
+
+/// The body of every error answer.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(ToSchema))]
+pub struct ErrorBody {
+    /// What went wrong, in words.
+    pub error: String,
+}
+
+/// `GET /api/health`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(ToSchema))]
+pub struct Health {
+    /// Always `ok` when the server answers.
+    pub status: String,
+    pub version: String,
+    pub models: usize,
+    pub jobs_running: usize,
+    pub jobs_queued: usize,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn statuses_serialise_as_their_names() {
+        for s in JobStatus::ALL {
+            assert_eq!(
+                serde_json::to_string(&s).unwrap(),
+                format!("\"{}\"", s.as_str())
+            );
+            assert_eq!(JobStatus::parse(s.as_str()), Some(s));
+            assert!(s.is_active() != s.is_finished() || s == JobStatus::Queued);
+        }
+    }
+}

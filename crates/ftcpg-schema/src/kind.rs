@@ -1,0 +1,126 @@
+//! Model kinds and the sizes of their networks: the one place that says how many inputs and
+//! outputs each network has (`ftcpg_env::layout` says where each quantity sits in them).
+
+use ftcpg_robot::{JointHealth, JointKind, NUM_JOINTS};
+use serde::{Deserialize, Serialize};
+
+/// s^h: the healthy policy's observation (Section III.D).
+pub const HEALTHY_OBS_DIM: usize = 73;
+/// s^f: s^h, π^f's last action (24) and the faulty leg's Z (9).
+pub const FAULT_OBS_DIM: usize = 106;
+/// s^f_any: s^f's first 97 values and the whole robot's Z (36), for a π^f of any leg.
+pub const ANY_LEG_FAULT_OBS_DIM: usize = 133;
+/// a^h: μ_x, μ_y, ω for four legs.
+pub const HEALTHY_ACTION_DIM: usize = 12;
+/// a^f: CPG offsets (12) and residual joint positions (12).
+pub const FAULT_ACTION_DIM: usize = 24;
+/// Steps of s^h history the discriminator sees.
+pub const HISTORY_LEN: usize = 10;
+/// The discriminator's input: the last [`HISTORY_LEN`] s^h, oldest first.
+pub const DISCRIMINATOR_INPUT_DIM: usize = HISTORY_LEN * HEALTHY_OBS_DIM;
+/// One leg's discriminator: hip, thigh, calf × (healthy, locked, power loss) logits.
+pub const LEG_DISCRIMINATOR_OUTPUT_DIM: usize = JointKind::ALL.len() * JointHealth::ALL.len();
+/// The discriminator of any leg: 12 joints × 3 logits.
+pub const ANY_LEG_DISCRIMINATOR_OUTPUT_DIM: usize = NUM_JOINTS * JointHealth::ALL.len();
+
+/// What a model is for; it fixes the input and output sizes its network must have.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum ModelKind {
+    /// π^h: s^h (73) → CPG modulation (12).
+    Healthy,
+    /// π^f: s^f (106) → CPG offsets and residual joint positions (24).
+    Fault,
+    /// The leg-state discriminator: 10 × s^h (730) → 3 joints × 3 states (9).
+    Discriminator,
+    /// Any other policy on s^h, for comparison (73 → 12).
+    Baseline,
+    /// π^f for any leg (beyond the paper): s^f_any (133, the whole robot's Z) → 24.
+    FaultAnyLeg,
+    /// The discriminator for any leg: 10 × s^h (730) → 12 joints × 3 states (36).
+    DiscriminatorAnyLeg,
+}
+
+impl ModelKind {
+    pub const ALL: [ModelKind; 6] = [
+        ModelKind::Healthy,
+        ModelKind::Fault,
+        ModelKind::Discriminator,
+        ModelKind::Baseline,
+        ModelKind::FaultAnyLeg,
+        ModelKind::DiscriminatorAnyLeg,
+    ];
+
+    /// (inputs, outputs) of the network's [1, n] → [1, m] graph.
+    pub fn dims(self) -> (usize, usize) {
+        match self {
+            ModelKind::Healthy | ModelKind::Baseline => (HEALTHY_OBS_DIM, HEALTHY_ACTION_DIM),
+            ModelKind::Fault => (FAULT_OBS_DIM, FAULT_ACTION_DIM),
+            ModelKind::Discriminator => (DISCRIMINATOR_INPUT_DIM, LEG_DISCRIMINATOR_OUTPUT_DIM),
+            ModelKind::FaultAnyLeg => (ANY_LEG_FAULT_OBS_DIM, FAULT_ACTION_DIM),
+            ModelKind::DiscriminatorAnyLeg => {
+                (DISCRIMINATOR_INPUT_DIM, ANY_LEG_DISCRIMINATOR_OUTPUT_DIM)
+            }
+        }
+    }
+
+    /// Whether a model of this kind is of one leg (FL, FR, HL or HR) and so names it.
+    pub fn has_leg(self) -> bool {
+        matches!(self, ModelKind::Fault | ModelKind::Discriminator)
+    }
+
+    /// Whether the network is a leg-state discriminator (of one leg or any).
+    pub fn is_discriminator(self) -> bool {
+        matches!(
+            self,
+            ModelKind::Discriminator | ModelKind::DiscriminatorAnyLeg
+        )
+    }
+
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ModelKind::Healthy => "healthy",
+            ModelKind::Fault => "fault",
+            ModelKind::Discriminator => "discriminator",
+            ModelKind::Baseline => "baseline",
+            ModelKind::FaultAnyLeg => "fault_any_leg",
+            ModelKind::DiscriminatorAnyLeg => "discriminator_any_leg",
+        }
+    }
+
+    pub fn parse(text: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.as_str() == text)
+    }
+}
+
+impl std::fmt::Display for ModelKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn kinds_serialise_as_their_names_and_parse_back() {
+        for kind in ModelKind::ALL {
+            let json = serde_json::to_string(&kind).unwrap();
+            assert_eq!(json, format!("\"{}\"", kind.as_str()));
+            assert_eq!(ModelKind::parse(kind.as_str()), Some(kind));
+            assert_eq!(serde_json::from_str::<ModelKind>(&json).unwrap(), kind);
+        }
+        assert_eq!(ModelKind::parse("policy"), None);
+    }
+
+    #[test]
+    fn sizes_are_the_papers() {
+        assert_eq!(ModelKind::Healthy.dims(), (73, 12));
+        assert_eq!(ModelKind::Fault.dims(), (106, 24));
+        assert_eq!(ModelKind::Discriminator.dims(), (730, 9));
+        assert_eq!(ModelKind::FaultAnyLeg.dims(), (133, 24));
+        assert_eq!(ModelKind::DiscriminatorAnyLeg.dims(), (730, 36));
+    }
+}
