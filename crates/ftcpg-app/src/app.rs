@@ -5,22 +5,21 @@ use std::sync::{Arc, Mutex};
 use eframe::egui::{self, Key, Sense};
 use eframe::egui_wgpu;
 use ftcpg_env::VelocityCommand;
-use ftcpg_robot::{JointHealth, JointId};
+use ftcpg_robot::JointId;
 use glam::Vec3;
 
 use crate::camera::{OrbitCamera, Ray};
 use crate::frame_profile::{FramePart, FrameProfile};
 use crate::gamepad::{Pad, Presses};
-use crate::hook::{HookRequest, Snapshot, TestHook};
+use crate::hook::{HookRequest, TestHook};
 use crate::models::{Models, PageModels};
 use crate::pick::PickScene;
 use crate::playground::Playground;
 use crate::render::{Globals, GroundMesh, SceneFrame, SceneTiming};
 use crate::scene;
+use crate::steer::MAX_COMMAND;
+use crate::style::health_label;
 use ftcpg_scenario::{PushDirection, Scenario, ScenarioError, Session};
-
-/// The command ranges of training (Section III.C.1).
-pub const MAX_COMMAND: [f32; 3] = [0.5, 0.4, 0.8];
 
 pub struct PlaygroundApp {
     pub playground: Playground,
@@ -135,7 +134,7 @@ impl PlaygroundApp {
         }
         // Natively there is no gamepad input (eframe reads none).
         #[cfg(target_arch = "wasm32")]
-        let pad = crate::web::gamepad().unwrap_or_default();
+        let pad = crate::web::browser::gamepad().unwrap_or_default();
         #[cfg(not(target_arch = "wasm32"))]
         let pad = Pad::default();
         let pad_presses = Presses::between(&self.pad, &pad);
@@ -175,7 +174,7 @@ impl PlaygroundApp {
         for file in dropped {
             // The browser reads a file asynchronously: its bytes come back as a hook request.
             #[cfg(target_arch = "wasm32")]
-            crate::web::read_dropped_file(file, self.hook.clone());
+            crate::web::browser::read_dropped_file(file, self.hook.clone());
             #[cfg(not(target_arch = "wasm32"))]
             match file.bytes() {
                 Ok(bytes) => self.open_scenario_file(&bytes),
@@ -432,7 +431,7 @@ impl PlaygroundApp {
     }
 
     fn publish_snapshot(&self, fps: f32, cpu_seconds: Option<f32>) {
-        let mut snapshot = Snapshot::of(self, fps);
+        let mut snapshot = self.snapshot(fps);
         snapshot.frame_cpu_ms = cpu_seconds.map(|s| s * 1000.0);
         snapshot.frame_parts_ms = self.profile.means();
         snapshot.steps_between_frames = self.steps_between_frames;
@@ -506,16 +505,6 @@ fn sky(painter: &egui::Painter, rect: egui::Rect) {
     painter.add(egui::Shape::mesh(mesh));
 }
 
-/// A joint's health in the UI's words ("power loss"); the test hook and scenario files use
-/// [`JointHealth::name`] ("power"), which is what `setJointHealth` takes.
-pub fn health_label(h: JointHealth) -> &'static str {
-    match h {
-        JointHealth::Healthy => "healthy",
-        JointHealth::Locked => "locked",
-        JointHealth::PowerLoss => "power loss",
-    }
-}
-
 impl eframe::App for PlaygroundApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
@@ -523,7 +512,7 @@ impl eframe::App for PlaygroundApp {
         self.profile
             .add(FramePart::SceneGpu, self.scene_timing.take_ms());
         self.apply_hook_requests();
-        crate::server_panel::install_downloads(self);
+        crate::server_panel::install_downloads(&self.server, &mut self.playground);
         self.steering(&ctx);
         self.dropped_files(&ctx);
         self.profile.lap(FramePart::Input);
@@ -531,16 +520,24 @@ impl eframe::App for PlaygroundApp {
         let ticks = self.playground.advance_to(now);
         self.profile.add_ticks(ticks);
         self.profile.lap(FramePart::Physics);
-        crate::panels::top_bar(self, ui);
+        if crate::panels::top_bar(ui, &mut self.playground, &mut self.panels) {
+            self.terrain_changed();
+        }
         self.profile.lap(FramePart::TopBar);
-        crate::panels::left_panel(self, ui);
+        let inputs = crate::panels::PanelInputs {
+            playground: &mut self.playground,
+            state: &mut self.panels,
+            server: &mut self.server,
+            page_base: &self.page_base,
+        };
+        crate::panels::left_panel(ui, inputs);
         if std::mem::take(&mut self.panels.share.use_bundled) {
             self.replay_with_bundled_models();
         }
         self.profile.lap(FramePart::LeftPanel);
-        crate::panels::right_panel(self, ui);
+        crate::panels::right_panel(ui, &self.playground, &mut self.panels);
         self.profile.lap(FramePart::RightPanel);
-        crate::timeline::timeline(self, ui);
+        crate::timeline::timeline(ui, &mut self.playground);
         self.profile.lap(FramePart::Timeline);
         egui::CentralPanel::no_frame().show(ui, |ui| self.view_3d(ui));
         self.profile.lap(FramePart::View3d);

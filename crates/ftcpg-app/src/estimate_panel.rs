@@ -4,7 +4,7 @@
 use eframe::egui::{self, Color32, RichText};
 use ftcpg_robot::{JointHealth, JointKind, Leg, LegState};
 
-use crate::panels::color_of;
+use crate::style::color_of;
 
 /// Draws the panel section; `truth` is the leg's real state, for comparison.
 pub fn estimate_section(

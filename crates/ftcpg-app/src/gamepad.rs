@@ -3,7 +3,7 @@
 
 use ftcpg_env::VelocityCommand;
 
-use crate::app::MAX_COMMAND;
+use crate::steer::MAX_COMMAND;
 
 /// Stick travel below this is rest: worn sticks do not sit at zero.
 const DEAD_ZONE: f32 = 0.15;

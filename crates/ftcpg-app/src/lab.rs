@@ -5,9 +5,8 @@ use eframe::egui::{self, Color32, RichText};
 use ftcpg_cpg::{Gait, foot_targets};
 use ftcpg_robot::Leg;
 
-use crate::app::PlaygroundApp;
-use crate::panels::LEG_COLORS;
-use crate::playground::ControllerChoice;
+use crate::playground::{ControllerChoice, Playground};
+use crate::style::LEG_COLORS;
 
 const GAITS: [Gait; 5] = [Gait::Trot, Gait::Pace, Gait::Bound, Gait::Walk, Gait::Pronk];
 
@@ -17,8 +16,7 @@ fn explained(ui: &mut egui::Ui, slider: egui::Slider<'_>, text: &str) -> bool {
     changed
 }
 
-pub fn lab_panel(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
-    let p = &mut app.playground;
+pub fn lab_panel(ui: &mut egui::Ui, p: &mut Playground) {
     if p.choice() != ControllerChoice::OpenLoop {
         if ui.button("drive with the open-loop CPG").clicked()
             && let Err(e) = p.set_controller(ControllerChoice::OpenLoop)
@@ -96,8 +94,8 @@ pub fn lab_panel(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
 }
 
 /// The four oscillators on a circle (angle θ, radius r_x), and each foot's target path.
-pub fn phase_circle(app: &PlaygroundApp, ui: &mut egui::Ui) {
-    let (params, osc) = app.playground.controller().cpg();
+pub fn phase_circle(ui: &mut egui::Ui, p: &Playground) {
+    let (params, osc) = p.controller().cpg();
     ui.label("oscillators on the phase circle (angle θ, radius r_x) and foot targets (x, z)");
     ui.horizontal(|ui| {
         let (rect, _) = ui.allocate_exact_size(egui::vec2(150.0, 150.0), egui::Sense::hover());

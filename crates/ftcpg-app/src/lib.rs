@@ -1,7 +1,7 @@
 //! The playground: the Go1, its CPG and the FT-CPG policies live, in the browser and natively.
 //!
-//! The same simulation, controllers and models as the trainer run here; `web.rs` is the only
-//! file that knows about the browser.
+//! The same simulation, controllers and models as the trainer run here; `web/` is the only
+//! code that knows about the browser.
 
 pub mod app;
 pub mod camera;
@@ -25,6 +25,9 @@ pub mod server_client;
 pub mod server_panel;
 pub mod settings;
 pub mod share_panel;
+pub mod snapshot;
+pub mod steer;
+pub mod style;
 pub mod sudden_panel;
 pub mod timeline;
 pub mod touch_stick;

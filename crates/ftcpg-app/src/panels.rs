@@ -5,10 +5,11 @@ use egui_plot::{Legend, Line, Plot, PlotPoints};
 use ftcpg_robot::{JointHealth, JointId, JointKind, Leg, LegState};
 use ftcpg_sim::TerrainKind;
 
-use crate::app::{MAX_COMMAND, PlaygroundApp, health_label};
 use crate::models::FaultScope;
-use crate::playground::ControllerChoice;
-use crate::scene::health_color;
+use crate::playground::{ControllerChoice, Playground};
+use crate::server_client::ServerClient;
+use crate::steer::MAX_COMMAND;
+use crate::style::{LEG_COLORS, color_of, health_label};
 
 /// Which plot the right panel shows.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -43,22 +44,29 @@ pub fn is_narrow(ctx: &egui::Context) -> bool {
     ctx.content_rect().width() < NARROW_WIDTH
 }
 
-pub fn color_of(h: JointHealth) -> Color32 {
-    let [r, g, b, _] = health_color(h);
-    Color32::from_rgb((r * 255.0) as u8, (g * 255.0) as u8, (b * 255.0) as u8)
+/// What the left panel draws and changes, borrowed from the app for one frame.
+#[derive(Debug)]
+pub struct PanelInputs<'a> {
+    pub playground: &'a mut Playground,
+    pub state: &'a mut PanelState,
+    pub server: &'a mut ServerClient,
+    /// The page's address without its fragment, for shared links.
+    pub page_base: &'a str,
 }
 
-pub fn top_bar(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
+/// The controller, terrain, speed, pause, step and reset; returns whether the terrain changed
+/// (the view then rebuilds its ground).
+pub fn top_bar(ui: &mut egui::Ui, p: &mut Playground, state: &mut PanelState) -> bool {
+    let mut terrain_changed = false;
     egui::Panel::top("top").show(ui, |ui| {
         ui.horizontal_wrapped(|ui| {
             if is_narrow(ui.ctx()) {
-                ui.toggle_value(&mut app.panels.show_controls, "☰ controls");
-                ui.toggle_value(&mut app.panels.show_plots, "plots");
+                ui.toggle_value(&mut state.show_controls, "☰ controls");
+                ui.toggle_value(&mut state.show_plots, "plots");
             } else {
                 ui.heading("ftcpg playground");
             }
             ui.separator();
-            let p = &mut app.playground;
             let mut choice = p.choice();
             egui::ComboBox::from_label("controller")
                 .selected_text(choice.label())
@@ -90,10 +98,9 @@ pub fn top_bar(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
                 } else {
                     TerrainKind::Flat
                 });
-                app.terrain_changed();
+                terrain_changed = true;
             }
             ui.separator();
-            let p = &mut app.playground;
             ui.add(
                 egui::Slider::new(&mut p.time_scale, 0.25..=4.0)
                     .logarithmic(true)
@@ -113,15 +120,15 @@ pub fn top_bar(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
             }
             if ui.button("reset (R)").clicked() {
                 p.reset();
-                app.terrain_changed();
+                terrain_changed = true;
             }
-            let p = &app.playground;
             ui.label(format!("t = {:.2} s", p.sim().time()));
             if p.sim().sensors().fallen() {
                 ui.label(RichText::new("fallen: press R").color(Color32::from_rgb(240, 90, 80)));
             }
         });
     });
+    terrain_changed
 }
 
 fn command_bar(ui: &mut egui::Ui, label: &str, value: f32, max: f32, unit: &str) {
@@ -132,16 +139,21 @@ fn command_bar(ui: &mut egui::Ui, label: &str, value: f32, max: f32, unit: &str)
     });
 }
 
-pub fn left_panel(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
+pub fn left_panel(ui: &mut egui::Ui, inputs: PanelInputs<'_>) {
+    let PanelInputs {
+        playground: p,
+        state,
+        server,
+        page_base,
+    } = inputs;
     let narrow = is_narrow(ui.ctx());
-    if narrow && !app.panels.show_controls {
+    if narrow && !state.show_controls {
         return;
     }
     egui::Panel::left("left")
         .default_size(if narrow { 230.0 } else { 250.0 })
         .show(ui, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| {
-                let p = &mut app.playground;
                 ui.strong("Command");
                 let c = p.command();
                 command_bar(ui, "vx", c.vx, MAX_COMMAND[0], "m/s");
@@ -196,11 +208,11 @@ pub fn left_panel(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
                     }
                 });
                 ui.separator();
-                crate::sudden_panel::sudden_section(ui, p, &mut app.panels.sudden);
+                crate::sudden_panel::sudden_section(ui, p, &mut state.sudden);
                 ui.separator();
                 crate::physics_panel::physics_section(ui, p);
                 ui.separator();
-                crate::share_panel::share_section(ui, p, &app.page_base, &mut app.panels.share);
+                crate::share_panel::share_section(ui, p, page_base, &mut state.share);
                 if let (Some((estimate, probabilities)), Some(leg)) =
                     (p.leg_estimate(), p.guarded_leg())
                 {
@@ -257,48 +269,47 @@ pub fn left_panel(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
                     ui.colored_label(Color32::from_rgb(240, 160, 60), m);
                 }
                 ui.separator();
-                crate::server_panel::server_section(app, ui);
+                crate::server_panel::server_section(ui, server);
                 ui.separator();
-                ui.checkbox(&mut app.panels.show_lab, "CPG lab (open-loop gaits)");
-                if app.panels.show_lab {
-                    crate::lab::lab_panel(app, ui);
+                ui.checkbox(&mut state.show_lab, "CPG lab (open-loop gaits)");
+                if state.show_lab {
+                    crate::lab::lab_panel(ui, p);
                 }
             });
         });
 }
 
-pub fn right_panel(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
-    if is_narrow(ui.ctx()) && !app.panels.show_plots {
+pub fn right_panel(ui: &mut egui::Ui, p: &Playground, state: &mut PanelState) {
+    if is_narrow(ui.ctx()) && !state.show_plots {
         return;
     }
     egui::Panel::right("right")
         .default_size(380.0)
         .show(ui, |ui| {
             ui.horizontal(|ui| {
-                let tab = &mut app.panels.tab;
+                let tab = &mut state.tab;
                 ui.selectable_value(tab, PlotTab::Velocity, "velocity");
                 ui.selectable_value(tab, PlotTab::Cpg, "CPG");
                 ui.selectable_value(tab, PlotTab::Gait, "gait");
                 ui.selectable_value(tab, PlotTab::LegState, "leg state");
             });
             ui.separator();
-            match app.panels.tab {
-                PlotTab::Velocity => velocity_plots(app, ui),
-                PlotTab::Cpg => cpg_plots(app, ui),
-                PlotTab::Gait => gait_diagram(app, ui),
-                PlotTab::LegState => leg_state(app, ui),
+            match state.tab {
+                PlotTab::Velocity => velocity_plots(p, ui),
+                PlotTab::Cpg => cpg_plots(p, ui),
+                PlotTab::Gait => gait_diagram(p, ui),
+                PlotTab::LegState => leg_state(p, ui),
             }
         });
 }
 
 /// One line's points, at most `max_points` of them ([`crate::history::History::thinned`]).
 fn series(
-    app: &PlaygroundApp,
+    p: &Playground,
     max_points: usize,
     f: impl Fn(&crate::history::Sample) -> f32,
 ) -> PlotPoints<'static> {
-    app.playground
-        .history
+    p.history
         .thinned(max_points)
         .map(|s| [s.time, f(s) as f64])
         .collect()
@@ -309,7 +320,7 @@ fn points_for(ui: &egui::Ui) -> usize {
     (ui.available_width() * ui.ctx().pixels_per_point()) as usize
 }
 
-fn velocity_plots(app: &PlaygroundApp, ui: &mut egui::Ui) {
+fn velocity_plots(p: &Playground, ui: &mut egui::Ui) {
     let h = ((ui.available_height() - 40.0) / 3.0).max(80.0);
     let n = points_for(ui);
     for (axis, name, unit) in [(0, "v_x", "m/s"), (1, "v_y", "m/s"), (2, "ω_z", "rad/s")] {
@@ -324,25 +335,18 @@ fn velocity_plots(app: &PlaygroundApp, ui: &mut egui::Ui) {
             .allow_scroll(false)
             .show(ui, |plot| {
                 plot.line(
-                    Line::new("command", series(app, n, |s| s.command[axis]))
+                    Line::new("command", series(p, n, |s| s.command[axis]))
                         .color(Color32::LIGHT_GRAY),
                 );
                 plot.line(
-                    Line::new("measured", series(app, n, |s| s.measured[axis]))
+                    Line::new("measured", series(p, n, |s| s.measured[axis]))
                         .color(Color32::from_rgb(90, 170, 250)),
                 );
             });
     }
 }
 
-pub const LEG_COLORS: [Color32; 4] = [
-    Color32::from_rgb(240, 110, 90),
-    Color32::from_rgb(90, 180, 240),
-    Color32::from_rgb(120, 210, 120),
-    Color32::from_rgb(230, 190, 80),
-];
-
-fn cpg_plots(app: &PlaygroundApp, ui: &mut egui::Ui) {
+fn cpg_plots(p: &Playground, ui: &mut egui::Ui) {
     let n = points_for(ui);
     ui.label("amplitude r_x per leg (eq. 1)");
     Plot::new("amp")
@@ -353,8 +357,7 @@ fn cpg_plots(app: &PlaygroundApp, ui: &mut egui::Ui) {
         .show(ui, |plot| {
             for (l, leg) in Leg::ALL.into_iter().enumerate() {
                 plot.line(
-                    Line::new(leg.code(), series(app, n, |s| s.amplitude_x[l]))
-                        .color(LEG_COLORS[l]),
+                    Line::new(leg.code(), series(p, n, |s| s.amplitude_x[l])).color(LEG_COLORS[l]),
                 );
             }
         });
@@ -365,22 +368,20 @@ fn cpg_plots(app: &PlaygroundApp, ui: &mut egui::Ui) {
         .include_y(6.3)
         .show(ui, |plot| {
             for (l, leg) in Leg::ALL.into_iter().enumerate() {
-                plot.line(
-                    Line::new(leg.code(), series(app, n, |s| s.phase[l])).color(LEG_COLORS[l]),
-                );
+                plot.line(Line::new(leg.code(), series(p, n, |s| s.phase[l])).color(LEG_COLORS[l]));
             }
         });
-    crate::lab::phase_circle(app, ui);
+    crate::lab::phase_circle(ui, p);
 }
 
-fn gait_diagram(app: &PlaygroundApp, ui: &mut egui::Ui) {
+fn gait_diagram(p: &Playground, ui: &mut egui::Ui) {
     ui.label("foot contacts (> 10 N) over the last 10 s, as in the paper's Fig. 6");
     let (rect, _) = ui.allocate_exact_size(
         egui::vec2(ui.available_width(), 150.0),
         egui::Sense::hover(),
     );
     let painter = ui.painter_at(rect);
-    let history = &app.playground.history;
+    let history = &p.history;
     let now = history.last().map_or(0.0, |s| s.time);
     let t0 = now - crate::history::HISTORY_SECONDS;
     let row_h = rect.height() / 4.0;
@@ -408,9 +409,9 @@ fn gait_diagram(app: &PlaygroundApp, ui: &mut egui::Ui) {
     }
 }
 
-fn leg_state(app: &PlaygroundApp, ui: &mut egui::Ui) {
+fn leg_state(p: &Playground, ui: &mut egui::Ui) {
     ui.label("leg state matrix Z (rows: hip, thigh, calf; columns: healthy, locked, power loss)");
-    let health = app.playground.sim().health();
+    let health = p.sim().health();
     for leg in Leg::ALL {
         let state = LegState(JointKind::ALL.map(|k| health.joint(JointId::new(leg, k))));
         ui.horizontal(|ui| {

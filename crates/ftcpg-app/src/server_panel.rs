@@ -5,9 +5,9 @@ use eframe::egui::{self, Color32, RichText};
 use egui_plot::{Line, Plot, PlotPoints};
 use ftcpg_robot::Leg;
 
-use crate::app::PlaygroundApp;
 use crate::models::{FaultScope, ModelRole};
-use crate::server_client::{Connection, ModelRecord, figures_text, lock};
+use crate::playground::Playground;
+use crate::server_client::{Connection, ModelRecord, ServerClient, figures_text, lock};
 use ftcpg_schema::ModelKind;
 
 fn leg_of(name: Option<&str>) -> Option<Leg> {
@@ -36,17 +36,17 @@ pub fn role_of(model: &ModelRecord) -> Option<ModelRole> {
 }
 
 /// Installs models whose download finished since the last frame.
-pub fn install_downloads(app: &mut PlaygroundApp) {
-    let downloads = std::mem::take(&mut lock(&app.server.shared).downloads);
+pub fn install_downloads(server: &ServerClient, p: &mut Playground) {
+    let downloads = std::mem::take(&mut lock(&server.shared).downloads);
     for (model, bytes) in downloads {
         let result = match role_of(&model) {
-            Some(role) => app.playground.install_model(role, &bytes, &model.name),
+            Some(role) => p.install_model(role, &bytes, &model.name),
             None => Err(format!(
                 "{} is a {} model without a leg the playground knows",
                 model.name, model.kind
             )),
         };
-        lock(&app.server.shared).message = Some(result.unwrap_or_else(|e| e));
+        lock(&server.shared).message = Some(result.unwrap_or_else(|e| e));
     }
 }
 
@@ -55,14 +55,14 @@ fn repaint(ctx: &egui::Context) -> impl Fn() + Send + Sync + 'static {
     move || ctx.request_repaint()
 }
 
-pub fn server_section(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
+pub fn server_section(ui: &mut egui::Ui, server: &mut ServerClient) {
     let ctx = ui.ctx().clone();
-    app.server.connect(repaint(&ctx));
-    let connection = lock(&app.server.shared).connection.clone();
+    server.connect(repaint(&ctx));
+    let connection = lock(&server.shared).connection.clone();
     egui::CollapsingHeader::new(RichText::new("Server: models and training").strong())
         .default_open(false)
         .show(ui, |ui| match connection {
-            Connection::Online => online(app, ui, &ctx),
+            Connection::Online => online(server, ui, &ctx),
             Connection::Offline(why) => {
                 ui.label("No server behind this page: the bundled models are what there is.");
                 ui.label(RichText::new(why).small().weak());
@@ -73,9 +73,9 @@ pub fn server_section(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
         });
 }
 
-fn online(app: &mut PlaygroundApp, ui: &mut egui::Ui, ctx: &egui::Context) {
+fn online(server: &mut ServerClient, ui: &mut egui::Ui, ctx: &egui::Context) {
     let (models, presets, job, message) = {
-        let s = lock(&app.server.shared);
+        let s = lock(&server.shared);
         (
             s.models.clone(),
             s.presets.clone(),
@@ -86,7 +86,7 @@ fn online(app: &mut PlaygroundApp, ui: &mut egui::Ui, ctx: &egui::Context) {
     ui.horizontal(|ui| {
         ui.label(format!("{} models on the server", models.len()));
         if ui.small_button("refresh").clicked() {
-            app.server.refresh(repaint(ctx));
+            server.refresh(repaint(ctx));
         }
     });
     egui::Grid::new("server-models")
@@ -101,7 +101,7 @@ fn online(app: &mut PlaygroundApp, ui: &mut egui::Ui, ctx: &egui::Context) {
                 ui.label(RichText::new(figures_text(&m.figures)).small());
                 let usable = role_of(m).is_some();
                 if ui.add_enabled(usable, egui::Button::new("load")).clicked() {
-                    app.server.load(m, repaint(ctx));
+                    server.load(m, repaint(ctx));
                 }
                 ui.end_row();
             }
@@ -114,7 +114,7 @@ fn online(app: &mut PlaygroundApp, ui: &mut egui::Ui, ctx: &egui::Context) {
     ui.horizontal(|ui| {
         ui.label("token");
         ui.add(
-            egui::TextEdit::singleline(&mut app.server.token)
+            egui::TextEdit::singleline(&mut server.token)
                 .password(true)
                 .desired_width(160.0),
         )
@@ -123,17 +123,17 @@ fn online(app: &mut PlaygroundApp, ui: &mut egui::Ui, ctx: &egui::Context) {
         );
     });
     let selected = presets
-        .get(app.server.preset)
+        .get(server.preset)
         .map_or("none", |p| p.name.as_str());
     let about = presets
-        .get(app.server.preset)
+        .get(server.preset)
         .and_then(|p| p.description.clone());
     egui::ComboBox::from_label("preset")
         .selected_text(selected)
         .show_ui(ui, |ui| {
             for (i, p) in presets.iter().enumerate() {
                 let label = format!("{} ({})", p.name, p.kind.as_deref().unwrap_or("?"));
-                let item = ui.selectable_value(&mut app.server.preset, i, label);
+                let item = ui.selectable_value(&mut server.preset, i, label);
                 if let Some(description) = &p.description {
                     item.on_hover_text(description);
                 }
@@ -144,13 +144,13 @@ fn online(app: &mut PlaygroundApp, ui: &mut egui::Ui, ctx: &egui::Context) {
     }
     ui.horizontal(|ui| {
         ui.add(
-            egui::DragValue::new(&mut app.server.iterations)
+            egui::DragValue::new(&mut server.iterations)
                 .range(0..=100_000)
                 .prefix("iterations "),
         )
         .on_hover_text("0 keeps the preset's run.iterations (epochs for a discriminator)");
         ui.add(
-            egui::DragValue::new(&mut app.server.max_minutes)
+            egui::DragValue::new(&mut server.max_minutes)
                 .range(0.0..=600.0)
                 .prefix("max min "),
         )
@@ -166,7 +166,7 @@ fn online(app: &mut PlaygroundApp, ui: &mut egui::Ui, ctx: &egui::Context) {
         )
         .clicked()
     {
-        app.server.start_job(repaint(ctx));
+        server.start_job(repaint(ctx));
     }
     if let Some(job) = job {
         let eta = job
@@ -197,12 +197,12 @@ fn online(app: &mut PlaygroundApp, ui: &mut egui::Ui, ctx: &egui::Context) {
                 });
         }
         if job.model_id.is_some() {
-            let model = app.server.job_model();
+            let model = server.job_model();
             let clicked = ui
                 .add_enabled(model.is_some(), egui::Button::new("load into playground"))
                 .clicked();
             if let (true, Some(m)) = (clicked, model) {
-                app.server.load(&m, repaint(ctx));
+                server.load(&m, repaint(ctx));
             }
         }
     }

@@ -9,8 +9,8 @@ use crate::playground::Playground;
 /// Downloads the file in the browser; writes it to the working folder natively. Says which.
 fn save(file_name: &str, mime: &str, bytes: &[u8]) -> String {
     #[cfg(target_arch = "wasm32")]
-    let result =
-        crate::web::download(file_name, mime, bytes).map(|()| format!("{file_name} downloaded"));
+    let result = crate::web::browser::download(file_name, mime, bytes)
+        .map(|()| format!("{file_name} downloaded"));
     #[cfg(not(target_arch = "wasm32"))]
     let result = {
         let _ = mime;

@@ -4,9 +4,8 @@
 use eframe::egui::{self, Color32, RichText};
 use ftcpg_robot::{JointHealth, JointKind, Leg, LegState};
 
-use crate::app::health_label;
-use crate::panels::color_of;
 use crate::playground::{Playground, SuddenPhase};
+use crate::style::{color_of, health_label};
 
 /// What the section will arm.
 #[derive(Clone, Copy, Debug, PartialEq)]

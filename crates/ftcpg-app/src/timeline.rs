@@ -5,7 +5,7 @@
 use eframe::egui::{self, Color32, RichText, Stroke};
 use ftcpg_scenario::Input;
 
-use crate::app::PlaygroundApp;
+use crate::playground::Playground;
 
 fn color_of(input: &Input) -> Color32 {
     match input {
@@ -18,9 +18,9 @@ fn color_of(input: &Input) -> Color32 {
 }
 
 /// Drawn only while the playground replays (or replayed) a scenario.
-pub fn timeline(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
+pub fn timeline(ui: &mut egui::Ui, p: &mut Playground) {
     // What the rail shows, read before the buttons below borrow the playground mutably.
-    let Some((steps, marks)) = app.playground.replayed_scenario().map(|s| {
+    let Some((steps, marks)) = p.replayed_scenario().map(|s| {
         let marks: Vec<(u64, Color32)> = s
             .events
             .iter()
@@ -30,13 +30,12 @@ pub fn timeline(app: &mut PlaygroundApp, ui: &mut egui::Ui) {
     }) else {
         return;
     };
-    let Some(status) = app.playground.replay_status().cloned() else {
+    let Some(status) = p.replay_status().cloned() else {
         return;
     };
-    let dt = f64::from(app.playground.sim().config().dt);
+    let dt = f64::from(p.sim().config().dt);
     egui::Panel::bottom("timeline").show(ui, |ui| {
         ui.horizontal(|ui| {
-            let p = &mut app.playground;
             let play = if p.paused { "▶ play" } else { "⏸ pause" };
             if ui.button(play).clicked() {
                 p.paused = !p.paused;

@@ -4,7 +4,7 @@
 use eframe::egui::{self, Color32, Sense, Stroke};
 use ftcpg_env::VelocityCommand;
 
-use crate::app::MAX_COMMAND;
+use crate::steer::MAX_COMMAND;
 
 /// The stick's radius, points.
 const RADIUS: f32 = 48.0;

@@ -178,7 +178,7 @@ fn a_snapshot_reads_the_server_state_once() {
         ftcpg_app::PlaygroundApp::with_playground(Playground::new(Models::none()), false, hook);
     let (tx, rx) = std::sync::mpsc::channel();
     std::thread::spawn(move || {
-        let snapshot = ftcpg_app::hook::Snapshot::of(&app, 60.0);
+        let snapshot = app.snapshot(60.0);
         let _ = tx.send(snapshot.server_models);
     });
     let models = rx

@@ -1,8 +1,8 @@
 //! The environment's settings, as the trainer's TOML gives them.
 
-use ftcpg_cpg::{CpgParams, ParamError};
+use ftcpg_cpg::CpgParams;
 use ftcpg_robot::{Leg, LegState, NUM_LEGS};
-use ftcpg_sim::{SimConfig, SimConfigError, TerrainKind};
+use ftcpg_sim::{SimConfig, TerrainKind};
 use serde::{Deserialize, Serialize};
 
 use crate::command::CommandRanges;
@@ -137,20 +137,7 @@ impl Default for EnvConfig {
     }
 }
 
-/// An environment setting that cannot work.
-#[derive(Debug, thiserror::Error)]
-pub enum EnvConfigError {
-    #[error(transparent)]
-    Sim(#[from] SimConfigError),
-    #[error(transparent)]
-    Cpg(#[from] ParamError),
-    #[error("env setting {name} = {value} is out of range: {reason}")]
-    Range {
-        name: &'static str,
-        value: String,
-        reason: &'static str,
-    },
-}
+pub use crate::config_error::EnvConfigError;
 
 impl EnvConfig {
     pub fn policy_dt(&self) -> f32 {

@@ -5,6 +5,7 @@ mod action;
 mod actuator;
 mod command;
 mod config;
+mod config_error;
 mod env;
 pub mod interface;
 pub mod layout;

@@ -5,7 +5,7 @@ use ftcpg_robot::{Leg, LegState};
 use ftcpg_sim::SplitMix64;
 use serde::{Deserialize, Serialize};
 
-use crate::config::EnvConfigError;
+use crate::config_error::EnvConfigError;
 
 /// `[env.sudden_faults]`: which episodes start healthy, and when their fault arrives. Until it
 /// does, a^f is masked (zero), as the FT-CPG controller masks it while ẑ says healthy.

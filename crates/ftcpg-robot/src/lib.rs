@@ -6,13 +6,15 @@
 mod health;
 mod joint;
 mod kinematics;
+mod parts;
 mod spec;
 mod urdf;
 
 pub use health::{JointHealth, LegState, RobotHealth};
 pub use joint::{JointId, JointKind, Leg, NUM_JOINTS, NUM_LEGS, ParseJointError};
 pub use kinematics::{FootPosition, LegAngles, LegGeometry};
-pub use spec::{Geometry, JointSpec, LegSpec, LinkSpec, RobotSpec, Shape};
+pub use parts::{Geometry, JointSpec, LegSpec, LinkSpec, Shape};
+pub use spec::RobotSpec;
 pub use urdf::UrdfError;
 
 /// The Go1 URDF shipped with the project (`assets/go1/go1.urdf`).

@@ -4,7 +4,7 @@
 use roxmltree::{Document, Node};
 
 use crate::joint::{JointId, JointKind, Leg};
-use crate::spec::{Geometry, JointSpec, LegSpec, LinkSpec, Shape};
+use crate::parts::{Geometry, JointSpec, LegSpec, LinkSpec, Shape};
 
 /// Why a URDF could not be read as a Go1.
 #[derive(Debug, thiserror::Error)]

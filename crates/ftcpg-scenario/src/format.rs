@@ -8,7 +8,7 @@ use ftcpg_sim::{LivePhysics, TerrainKind};
 use serde::{Deserialize, Serialize};
 
 use crate::ScenarioError;
-use crate::models::{FaultScope, ModelRef};
+use crate::model_ref::{FaultScope, ModelRef};
 use crate::settings::{ControllerChoice, LabSettings};
 
 /// The format version this build writes and reads; a file of another version is refused by

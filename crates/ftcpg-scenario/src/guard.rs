@@ -5,7 +5,7 @@ use ftcpg_cpg::CpgParams;
 use ftcpg_robot::{Leg, LegState};
 
 use crate::format::{Input, ModelRole};
-use crate::models::{FaultScope, ModelRef};
+use crate::model_ref::{FaultScope, ModelRef};
 use crate::session::{Active, Session};
 use crate::settings::ControllerChoice;
 

@@ -5,6 +5,7 @@
 mod format;
 mod guard;
 pub mod link;
+mod model_ref;
 mod models;
 pub mod reference;
 mod replay;
@@ -17,7 +18,8 @@ pub use format::{
     Event, Input, MAX_EVENTS, MAX_PUSH_FORCE, MAX_PUSH_STEPS, MAX_STEPS, ModelRefs, ModelRole,
     SCENARIO_VERSION, Scenario, ScopedRef, check_physics,
 };
-pub use models::{FaultScope, ModelNames, ModelRef, ModelSource, Models};
+pub use model_ref::{FaultScope, ModelRef};
+pub use models::{ModelNames, ModelSource, Models};
 pub use replay::{Outcome, ReplayStatus};
 pub use session::{DECIMATION, PUSH_FORCE, PUSH_STEPS, PushDirection, Session, StepReport};
 pub use settings::{ControllerChoice, LabSettings};

@@ -3,7 +3,8 @@
 //! wasm must replay it to [`SUDDEN_FAULT_DIGEST`], which is what makes a shared link replay
 //! the same in every browser and in `ftcpg replay`.
 
-use crate::models::{ModelRef, ModelSource};
+use crate::model_ref::ModelRef;
+use crate::models::ModelSource;
 
 /// The scenario file's text.
 pub const SUDDEN_FAULT_SCENARIO: &str =

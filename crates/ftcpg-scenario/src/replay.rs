@@ -7,7 +7,8 @@ use serde::Serialize;
 
 use crate::ScenarioError;
 use crate::format::{Event, Input, Scenario};
-use crate::models::{ModelRef, ModelSource, Models, fetch};
+use crate::model_ref::ModelRef;
+use crate::models::{ModelSource, Models, fetch};
 use crate::session::Session;
 
 /// A replay in progress.

@@ -14,7 +14,8 @@ use ftcpg_robot::{JointHealth, JointId, JointKind, Leg, LegState, NUM_JOINTS, Ro
 use ftcpg_sim::{LivePhysics, SimConfig, Simulation, SplitMix64, TerrainKind};
 
 use crate::format::{Event, Input, ModelRole, SCENARIO_VERSION, Scenario};
-use crate::models::{ModelRef, Models};
+use crate::model_ref::ModelRef;
+use crate::models::Models;
 use crate::replay::Replay;
 use crate::settings::{ControllerChoice, LabSettings};
 use crate::sudden::SuddenFault;

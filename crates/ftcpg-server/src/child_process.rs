@@ -9,7 +9,6 @@ use tokio::process::Command;
 
 use crate::progress::{MetricsPoint, metrics_point};
 use crate::state::ServerState;
-use crate::supervisor::{JOB_LOG_FILE, cancel_requested};
 
 /// Reads whole new lines of the metrics file from `offset` on.
 pub(crate) async fn tail(path: &Path, offset: &mut u64, total: u64) -> Vec<MetricsPoint> {
@@ -37,7 +36,7 @@ pub(crate) fn spawn(
     id: &str,
     args: &[String],
 ) -> std::io::Result<tokio::process::Child> {
-    let log_path = state.store.dir.job(id).join(JOB_LOG_FILE);
+    let log_path = state.store.dir.job_log(id);
     let log = std::fs::OpenOptions::new()
         .create(true)
         .append(true)
@@ -66,7 +65,7 @@ pub(crate) async fn run_step(
     let what = format!("ftcpg {}", args.join(" "));
     let mut child = spawn(state, id, &args).map_err(|e| format!("cannot start `{what}`: {e}"))?;
     let status = child.wait().await.map_err(|e| format!("`{what}`: {e}"))?;
-    if cancel_requested(state, id) {
+    if state.cancel_requested(id) {
         return Err("cancelled".into());
     }
     status
@@ -76,8 +75,7 @@ pub(crate) async fn run_step(
 }
 
 pub(crate) fn last_log_line(state: &ServerState, id: &str) -> String {
-    let text =
-        std::fs::read_to_string(state.store.dir.job(id).join(JOB_LOG_FILE)).unwrap_or_default();
+    let text = std::fs::read_to_string(state.store.dir.job_log(id)).unwrap_or_default();
     text.lines()
         .rev()
         .find(|l| !l.trim().is_empty())

@@ -4,6 +4,11 @@ use std::path::{Path, PathBuf};
 
 use crate::error::StoreError;
 
+/// The files of a job's folder.
+const JOB_CONFIG_FILE: &str = "config.toml";
+const JOB_LOG_FILE: &str = "log.txt";
+const JOB_RUN_DIR: &str = "run";
+
 /// The layout under `--data-dir`.
 #[derive(Clone, Debug)]
 pub struct DataDir {
@@ -102,6 +107,21 @@ impl DataDir {
     pub fn job(&self, id: &str) -> PathBuf {
         debug_assert!(is_valid_id(IdKind::Job, id));
         self.jobs().join(id)
+    }
+
+    /// A job's config as submitted, with its `extends` resolved.
+    pub fn job_config(&self, id: &str) -> PathBuf {
+        self.job(id).join(JOB_CONFIG_FILE)
+    }
+
+    /// The output of a job's `ftcpg` processes (train, export, eval), appended.
+    pub fn job_log(&self, id: &str) -> PathBuf {
+        self.job(id).join(JOB_LOG_FILE)
+    }
+
+    /// A job's run folder (`ftcpg train --out`).
+    pub fn job_run(&self, id: &str) -> PathBuf {
+        self.job(id).join(JOB_RUN_DIR)
     }
 
     /// A new empty folder under `tmp/` to assemble something in before it is renamed into place.

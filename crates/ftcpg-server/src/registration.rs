@@ -9,7 +9,6 @@ use crate::models::{CARD_FILE, INTERFACE_FILE, NNEF_FILE, ONNX_FILE};
 use crate::records::{JobRecord, ModelKind, ModelSource};
 use crate::state::ServerState;
 use crate::store::NewModel;
-use crate::supervisor::{JOB_CONFIG_FILE, run_dir};
 
 /// A registry name for a job's model: the run's name (made plain) and the job id's digits.
 pub fn model_name_for(job: &JobRecord) -> String {
@@ -30,7 +29,7 @@ pub fn model_name_for(job: &JobRecord) -> String {
 
 /// The healthy model folder a fault job trained on (its resolved `run.healthy_model`).
 fn healthy_folder(state: &ServerState, id: &str) -> Option<PathBuf> {
-    let text = std::fs::read_to_string(state.store.dir.job(id).join(JOB_CONFIG_FILE)).ok()?;
+    let text = std::fs::read_to_string(state.store.dir.job_config(id)).ok()?;
     let table: toml::Table = text.parse().ok()?;
     let path = table.get("run")?.get("healthy_model")?.as_str()?;
     Path::new(path).parent().map(Path::to_path_buf)
@@ -42,7 +41,7 @@ pub(crate) async fn register(state: &Arc<ServerState>, job: &JobRecord) -> Resul
     let name = model_name_for(job);
     let scratch = state.store.dir.scratch().map_err(|e| e.to_string())?;
     let out = scratch.join(&name);
-    let run = run_dir(state, id);
+    let run = state.store.dir.job_run(id);
     run_step(
         state,
         id,

@@ -72,4 +72,9 @@ impl ServerState {
     pub fn running(&self) -> std::sync::MutexGuard<'_, HashMap<String, RunningJob>> {
         self.running.lock().unwrap_or_else(|e| e.into_inner())
     }
+
+    /// Whether the job's cancel was asked for while it runs.
+    pub fn cancel_requested(&self, id: &str) -> bool {
+        self.running().get(id).is_some_and(|j| j.cancel_requested)
+    }
 }

@@ -1,7 +1,7 @@
 //! The job queue: runs `ftcpg train` for each queued job as a child process in its own process
 //! group, tails its metrics, then exports, evaluates and registers the result.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::Arc;
 use std::time::Duration;
 
@@ -13,23 +13,14 @@ use crate::progress::{EventLog, JobEvent, StatusChange};
 use crate::records::{JobRecord, JobStatus, now};
 use crate::state::{RunningJob, ServerState};
 
-/// Files inside a job's folder.
-pub const JOB_CONFIG_FILE: &str = "config.toml";
-pub const JOB_LOG_FILE: &str = "log.txt";
-pub const JOB_RUN_DIR: &str = "run";
-
 /// How long a cancelled trainer gets to save its checkpoint before it is killed.
 const CANCEL_GRACE: Duration = Duration::from_secs(20);
 const TAIL_PERIOD: Duration = Duration::from_millis(200);
 
-pub fn run_dir(state: &ServerState, id: &str) -> PathBuf {
-    state.store.dir.job(id).join(JOB_RUN_DIR)
-}
-
 fn has_checkpoint(run: &Path) -> bool {
-    run.join(ftcpg_train::runner::CHECKPOINT_FILE).exists()
+    run.join(ftcpg_schema::files::CHECKPOINT_FILE).exists()
         || run
-            .join(ftcpg_train::discriminator::DISCRIMINATOR_CHECKPOINT_FILE)
+            .join(ftcpg_schema::files::DISCRIMINATOR_CHECKPOINT_FILE)
             .exists()
 }
 
@@ -119,10 +110,6 @@ pub fn cancel_running(state: &Arc<ServerState>, id: &str) -> bool {
     true
 }
 
-pub(crate) fn cancel_requested(state: &ServerState, id: &str) -> bool {
-    state.running().get(id).is_some_and(|j| j.cancel_requested)
-}
-
 fn set_status(state: &ServerState, log: &EventLog, id: &str, f: impl FnOnce(&mut JobRecord)) {
     match state.store.update_job(id, f) {
         Ok(Some(job)) => {
@@ -151,8 +138,8 @@ async fn run_job(state: &Arc<ServerState>, job: JobRecord) {
         return;
     }
     let log = state.progress.start(&id);
-    let run = run_dir(state, &id);
-    let config = state.store.dir.job(&id).join(JOB_CONFIG_FILE);
+    let run = state.store.dir.job_run(&id);
+    let config = state.store.dir.job_config(&id);
     let mut args: Vec<String> = vec!["train".into()];
     if has_checkpoint(&run) {
         args.extend(["--resume".into(), run.display().to_string()]);
@@ -190,7 +177,7 @@ async fn run_job(state: &Arc<ServerState>, job: JobRecord) {
         j.error = None;
         j.attempts += 1;
     });
-    let metrics = run.join(ftcpg_train::runner::METRICS_FILE);
+    let metrics = run.join(ftcpg_schema::files::METRICS_FILE);
     let (mut offset, mut step) = (0u64, job.step);
     let mut tick = tokio::time::interval(TAIL_PERIOD);
     let exit = loop {
@@ -228,7 +215,7 @@ async fn run_job(state: &Arc<ServerState>, job: JobRecord) {
         }
     };
     // How the trainer ended, unless it ran to the end and the job goes on to evaluation.
-    let ended = if cancel_requested(state, &id) {
+    let ended = if state.cancel_requested(&id) {
         Some((
             JobStatus::Cancelled,
             "cancelled; resume it to continue from its last checkpoint".to_owned(),
@@ -264,7 +251,7 @@ async fn run_job(state: &Arc<ServerState>, job: JobRecord) {
             j.model_id = Some(model_id);
             j.finished_at = Some(now());
         }),
-        Err(_) if cancel_requested(state, &id) => {
+        Err(_) if state.cancel_requested(&id) => {
             set_status(
                 state,
                 &log,

@@ -67,7 +67,10 @@ impl TrainConfig {
         })
         .collect();
         if !differ.is_empty() {
-            return Err(ConfigError::Amendment(differ));
+            return Err(ConfigError::Amendment {
+                amendable: &AMENDABLE,
+                differ,
+            });
         }
         amended.validate()?;
         Ok(amended.clone())

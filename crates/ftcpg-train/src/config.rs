@@ -2,12 +2,14 @@
 
 use std::path::Path;
 
-use ftcpg_env::{EnvConfig, EnvConfigError};
+use ftcpg_env::EnvConfig;
 use serde::{Deserialize, Serialize};
 
+pub use crate::config_error::ConfigError;
+use crate::config_error::one_line;
 use crate::curriculum::CurriculumConfig;
 use crate::estimated::EstimatedLegStateConfig;
-use crate::ppo::{PpoConfig, PpoConfigError};
+use crate::ppo::PpoConfig;
 
 /// How long and how wide to train, and where progress is saved.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -62,73 +64,6 @@ pub struct TrainConfig {
     pub curriculum: Option<CurriculumConfig>,
     /// Phase 2 only: some robots see the discriminator's ẑ instead of the true Z.
     pub estimated_leg_state: Option<EstimatedLegStateConfig>,
-}
-
-/// Why a config was refused.
-#[derive(Debug, thiserror::Error)]
-pub enum ConfigError {
-    #[error("cannot read config {path}: {source}")]
-    Read {
-        path: String,
-        source: std::io::Error,
-    },
-    #[error("bad config: {0}")]
-    Toml(String),
-    /// A config's `extends` could not be resolved (or text that is not a file named a base).
-    #[error("bad config: {0}")]
-    Extends(String),
-    #[error("bad config: {0}")]
-    Env(#[from] EnvConfigError),
-    #[error("bad config: {0}")]
-    Ppo(#[from] PpoConfigError),
-    #[error("bad config: run.{name} = {value}: {reason}")]
-    Run {
-        name: &'static str,
-        value: String,
-        reason: &'static str,
-    },
-    /// A discriminator config's key, named in full (`discriminator.heads`, `env.faults`).
-    #[error("bad config: {key} = {value}: {reason}")]
-    Discriminator {
-        key: &'static str,
-        value: String,
-        reason: &'static str,
-    },
-    #[error("bad config: critic.learning_rate = {0}: must be within 1e-7–1")]
-    Critic(f32),
-    #[error("bad config: curriculum.{name} = {value}: {reason}")]
-    Curriculum {
-        name: &'static str,
-        value: String,
-        reason: &'static str,
-    },
-    #[error("bad config: estimated_leg_state.{name} = {value}: {reason}")]
-    EstimatedLegState {
-        name: &'static str,
-        value: String,
-        reason: &'static str,
-    },
-    #[error(
-        "a resumed run keeps its config except {}; these differ: {}",
-        crate::amend::AMENDABLE.join(", "),
-        .0.join(", ")
-    )]
-    Amendment(Vec<String>),
-}
-
-/// toml's message with its position, on one line (its own Display draws a snippet).
-pub(crate) fn one_line(text: &str, e: &toml::de::Error) -> String {
-    let message = e.message().trim().replace('\n', " ");
-    match e.span() {
-        Some(span) => {
-            let before = &text[..span.start.min(text.len())];
-            let line = before.matches('\n').count() + 1;
-            let column = before.rsplit('\n').next().map_or(0, str::len) + 1;
-            let source = text.lines().nth(line - 1).unwrap_or("").trim();
-            format!("{message} at line {line}, column {column}: `{source}`")
-        }
-        None => message,
-    }
 }
 
 impl TrainConfig {

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::config::ConfigError;
+use crate::config_error::ConfigError;
 
 /// The top-level key naming the config a file builds on, relative to the file's folder.
 pub const EXTENDS_KEY: &str = "extends";
@@ -61,7 +61,7 @@ fn parse(path: &Path, text: &str) -> Result<toml::Table, ConfigError> {
         ConfigError::Toml(format!(
             "{}: {}",
             path.display(),
-            crate::config::one_line(text, &e)
+            crate::config_error::one_line(text, &e)
         ))
     })
 }

@@ -12,7 +12,7 @@ use ftcpg_robot::LegState;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::phase::PhaseError;
+use crate::phase_error::PhaseError;
 
 /// A phase-2 run's own copy of the discriminator it trains with.
 pub const DISCRIMINATOR_FILE: &str = "discriminator.nnef.tar";

@@ -53,15 +53,7 @@ impl Phase {
     }
 }
 
-#[derive(Debug, thiserror::Error)]
-pub enum PhaseError {
-    #[error("the healthy policy {path}: {reason}")]
-    HealthyPolicy { path: String, reason: String },
-    #[error("the fault policy {path}: {reason}")]
-    FaultPolicy { path: String, reason: String },
-    #[error("the discriminator {path}: {reason}")]
-    Discriminator { path: String, reason: String },
-}
+pub use crate::phase_error::PhaseError;
 
 /// Loads the frozen π^h and checks that it maps s^h (73) to a^h (12).
 pub fn load_healthy_policy(bytes: &[u8], path: &str) -> Result<Network, PhaseError> {

@@ -46,6 +46,22 @@ pub enum TrainError {
 }
 
 /// How the loop ended.
+/// [`TrainError::Read`] of `path`, for `map_err`.
+pub(crate) fn read_error(path: &Path) -> impl Fn(std::io::Error) -> TrainError + '_ {
+    move |source| TrainError::Read {
+        path: path.display().to_string(),
+        source,
+    }
+}
+
+/// [`TrainError::Io`] (a write) of `path`, for `map_err`.
+pub(crate) fn io_error(path: &Path) -> impl Fn(std::io::Error) -> TrainError + '_ {
+    move |source| TrainError::Io {
+        path: path.display().to_string(),
+        source,
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum StopReason {

@@ -22,7 +22,7 @@ use crate::job_spec;
 use crate::models::NNEF_FILE;
 use crate::progress::{EventLog, StatusChange};
 use crate::records::{JobRecord, JobStatus, now};
-use crate::supervisor::{JOB_CONFIG_FILE, JOB_LOG_FILE, cancel_running, run_dir};
+use crate::supervisor::cancel_running;
 
 /// The last part of a log that `GET /logs` returns, bytes.
 const LOG_TAIL_BYTES: usize = 1024 * 1024;
@@ -152,7 +152,10 @@ pub async fn create(
         let id = new_id(IdKind::Job);
         let dir = state.store.dir.job(&id);
         std::fs::create_dir_all(&dir).map_err(crate::error::StoreError::io(&dir))?;
-        write_atomic(&dir.join(JOB_CONFIG_FILE), spec.resolved_toml.as_bytes())?;
+        write_atomic(
+            &state.store.dir.job_config(&id),
+            spec.resolved_toml.as_bytes(),
+        )?;
         let job = JobRecord {
             id,
             name: spec.name,
@@ -252,7 +255,7 @@ pub async fn logs(
     Path(id): Path<String>,
 ) -> Result<impl IntoResponse, ApiError> {
     find(&state, &id)?;
-    let bytes = tokio::fs::read(state.store.dir.job(&id).join(JOB_LOG_FILE))
+    let bytes = tokio::fs::read(state.store.dir.job_log(&id))
         .await
         .unwrap_or_default();
     let tail = &bytes[bytes.len().saturating_sub(LOG_TAIL_BYTES)..];
@@ -278,7 +281,11 @@ pub async fn events(
         .and_then(|v| v.to_str().ok())
         .and_then(|v| v.parse::<usize>().ok())
         .map_or(0, |last| last + 1);
-    let metrics = run_dir(&state, &id).join(ftcpg_train::runner::METRICS_FILE);
+    let metrics = state
+        .store
+        .dir
+        .job_run(&id)
+        .join(ftcpg_schema::files::METRICS_FILE);
     let current = StatusChange {
         status: job.status,
         model_id: job.model_id.clone(),

@@ -111,7 +111,7 @@ impl DiscriminatorConfig {
     pub fn from_toml(text: &str) -> Result<Self, ConfigError> {
         let config: Self = toml::from_str(text).map_err(|e| {
             crate::config_file::extends_needs_a_file(text)
-                .unwrap_or_else(|| ConfigError::Toml(crate::config::one_line(text, &e)))
+                .unwrap_or_else(|| ConfigError::Toml(crate::config_error::one_line(text, &e)))
         })?;
         config.validate()?;
         Ok(config)

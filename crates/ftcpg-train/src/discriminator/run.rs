@@ -24,7 +24,7 @@ use super::report::{
 };
 use crate::checkpoint::write_atomic;
 use crate::nn::{Adam, Encoder, EncoderCache, EncoderShape, Normalizer, clip_grad_norm};
-use crate::runner::{CONFIG_FILE, METRICS_FILE, StopReason, TrainError};
+use crate::runner::{CONFIG_FILE, METRICS_FILE, StopReason, TrainError, io_error, read_error};
 
 pub use ftcpg_schema::files::DISCRIMINATOR_CHECKPOINT_FILE;
 /// 2: reports hold one accuracy per joint named (3 or 12); 1 held 3 (a build before
@@ -63,20 +63,6 @@ fn labels(data: &LegStateData, steps: &[usize]) -> Vec<u8> {
         data.push_labels(i, &mut out);
     }
     out
-}
-
-pub(super) fn read_error(path: &Path) -> impl Fn(std::io::Error) -> TrainError + '_ {
-    move |source| TrainError::Read {
-        path: path.display().to_string(),
-        source,
-    }
-}
-
-pub(super) fn io_error(path: &Path) -> impl Fn(std::io::Error) -> TrainError + '_ {
-    move |source| TrainError::Io {
-        path: path.display().to_string(),
-        source,
-    }
 }
 
 #[derive(Debug)]
