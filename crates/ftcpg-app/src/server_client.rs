@@ -5,12 +5,10 @@
 
 use std::sync::{Arc, Mutex};
 
-use serde::Deserialize;
-
 pub use crate::job_events::{FollowedJob, SseEvent, SseParser};
 use ftcpg_schema::JobStatus;
 
-pub use ftcpg_schema::{ModelFigures, ModelRecord};
+pub use ftcpg_schema::{ModelFigures, ModelRecord, Preset};
 
 /// "survival 100 %, RMSE 0.177" or "accuracy 98.7 %".
 pub fn figures_text(f: &ModelFigures) -> String {
@@ -19,16 +17,6 @@ pub fn figures_text(f: &ModelFigures) -> String {
         (_, _, Some(a)) => format!("accuracy {:.1} %", a * 100.0),
         _ => "not evaluated".into(),
     }
-}
-
-#[derive(Clone, Debug, Deserialize, PartialEq)]
-pub struct Preset {
-    pub name: String,
-    /// One line on what it trains (a server without a preset list has none).
-    #[serde(default)]
-    pub description: Option<String>,
-    pub kind: Option<String>,
-    pub config: String,
 }
 
 /// Whether the page has a server behind it.
@@ -159,16 +147,15 @@ impl ServerClient {
         let Some(preset) = lock(&shared).presets.get(self.preset).cloned() else {
             return;
         };
-        let mut body = serde_json::json!({ "config": preset.config });
-        if self.iterations > 0 {
-            body["iterations"] = self.iterations.into();
-        }
-        if self.max_minutes > 0.0 {
-            body["max_minutes"] = self.max_minutes.into();
-        }
+        let body = ftcpg_schema::NewJob {
+            config: preset.config,
+            iterations: (self.iterations > 0).then_some(self.iterations),
+            max_minutes: (self.max_minutes > 0.0).then_some(self.max_minutes),
+        };
+        let body = serde_json::to_string(&body).expect("jobs serialise");
         let repaint = Arc::new(repaint);
         lock(&shared).message = Some(format!("starting a {} job…", preset.name));
-        crate::http::post_json("/api/jobs", &body.to_string(), &self.token, move |result| {
+        crate::http::post_json("/api/jobs", &body, &self.token, move |result| {
             let job = result.and_then(|bytes| {
                 serde_json::from_slice::<ftcpg_schema::JobRecord>(&bytes)
                     .map_err(|e| format!("the server's answer is not a job: {e}"))

@@ -132,7 +132,7 @@ fn online(server: &mut ServerClient, ui: &mut egui::Ui, ctx: &egui::Context) {
         .selected_text(selected)
         .show_ui(ui, |ui| {
             for (i, p) in presets.iter().enumerate() {
-                let label = format!("{} ({})", p.name, p.kind.as_deref().unwrap_or("?"));
+                let label = format!("{} ({})", p.name, p.kind.map_or("?", ModelKind::as_str));
                 let item = ui.selectable_value(&mut server.preset, i, label);
                 if let Some(description) = &p.description {
                     item.on_hover_text(description);

@@ -149,6 +149,39 @@ pub struct JobRecord {
     pub pid: Option<u32>,
 }
 
+/// `POST /api/jobs`: a training job to queue.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(ToSchema))]
+#[serde(deny_unknown_fields)]
+pub struct NewJob {
+    /// The TOML config, as for `ftcpg train --config` (see GET /api/presets). Model references
+    /// such as `run.healthy_model` name registry models: `models/<name>/policy.nnef.tar`,
+    /// a name, or an id.
+    pub config: String,
+    /// Stop each chunk after this many minutes (resumable).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_minutes: Option<f64>,
+    /// Replaces the config's `run.iterations` (`discriminator.epochs` for a discriminator).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub iterations: Option<u64>,
+}
+
+/// A config the server offers to train from (`GET /api/presets`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(ToSchema))]
+pub struct Preset {
+    /// The file name without `.toml`.
+    pub name: String,
+    /// What it is for, in one line (from the folder's `presets.toml`).
+    #[serde(default)]
+    pub description: Option<String>,
+    /// What it trains, when the server can tell.
+    #[serde(default)]
+    pub kind: Option<ModelKind>,
+    /// The complete TOML text (`extends` resolved), to send back as a job's config.
+    pub config: String,
+}
+
 /// The body of every error answer.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(ToSchema))]
@@ -183,5 +216,19 @@ mod tests {
             assert_eq!(JobStatus::parse(s.as_str()), Some(s));
             assert!(s.is_active() != s.is_finished() || s == JobStatus::Queued);
         }
+    }
+
+    #[test]
+    fn a_new_job_leaves_out_what_it_does_not_set_and_refuses_unknown_keys() {
+        let job = NewJob {
+            config: "[run]\n".into(),
+            iterations: Some(2),
+            ..NewJob::default()
+        };
+        let text = serde_json::to_string(&job).unwrap();
+        assert_eq!(text, r#"{"config":"[run]\n","iterations":2}"#);
+        assert_eq!(serde_json::from_str::<NewJob>(&text).unwrap(), job);
+        let e = serde_json::from_str::<NewJob>(r#"{"config":"","epochs":2}"#).unwrap_err();
+        assert!(e.to_string().contains("unknown field `epochs`"), "{e}");
     }
 }

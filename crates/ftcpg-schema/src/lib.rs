@@ -12,6 +12,8 @@ pub mod metrics;
 
 pub use card::{AveragedSnapshot, Evaluation, ModelCard, Training, TrainingLength, Upload};
 pub use eval::{DiscriminatorReport, EvalReport, Fall, GroupResult, Recovery, StateResult};
-pub use job::{ErrorBody, Health, JobRecord, JobStatus, ModelFigures, ModelRecord, ModelSource};
+pub use job::{
+    ErrorBody, Health, JobRecord, JobStatus, ModelFigures, ModelRecord, ModelSource, NewJob, Preset,
+};
 pub use kind::ModelKind;
 pub use metrics::{IterationStats, LossStats, MetricsLine, MetricsPoint, StatusChange};

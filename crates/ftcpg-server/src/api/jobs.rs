@@ -12,8 +12,6 @@ use axum::http::{HeaderMap, StatusCode, header};
 use axum::response::IntoResponse;
 use axum::response::sse::{Event, KeepAlive, Sse};
 use futures_util::Stream;
-use serde::{Deserialize, Serialize};
-use utoipa::ToSchema;
 
 use super::{AppState, Authorized, LAST_EVENT_ID, checked_id, json_error};
 use crate::data_dir::{IdKind, new_id, write_atomic};
@@ -27,30 +25,7 @@ use crate::supervisor::cancel_running;
 /// The last part of a log that `GET /logs` returns, bytes.
 const LOG_TAIL_BYTES: usize = 1024 * 1024;
 
-#[derive(Debug, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
-pub struct NewJob {
-    /// The TOML config, as for `ftcpg train --config` (see GET /api/presets). Model references
-    /// such as `run.healthy_model` name registry models: `models/<name>/policy.nnef.tar`,
-    /// a name, or an id.
-    pub config: String,
-    /// Stop each chunk after this many minutes (resumable).
-    pub max_minutes: Option<f64>,
-    /// Replaces the config's `run.iterations` (`discriminator.epochs` for a discriminator).
-    pub iterations: Option<u64>,
-}
-
-#[derive(Serialize, ToSchema)]
-pub struct Preset {
-    /// The file name without `.toml`.
-    pub name: String,
-    /// What it is for, in one line (from the folder's `presets.toml`).
-    pub description: Option<String>,
-    /// What it trains, when the server can tell: healthy, fault, discriminator, fault_any_leg
-    /// or discriminator_any_leg.
-    pub kind: Option<String>,
-    pub config: String,
-}
+pub use ftcpg_schema::{NewJob, Preset};
 
 /// The config presets this server offers: those its configs folder's `presets.toml` lists,
 /// each complete (`extends` resolved), so that it can be sent back as a job's config.
@@ -68,9 +43,7 @@ pub async fn presets(State(state): State<AppState>) -> Result<Json<Vec<Preset>>,
         files
             .into_iter()
             .map(|p| {
-                let kind = job_spec::parse(&p.config, &lookup)
-                    .ok()
-                    .map(|s| s.kind.as_str().to_owned());
+                let kind = job_spec::parse(&p.config, &lookup).ok().map(|s| s.kind);
                 Preset {
                     name: p.name,
                     description: p.description,
