@@ -9,8 +9,6 @@ pub mod config_file;
 pub mod curriculum;
 pub mod discriminator;
 pub mod estimated;
-pub mod eval;
-pub mod eval_table;
 pub mod export;
 pub mod nn;
 pub mod phase;

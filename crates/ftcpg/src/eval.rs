@@ -4,15 +4,14 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
-use ftcpg_control::{Controller, FtCpg, FtCpgOptions, HealthyCpg, LegStateSource, OpenLoopCpg};
-use ftcpg_cpg::{CpgParams, Modulation};
 use ftcpg_env::VelocityCommand;
-use ftcpg_robot::{Leg, LegState, RobotSpec};
+use ftcpg_eval::{
+    ControllerFactory, ControllerSetup, EvalSpec, FaultOnset, LegStateFrom, SEGMENT_SECONDS,
+    evaluate, trace,
+};
+use ftcpg_robot::{Leg, LegState};
 use ftcpg_sim::TerrainKind;
 use ftcpg_train::checkpoint::write_atomic;
-use ftcpg_train::eval::{EvalSpec, FaultOnset, SEGMENT_SECONDS, evaluate, trace};
-
-use crate::model_dir::{load_network, serves_mirrored};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum ControllerKind {
@@ -109,99 +108,34 @@ pub fn eval(args: &EvalArgs) -> Result<()> {
         bail!("--robots {} is out of range [1, 10000]", args.robots);
     }
     let states = parse_states(&args.states)?;
-    let spec = RobotSpec::go1();
-    let (name, make): (String, Box<dyn Fn() -> Box<dyn Controller> + Sync>) = match args.controller
-    {
-        ControllerKind::Healthy => {
-            let dir = args
+    let setup = match args.controller {
+        ControllerKind::Healthy => ControllerSetup::Healthy {
+            model: args
                 .model
-                .as_ref()
-                .context("--controller healthy needs --model DIR")?;
-            let net = load_network(dir)?;
-            // Check the shape once, up front, with a clear error.
-            HealthyCpg::new(net.clone(), CpgParams::default(), &spec)?;
-            let spec = spec.clone();
-            let make = move || -> Box<dyn Controller> {
-                Box::new(
-                    HealthyCpg::new(net.clone(), CpgParams::default(), &spec)
-                        .expect("checked above"),
-                )
-            };
-            (
-                format!("healthy CPG policy ({})", dir.display()),
-                Box::new(make),
-            )
-        }
-        ControllerKind::FtCpg => {
-            let healthy_dir = args
+                .clone()
+                .context("--controller healthy needs --model DIR")?,
+        },
+        ControllerKind::FtCpg => ControllerSetup::FtCpg {
+            healthy: args
                 .model
-                .as_ref()
-                .context("--controller ft-cpg needs --model DIR (π^h)")?;
-            let fault_dir = args
+                .clone()
+                .context("--controller ft-cpg needs --model DIR (π^h)")?,
+            fault: args
                 .fault_model
-                .as_ref()
-                .context("--controller ft-cpg needs --fault-model DIR (π^f)")?;
-            let source = match (&args.discriminator, args.oracle) {
-                (Some(d), false) => LegStateSource::Discriminator(load_network(d)?),
-                (None, true) => LegStateSource::Oracle,
+                .clone()
+                .context("--controller ft-cpg needs --fault-model DIR (π^f)")?,
+            leg_state: match (&args.discriminator, args.oracle) {
+                (Some(d), false) => LegStateFrom::Discriminator(d.clone()),
+                (None, true) => LegStateFrom::Oracle,
                 _ => bail!("--controller ft-cpg needs --discriminator DIR or --oracle"),
-            };
-            let (healthy, fault) = (load_network(healthy_dir)?, load_network(fault_dir)?);
-            let options = FtCpgOptions {
-                residual: !args.no_residual,
-                fault_cpg: !args.no_fault_cpg,
-                mirrored: serves_mirrored(fault_dir, args.discriminator.as_deref(), args.leg)?,
-            };
-            let build = {
-                let spec = spec.clone();
-                let leg = args.leg;
-                move || {
-                    FtCpg::new(
-                        healthy.clone(),
-                        fault.clone(),
-                        source.clone(),
-                        leg,
-                        options,
-                        CpgParams::default(),
-                        &spec,
-                    )
-                }
-            };
-            let first = build()?;
-            let name = format!(
-                "{}{}{}{} ({}, {})",
-                first.name(),
-                if options.residual {
-                    ""
-                } else {
-                    ", no residual Δq"
-                },
-                if options.fault_cpg {
-                    ""
-                } else {
-                    ", no fault CPG input"
-                },
-                if options.mirrored { ", mirrored" } else { "" },
-                healthy_dir.display(),
-                fault_dir.display()
-            );
-            let make = move || -> Box<dyn Controller> { Box::new(build().expect("checked above")) };
-            (name, Box::new(make))
-        }
-        ControllerKind::OpenLoop => {
-            let make = move || -> Box<dyn Controller> {
-                Box::new(
-                    OpenLoopCpg::new(
-                        CpgParams::default(),
-                        Modulation::uniform(1.85, 1.5, 2.0),
-                        &spec,
-                    )
-                    .expect("defaults are valid"),
-                )
-            };
-            ("open-loop CPG trot".to_owned(), Box::new(make))
-        }
+            },
+            leg: args.leg,
+            residual: !args.no_residual,
+            fault_cpg: !args.no_fault_cpg,
+        },
+        ControllerKind::OpenLoop => ControllerSetup::OpenLoop,
     };
+    let factory = ControllerFactory::new(&setup)?;
     if let Some(at) = args.fault_at
         && !(at.is_finite() && (0.0..3.0 * SEGMENT_SECONDS).contains(&at))
     {
@@ -226,12 +160,12 @@ pub fn eval(args: &EvalArgs) -> Result<()> {
         bail!("--plot draws at most 8 leg states; pick them with --states, e.g. 000,100,110,111");
     }
     let clock = std::time::Instant::now();
-    let report = evaluate(&name, make.as_ref(), &eval_spec)?;
+    let report = evaluate(&factory.name, factory.as_fn(), &eval_spec)?;
     let seconds = clock.elapsed().as_secs_f64();
     if args.json {
         println!("{}", serde_json::to_string(&report)?);
     } else {
-        println!("{}", ftcpg_train::eval_table::markdown(&report));
+        println!("{}", ftcpg_eval::markdown(&report));
         eprintln!("evaluated in {seconds:.1} s");
     }
     if args.update_card {
@@ -251,19 +185,19 @@ pub fn eval(args: &EvalArgs) -> Result<()> {
             report,
             seconds: Some(seconds),
         };
-        let path = crate::model_dir::record_evaluation(dir, entry)?;
+        let path = ftcpg_eval::model_dir::record_evaluation(dir, entry)?;
         eprintln!("recorded in {}", path.display());
     }
     if let Some(path) = &args.plot {
         let mut traces = Vec::new();
         for state in &eval_spec.states {
-            let mut controller = make();
+            let mut controller = factory.make();
             traces.push((
                 state.to_string(),
                 trace(controller.as_mut(), &eval_spec, *state, 0)?,
             ));
         }
-        let title = format!("{name}: leg {}, robot 0", args.leg);
+        let title = format!("{}: leg {}, robot 0", factory.name, args.leg);
         write_atomic(
             path,
             crate::plot::velocity_figure(&title, &traces, 15.0).as_bytes(),

@@ -4,7 +4,6 @@ pub mod bench;
 pub mod bench_train;
 pub mod eval;
 pub mod export;
-pub mod model_dir;
 pub mod plot;
 pub mod replay;
 pub mod serve;

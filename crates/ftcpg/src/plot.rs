@@ -3,7 +3,7 @@
 
 use std::fmt::Write;
 
-use ftcpg_train::eval::TracePoint;
+use ftcpg_eval::TracePoint;
 
 const WIDTH: f32 = 900.0;
 const PANEL: f32 = 190.0;

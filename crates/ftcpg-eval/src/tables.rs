@@ -1,6 +1,6 @@
 //! Tables I and II (and the falls and recovery tables) of an [`EvalReport`] in Markdown.
 
-use crate::eval::{EvalReport, Fall, GroupResult};
+use crate::protocol::{EvalReport, Fall, GroupResult};
 use ftcpg_control::RECOVERY_ERROR;
 
 /// "lo–hi" of a 95 % interval, or "–" for a report from before intervals were recorded.

@@ -1,46 +1,101 @@
-//! Model folders as the command line reads them: the network, the leg its card names, and
-//! the evaluations recorded on it.
+//! Model folders as an evaluation reads them: the network, the leg its card names (and so
+//! which legs its models serve, mirrored or not), and the evaluations recorded on its card.
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result, bail};
 use ftcpg_nn::Network;
 use ftcpg_robot::Leg;
 use ftcpg_schema::files::{CARD_FILE, NNEF_FILE, write_atomic};
 use ftcpg_schema::{Evaluation, ModelCard};
 
-pub fn load_network(dir: &Path) -> Result<Network> {
+/// A model folder that cannot be used as asked.
+#[derive(Debug, thiserror::Error)]
+pub enum ModelDirError {
+    #[error("cannot read {path}: {source}")]
+    Read {
+        path: String,
+        source: std::io::Error,
+    },
+    #[error("cannot write {path}: {source}")]
+    Write {
+        path: String,
+        source: std::io::Error,
+    },
+    #[error("bad model {path}: {reason}")]
+    BadModel { path: String, reason: String },
+    #[error("bad card {path}: {source}")]
+    BadCard {
+        path: String,
+        source: serde_json::Error,
+    },
+    #[error("{path} is missing")]
+    MissingCard { path: String },
+    #[error(
+        "the fault policy is trained for {fault} and the discriminator for {discriminator} ({fault_dir}, {discriminator_dir})"
+    )]
+    LegsDiffer {
+        fault: Leg,
+        discriminator: Leg,
+        fault_dir: String,
+        discriminator_dir: String,
+    },
+    #[error("the models are trained for {trained}: they serve {trained} and, mirrored, {mirror} — not {leg} ({dir})", mirror = trained.mirror())]
+    NotServed { trained: Leg, leg: Leg, dir: String },
+}
+
+fn shown(path: &Path) -> String {
+    path.display().to_string()
+}
+
+pub fn load_network(dir: &Path) -> Result<Network, ModelDirError> {
     let path = dir.join(NNEF_FILE);
-    let bytes = std::fs::read(&path).with_context(|| format!("cannot read {}", path.display()))?;
-    Network::from_nnef(&bytes).with_context(|| format!("bad model {}", path.display()))
+    let bytes = std::fs::read(&path).map_err(|source| ModelDirError::Read {
+        path: shown(&path),
+        source,
+    })?;
+    Network::from_nnef(&bytes).map_err(|e| ModelDirError::BadModel {
+        path: shown(&path),
+        reason: e.to_string(),
+    })
 }
 
 /// A model folder's card, or none if it has no card.
-fn read_card(dir: &Path) -> Result<Option<ModelCard>> {
+pub fn read_card(dir: &Path) -> Result<Option<ModelCard>, ModelDirError> {
     let path = dir.join(CARD_FILE);
     let bytes = match std::fs::read(&path) {
         Ok(bytes) => bytes,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
-        Err(e) => return Err(e).with_context(|| format!("cannot read {}", path.display())),
+        Err(source) => {
+            return Err(ModelDirError::Read {
+                path: shown(&path),
+                source,
+            });
+        }
     };
-    let card =
-        ModelCard::from_json(&bytes).with_context(|| format!("bad card {}", path.display()))?;
-    Ok(Some(card))
+    ModelCard::from_json(&bytes)
+        .map(Some)
+        .map_err(|source| ModelDirError::BadCard {
+            path: shown(&path),
+            source,
+        })
 }
 
 /// The leg a model folder's card says it was trained for (none without a card or a leg).
-fn trained_leg(dir: &Path) -> Result<Option<Leg>> {
+fn trained_leg(dir: &Path) -> Result<Option<Leg>, ModelDirError> {
     Ok(read_card(dir)?.and_then(|card| card.leg))
 }
 
 /// Adds `evaluation` to the card's, replacing one of the same command; returns the card's
 /// path.
-pub fn record_evaluation(dir: &Path, evaluation: Evaluation) -> Result<PathBuf> {
+pub fn record_evaluation(dir: &Path, evaluation: Evaluation) -> Result<PathBuf, ModelDirError> {
     let path = dir.join(CARD_FILE);
-    let mut card = read_card(dir)?.with_context(|| format!("{} is missing", path.display()))?;
+    let mut card =
+        read_card(dir)?.ok_or_else(|| ModelDirError::MissingCard { path: shown(&path) })?;
     card.record_evaluation(evaluation);
-    write_atomic(&path, card.to_json().as_bytes())
-        .with_context(|| format!("cannot write {}", path.display()))?;
+    write_atomic(&path, card.to_json().as_bytes()).map_err(|source| ModelDirError::Write {
+        path: shown(&path),
+        source,
+    })?;
     Ok(path)
 }
 
@@ -51,15 +106,18 @@ pub fn serves_mirrored(
     fault_dir: &Path,
     discriminator_dir: Option<&Path>,
     leg: Leg,
-) -> Result<bool> {
+) -> Result<bool, ModelDirError> {
     let fault = trained_leg(fault_dir)?;
     let discriminator = discriminator_dir.map(trained_leg).transpose()?.flatten();
     let trained = match (fault, discriminator) {
-        (Some(f), Some(d)) if f != d => bail!(
-            "the fault policy is trained for {f} and the discriminator for {d} ({}, {})",
-            fault_dir.display(),
-            discriminator_dir.map_or_else(String::new, |d| d.display().to_string())
-        ),
+        (Some(f), Some(d)) if f != d => {
+            return Err(ModelDirError::LegsDiffer {
+                fault: f,
+                discriminator: d,
+                fault_dir: shown(fault_dir),
+                discriminator_dir: discriminator_dir.map_or_else(String::new, shown),
+            });
+        }
         (Some(l), _) | (None, Some(l)) => l,
         (None, None) => return Ok(false),
     };
@@ -68,12 +126,11 @@ pub fn serves_mirrored(
     } else if leg == trained.mirror() {
         Ok(true)
     } else {
-        bail!(
-            "the models are trained for {trained}: they serve {trained} and, mirrored, {} — \
-             not {leg} ({})",
-            trained.mirror(),
-            fault_dir.display()
-        )
+        Err(ModelDirError::NotServed {
+            trained,
+            leg,
+            dir: shown(fault_dir),
+        })
     }
 }
 
@@ -124,12 +181,12 @@ mod tests {
         assert!(!serves_mirrored(legless.path(), Some(bare.path()), Leg::HindLeft).unwrap());
         let bad = folder(Some(&card(Some("XX"))));
         let err = serves_mirrored(bad.path(), None, Leg::FrontLeft).unwrap_err();
-        assert!(format!("{err:#}").contains("XX"), "{err:#}");
+        assert!(err.to_string().contains("XX"), "{err}");
         let corrupt = folder(Some("{"));
         assert!(serves_mirrored(corrupt.path(), None, Leg::FrontLeft).is_err());
         let not_a_card = folder(Some(r#"{"leg": "FL"}"#));
         let err = serves_mirrored(not_a_card.path(), None, Leg::FrontLeft).unwrap_err();
-        assert!(format!("{err:#}").contains("missing field"), "{err:#}");
+        assert!(err.to_string().contains("missing field"), "{err}");
     }
 
     #[test]

@@ -1,0 +1,221 @@
+//! The controllers an evaluation runs, built from model folders: one per robot, each a fresh
+//! instance of the same networks.
+
+use std::path::PathBuf;
+
+use ftcpg_control::{
+    ControlError, Controller, FtCpg, FtCpgOptions, HealthyCpg, LegStateSource, OpenLoopCpg,
+};
+use ftcpg_cpg::{CpgParams, Modulation};
+use ftcpg_robot::{Leg, RobotSpec};
+
+use crate::model_dir::{ModelDirError, load_network, serves_mirrored};
+
+/// Where FT-CPG's leg-state estimate comes from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LegStateFrom {
+    /// A discriminator's model folder.
+    Discriminator(PathBuf),
+    /// The true leg state (diagnosis).
+    Oracle,
+}
+
+/// The controller to evaluate, as model folders name it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ControllerSetup {
+    /// π^h driving the CPG.
+    Healthy { model: PathBuf },
+    /// FT-CPG: π^h and π^f, masked by the leg-state estimate, guarding `leg` (through the
+    /// mirror when the models were trained for the other side's leg).
+    FtCpg {
+        healthy: PathBuf,
+        fault: PathBuf,
+        leg_state: LegStateFrom,
+        leg: Leg,
+        /// The paper's ablations: π^f's residual joint positions and CPG offsets.
+        residual: bool,
+        fault_cpg: bool,
+    },
+    /// The CPG with the `ftcpg walk` defaults; ignores commands.
+    OpenLoop,
+}
+
+/// Why a controller could not be built.
+#[derive(Debug, thiserror::Error)]
+pub enum FactoryError {
+    #[error(transparent)]
+    ModelDir(#[from] ModelDirError),
+    #[error(transparent)]
+    Control(#[from] ControlError),
+}
+
+/// Makes the controllers of one evaluation; the first is built (and its models checked) up
+/// front, so a wrong model is an error here, not a panic in a worker.
+pub struct ControllerFactory {
+    /// What the tables call it: the controller, its ablations and its model folders.
+    pub name: String,
+    make: Box<dyn Fn() -> Box<dyn Controller> + Sync>,
+}
+
+impl std::fmt::Debug for ControllerFactory {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ControllerFactory")
+            .field("name", &self.name)
+            .finish_non_exhaustive()
+    }
+}
+
+impl ControllerFactory {
+    pub fn new(setup: &ControllerSetup) -> Result<Self, FactoryError> {
+        let spec = RobotSpec::go1();
+        match setup {
+            ControllerSetup::Healthy { model } => {
+                let net = load_network(model)?;
+                HealthyCpg::new(net.clone(), CpgParams::default(), &spec)?;
+                Ok(Self {
+                    name: format!("healthy CPG policy ({})", model.display()),
+                    make: Box::new(move || {
+                        Box::new(
+                            HealthyCpg::new(net.clone(), CpgParams::default(), &spec)
+                                .expect("checked above"),
+                        )
+                    }),
+                })
+            }
+            ControllerSetup::FtCpg {
+                healthy: healthy_dir,
+                fault: fault_dir,
+                leg_state,
+                leg,
+                residual,
+                fault_cpg,
+            } => {
+                let (source, discriminator_dir) = match leg_state {
+                    LegStateFrom::Discriminator(d) => {
+                        (LegStateSource::Discriminator(load_network(d)?), Some(d))
+                    }
+                    LegStateFrom::Oracle => (LegStateSource::Oracle, None),
+                };
+                let (healthy, fault) = (load_network(healthy_dir)?, load_network(fault_dir)?);
+                let options = FtCpgOptions {
+                    residual: *residual,
+                    fault_cpg: *fault_cpg,
+                    mirrored: serves_mirrored(
+                        fault_dir,
+                        discriminator_dir.map(PathBuf::as_path),
+                        *leg,
+                    )?,
+                };
+                let leg = *leg;
+                let build = move || {
+                    FtCpg::new(
+                        healthy.clone(),
+                        fault.clone(),
+                        source.clone(),
+                        leg,
+                        options,
+                        CpgParams::default(),
+                        &spec,
+                    )
+                };
+                let first = build()?;
+                let name = format!(
+                    "{}{}{}{} ({}, {})",
+                    first.name(),
+                    if options.residual {
+                        ""
+                    } else {
+                        ", no residual Δq"
+                    },
+                    if options.fault_cpg {
+                        ""
+                    } else {
+                        ", no fault CPG input"
+                    },
+                    if options.mirrored { ", mirrored" } else { "" },
+                    healthy_dir.display(),
+                    fault_dir.display()
+                );
+                Ok(Self {
+                    name,
+                    make: Box::new(move || Box::new(build().expect("checked above"))),
+                })
+            }
+            ControllerSetup::OpenLoop => Ok(Self {
+                name: "open-loop CPG trot".to_owned(),
+                make: Box::new(move || {
+                    Box::new(
+                        OpenLoopCpg::new(
+                            CpgParams::default(),
+                            Modulation::uniform(1.85, 1.5, 2.0),
+                            &spec,
+                        )
+                        .expect("defaults are valid"),
+                    )
+                }),
+            }),
+        }
+    }
+
+    /// A fresh controller.
+    pub fn make(&self) -> Box<dyn Controller> {
+        (self.make)()
+    }
+
+    /// The factory as [`crate::evaluate`] takes it.
+    pub fn as_fn(&self) -> &(dyn Fn() -> Box<dyn Controller> + Sync) {
+        self.make.as_ref()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn shipped(name: &str) -> PathBuf {
+        PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../models")).join(name)
+    }
+
+    #[test]
+    fn shipped_models_make_their_controllers_and_the_name_says_how() {
+        let ft = |leg, residual| ControllerSetup::FtCpg {
+            healthy: shipped("healthy"),
+            fault: shipped("fault_FL"),
+            leg_state: LegStateFrom::Discriminator(shipped("discriminator_FL")),
+            leg,
+            residual,
+            fault_cpg: true,
+        };
+        let direct = ControllerFactory::new(&ft(Leg::FrontLeft, true)).unwrap();
+        assert!(!direct.name.contains("mirrored"), "{}", direct.name);
+        let mirrored = ControllerFactory::new(&ft(Leg::FrontRight, false)).unwrap();
+        assert!(
+            mirrored.name.contains("mirrored") && mirrored.name.contains("no residual"),
+            "{}",
+            mirrored.name
+        );
+        let e = ControllerFactory::new(&ft(Leg::HindLeft, true)).unwrap_err();
+        assert!(e.to_string().contains("not HL"), "{e}");
+        let healthy = ControllerFactory::new(&ControllerSetup::Healthy {
+            model: shipped("healthy"),
+        })
+        .unwrap();
+        assert!(
+            healthy.name.starts_with("healthy CPG policy"),
+            "{}",
+            healthy.name
+        );
+        healthy.make();
+        // π^h where π^f should be: its shape is refused up front.
+        let wrong = ControllerSetup::FtCpg {
+            healthy: shipped("healthy"),
+            fault: shipped("healthy"),
+            leg_state: LegStateFrom::Oracle,
+            leg: Leg::FrontLeft,
+            residual: true,
+            fault_cpg: true,
+        };
+        let e = ControllerFactory::new(&wrong).unwrap_err();
+        assert!(e.to_string().contains("fault policy"), "{e}");
+    }
+}
