@@ -117,8 +117,8 @@ fn the_encoder_learns_which_joint_state_a_feature_encodes() {
 
 #[test]
 fn a_discriminator_run_trains_resumes_and_refuses_bad_policies() {
-    let root = std::env::temp_dir().join(format!("ftcpg-discriminator-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&root);
+    let tmp = tempfile::tempdir().unwrap();
+    let root = tmp.path().join("ftcpg-discriminator");
     std::fs::create_dir_all(&root).unwrap();
     let (healthy, fault) = (root.join("healthy.nnef.tar"), root.join("fault.nnef.tar"));
     std::fs::write(&healthy, policy(73, 12)).unwrap();
@@ -155,13 +155,12 @@ fn a_discriminator_run_trains_resumes_and_refuses_bad_policies() {
     std::fs::write(dir.join(DISCRIMINATOR_CHECKPOINT_FILE), b"not a checkpoint").unwrap();
     let corrupt = DiscriminatorRun::resume(&dir).unwrap_err();
     assert!(corrupt.to_string().contains("corrupt"), "{corrupt}");
-    std::fs::remove_dir_all(&root).unwrap();
 }
 
 #[test]
 fn a_discriminator_for_any_leg_labels_all_twelve_joints() {
-    let root = std::env::temp_dir().join(format!("ftcpg-any-leg-disc-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&root);
+    let tmp = tempfile::tempdir().unwrap();
+    let root = tmp.path().join("ftcpg-any-leg-disc");
     std::fs::create_dir_all(&root).unwrap();
     let (healthy, fault) = (root.join("healthy.nnef.tar"), root.join("fault.nnef.tar"));
     std::fs::write(&healthy, policy(73, 12)).unwrap();
@@ -208,5 +207,4 @@ fn a_discriminator_for_any_leg_labels_all_twelve_joints() {
     let report = run.state.report.clone().unwrap();
     assert_eq!(report.settled_joint_accuracy.len(), 12);
     assert_eq!(report.confusion.len(), 27);
-    std::fs::remove_dir_all(&root).unwrap();
 }

@@ -192,8 +192,8 @@ fn config(healthy: &Path, discriminator: Option<&Path>) -> TrainConfig {
 
 #[test]
 fn a_run_keeps_its_discriminator_and_refuses_a_wrong_one() {
-    let root = std::env::temp_dir().join(format!("ftcpg-estimated-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&root);
+    let tmp = tempfile::tempdir().unwrap();
+    let root = tmp.path().join("ftcpg-estimated");
     std::fs::create_dir_all(&root).unwrap();
     let healthy = root.join("healthy.nnef.tar");
     std::fs::write(&healthy, network(73, 0.005, vec![0.1; 12])).unwrap();
@@ -248,5 +248,4 @@ fn a_run_keeps_its_discriminator_and_refuses_a_wrong_one() {
             share: 0.5
         })
     );
-    std::fs::remove_dir_all(&root).unwrap();
 }

@@ -29,8 +29,8 @@ fn config(healthy_model: &Path) -> TrainConfig {
 
 #[test]
 fn the_fault_policy_trains_on_a_frozen_healthy_policy() {
-    let root = std::env::temp_dir().join(format!("ftcpg-fault-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&root);
+    let tmp = tempfile::tempdir().unwrap();
+    let root = tmp.path().join("ftcpg-fault");
     std::fs::create_dir_all(&root).unwrap();
 
     let wrong = root.join("wrong.nnef.tar");
@@ -63,13 +63,12 @@ fn the_fault_policy_trains_on_a_frozen_healthy_policy() {
     resumed.config.run.iterations = 3;
     resumed.train(None, &stop, |_, _| {}).unwrap();
     assert_eq!(resumed.ppo.iteration, 3);
-    std::fs::remove_dir_all(&root).unwrap();
 }
 
 #[test]
 fn a_resumed_run_takes_a_curriculum_and_keeps_its_counts() {
-    let root = std::env::temp_dir().join(format!("ftcpg-curriculum-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&root);
+    let tmp = tempfile::tempdir().unwrap();
+    let root = tmp.path().join("ftcpg-curriculum");
     std::fs::create_dir_all(&root).unwrap();
     let healthy = root.join("healthy.nnef.tar");
     std::fs::write(&healthy, policy(73, 12)).unwrap();
@@ -114,13 +113,12 @@ fn a_resumed_run_takes_a_curriculum_and_keeps_its_counts() {
     std::fs::write(dir.join(CURRICULUM_FILE), "{\"episodes\": [1]}").unwrap();
     let err = Run::resume(&dir).unwrap_err().to_string();
     assert!(err.contains(CURRICULUM_FILE), "{err}");
-    std::fs::remove_dir_all(&root).unwrap();
 }
 
 #[test]
 fn a_fault_policy_for_any_leg_sees_the_whole_robot_and_every_leg_fails() {
-    let root = std::env::temp_dir().join(format!("ftcpg-any-leg-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&root);
+    let tmp = tempfile::tempdir().unwrap();
+    let root = tmp.path().join("ftcpg-any-leg");
     std::fs::create_dir_all(&root).unwrap();
     let healthy = root.join("healthy.nnef.tar");
     std::fs::write(&healthy, policy(73, 12)).unwrap();
@@ -156,5 +154,4 @@ fn a_fault_policy_for_any_leg_sees_the_whole_robot_and_every_leg_fails() {
     estimated.estimated_leg_state = Some(toml::from_str("discriminator = \"d.nnef.tar\"").unwrap());
     let err = estimated.validate().unwrap_err().to_string();
     assert!(err.contains("any_leg"), "{err}");
-    std::fs::remove_dir_all(&root).unwrap();
 }

@@ -18,8 +18,8 @@ fn tiny_config() -> TrainConfig {
 
 #[test]
 fn a_run_saves_resumes_and_refuses_corrupt_checkpoints() {
-    let dir = std::env::temp_dir().join(format!("ftcpg-run-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("ftcpg-run");
     let stop = AtomicBool::new(false);
     let mut run = Run::start(tiny_config(), &dir).unwrap();
     assert_eq!(
@@ -53,13 +53,12 @@ fn a_run_saves_resumes_and_refuses_corrupt_checkpoints() {
     std::fs::write(&path, &bytes[..bytes.len() / 2]).unwrap();
     let err = Checkpoint::load(&path).unwrap_err().to_string();
     assert!(err.contains("corrupt"), "{err}");
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn a_resumed_run_fine_tunes_with_an_amended_step_size() {
-    let dir = std::env::temp_dir().join(format!("ftcpg-fine-tune-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("ftcpg-fine-tune");
     let stop = AtomicBool::new(false);
     let mut run = Run::start(tiny_config(), &dir).unwrap();
     run.train(None, &stop, |_, _| {}).unwrap();
@@ -108,13 +107,12 @@ fn a_resumed_run_fine_tunes_with_an_amended_step_size() {
         Run::resume(&dir).unwrap().ppo.critic_learning_rate,
         Some(1e-4)
     );
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn a_resumed_run_may_collect_more_samples_per_iteration() {
-    let dir = std::env::temp_dir().join(format!("ftcpg-bigger-batch-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("ftcpg-bigger-batch");
     let stop = AtomicBool::new(false);
     let mut run = Run::start(tiny_config(), &dir).unwrap();
     run.train(None, &stop, |_, _| {}).unwrap();
@@ -134,5 +132,4 @@ fn a_resumed_run_may_collect_more_samples_per_iteration() {
     let again = Run::resume(&dir).unwrap();
     assert_eq!(again.config.run.num_envs, 8);
     assert_eq!(again.ppo.config.steps_per_env, 16);
-    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -22,7 +22,8 @@ fn ftcpg(args: &[&str]) -> (i32, String) {
 
 #[test]
 fn bad_configs_models_and_states_are_named() {
-    let dir = std::env::temp_dir().join(format!("ftcpg-cli-{}", std::process::id()));
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("ftcpg-cli");
     std::fs::create_dir_all(&dir).unwrap();
     let bad = dir.join("bad.toml");
     std::fs::write(&bad, "[ppo]\nlearnin_rate = 0.1\n").unwrap();
@@ -121,13 +122,12 @@ fn bad_configs_models_and_states_are_named() {
     assert_eq!(code, 0);
     let report: ftcpg_schema::EvalReport = serde_json::from_str(out.trim()).unwrap();
     assert_eq!(report.robots_per_state, 2);
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn an_export_averages_snapshots_of_its_run_and_names_a_bad_one() {
-    let dir = std::env::temp_dir().join(format!("ftcpg-cli-average-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("ftcpg-cli-average");
     std::fs::create_dir_all(&dir).unwrap();
     let config = dir.join("tiny.toml");
     std::fs::write(
@@ -194,7 +194,6 @@ fn an_export_averages_snapshots_of_its_run_and_names_a_bad_one() {
         "{err}"
     );
     assert!(!elsewhere.exists(), "a failed export writes nothing");
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 /// The shipped folders' policy.json is what `ftcpg interface` writes from their cards today,
@@ -230,8 +229,8 @@ fn the_shipped_policy_json_files_are_what_ftcpg_interface_writes() {
 
 #[test]
 fn a_fault_policy_for_any_leg_exports_as_such_and_serves_every_leg_unmirrored() {
-    let dir = std::env::temp_dir().join(format!("ftcpg-cli-any-leg-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("ftcpg-cli-any-leg");
     std::fs::create_dir_all(&dir).unwrap();
     let healthy = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/healthy");
     let config = dir.join("any.toml");
@@ -339,15 +338,14 @@ fn a_fault_policy_for_any_leg_exports_as_such_and_serves_every_leg_unmirrored() 
             && !err.contains("panicked"),
         "{err}"
     );
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn a_discriminator_checkpoint_of_an_older_format_is_refused_by_its_version() {
     // Format 1 (reports with 3 per-joint accuracies) is no longer read: its run must say so,
     // not fail as an unreadable file.
-    let dir = std::env::temp_dir().join(format!("ftcpg-cli-old-format-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("ftcpg-cli-old-format");
     std::fs::create_dir_all(&dir).unwrap();
     let mut bytes = 1u32.to_le_bytes().to_vec();
     bytes.extend_from_slice(&[0xff; 64]);
@@ -364,12 +362,12 @@ fn a_discriminator_checkpoint_of_an_older_format_is_refused_by_its_version() {
         err.contains("format version 1 (this build reads 2)") && !err.contains("panicked"),
         "{err}"
     );
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn bench_train_measures_a_phase_two_config_with_its_frozen_healthy_policy() {
-    let dir = std::env::temp_dir().join(format!("ftcpg-bench-train-{}", std::process::id()));
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("ftcpg-bench-train");
     std::fs::create_dir_all(&dir).unwrap();
     let healthy = concat!(
         env!("CARGO_MANIFEST_DIR"),
@@ -403,5 +401,4 @@ fn bench_train_measures_a_phase_two_config_with_its_frozen_healthy_policy() {
     let (code, err) = ftcpg(&["bench", "train", "--config", missing.to_str().unwrap()]);
     assert_ne!(code, 0);
     assert!(err.contains("healthy_model"), "{err}");
-    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -90,7 +90,8 @@ fn json_has_the_documented_fields() {
 
 #[test]
 fn csv_has_one_row_per_step_and_a_column_per_signal() {
-    let path = std::env::temp_dir().join(format!("ftcpg-walk-{}.csv", std::process::id()));
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("ftcpg-walk.csv");
     let (code, _, err) = ftcpg(&[
         "walk",
         "--seconds",
@@ -102,7 +103,6 @@ fn csv_has_one_row_per_step_and_a_column_per_signal() {
     ]);
     assert_eq!(code, 0, "{err}");
     let text = std::fs::read_to_string(&path).unwrap();
-    std::fs::remove_file(&path).unwrap();
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(lines.len(), 1 + 100);
     let header: Vec<&str> = lines[0].split(',').collect();
