@@ -70,14 +70,6 @@ impl ModelKind {
         matches!(self, ModelKind::Fault | ModelKind::Discriminator)
     }
 
-    /// Whether the network is a leg-state discriminator (of one leg or any).
-    pub fn is_discriminator(self) -> bool {
-        matches!(
-            self,
-            ModelKind::Discriminator | ModelKind::DiscriminatorAnyLeg
-        )
-    }
-
     pub fn as_str(self) -> &'static str {
         match self {
             ModelKind::Healthy => "healthy",
