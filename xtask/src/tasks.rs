@@ -8,6 +8,7 @@ use anyhow::{Context, Result, bail};
 /// Crates that the browser runs: they must build for wasm32 and obey the wasm clippy rules.
 pub const WASM_SAFE: &[&str] = &[
     "ftcpg-robot",
+    "ftcpg-rand",
     "ftcpg-schema",
     "ftcpg-cpg",
     "ftcpg-sim",

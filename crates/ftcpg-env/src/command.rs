@@ -1,6 +1,6 @@
 //! Velocity commands: the paper's training ranges and sampling.
 
-use ftcpg_sim::SplitMix64;
+use ftcpg_rand::SplitMix64;
 use serde::{Deserialize, Serialize};
 
 /// Body-frame velocity command.

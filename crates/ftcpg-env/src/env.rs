@@ -1,10 +1,11 @@
 //! One FT-CPG environment: a simulated Go1 driven through the CPG by policy actions.
 
 use ftcpg_cpg::Oscillators;
+use ftcpg_rand::SplitMix64;
 use ftcpg_robot::{
     JointHealth, JointId, JointKind, Leg, LegState, NUM_JOINTS, NUM_LEGS, RobotSpec,
 };
-use ftcpg_sim::{Simulation, SplitMix64};
+use ftcpg_sim::Simulation;
 
 use crate::actuator::CpgActuator;
 use crate::command::VelocityCommand;

@@ -1,8 +1,8 @@
 //! Faults that strike mid-episode (beyond the paper, whose phase 2 draws the leg state at the
 //! start): a share of phase-2 episodes walk healthy, then get the leg state they drew.
 
+use ftcpg_rand::SplitMix64;
 use ftcpg_robot::{Leg, LegState};
-use ftcpg_sim::SplitMix64;
 use serde::{Deserialize, Serialize};
 
 use crate::config_error::EnvConfigError;

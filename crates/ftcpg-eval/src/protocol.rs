@@ -4,8 +4,9 @@
 
 use ftcpg_control::{ControlError, Controller, RecoveryClock};
 use ftcpg_env::VelocityCommand;
+use ftcpg_rand::SplitMix64;
 use ftcpg_robot::{JointId, JointKind, Leg, LegState, RobotSpec};
-use ftcpg_sim::{SimConfig, Simulation, SplitMix64, TerrainKind};
+use ftcpg_sim::{SimConfig, Simulation, TerrainKind};
 use rayon::prelude::*;
 use serde::Serialize;
 

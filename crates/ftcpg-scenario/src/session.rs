@@ -10,8 +10,9 @@ use std::collections::HashMap;
 use ftcpg_control::{Controller, FtCpg, HealthyCpg, OpenLoopCpg};
 use ftcpg_cpg::CpgParams;
 use ftcpg_env::VelocityCommand;
+use ftcpg_rand::SplitMix64;
 use ftcpg_robot::{JointHealth, JointId, JointKind, Leg, LegState, NUM_JOINTS, RobotSpec};
-use ftcpg_sim::{LivePhysics, SimConfig, Simulation, SplitMix64, TerrainKind};
+use ftcpg_sim::{LivePhysics, SimConfig, Simulation, TerrainKind};
 
 use crate::format::{Event, Input, ModelRole, SCENARIO_VERSION, Scenario};
 use crate::model_ref::ModelRef;

@@ -234,7 +234,7 @@ fn bad_links_and_files_say_what_is_wrong() {
 
 #[test]
 fn commands_and_lab_settings_keep_their_bits_through_json() {
-    let mut rng = ftcpg_sim::SplitMix64::new(3);
+    let mut rng = ftcpg_rand::SplitMix64::new(3);
     for _ in 0..2000 {
         let v = f32::from_bits(rng.next_u64() as u32 & 0x3fff_ffff)
             * if rng.below(2) == 0 { 1.0 } else { -1.0 };

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use axum::body::Body;
 use axum::http::{Request, StatusCode, header};
 use ftcpg_server::{Server, ServerOptions, router};
+use ftcpg_train::config::TrainConfig;
 use http_body_util::BodyExt;
 use serde_json::Value;
 use tower::ServiceExt;
@@ -613,8 +614,7 @@ async fn deleting_needs_the_token_and_removes_the_files() {
 }
 
 fn tiny_config() -> String {
-    "[run]\nname = \"tiny\"\nnum_envs = 2\niterations = 2\n[ppo]\nhidden = [8]\nsteps_per_env = 4\n"
-        .into()
+    TrainConfig::smoke("tiny").to_toml()
 }
 
 #[tokio::test]

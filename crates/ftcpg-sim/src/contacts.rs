@@ -167,7 +167,7 @@ mod tests {
     use rapier3d::parry::utils::Array2;
 
     use super::*;
-    use crate::rng::SplitMix64;
+    use ftcpg_rand::SplitMix64;
 
     const PREDICTION: Real = 0.02;
 

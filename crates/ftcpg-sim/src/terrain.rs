@@ -4,7 +4,7 @@ use rapier3d::parry::utils::Array2;
 use rapier3d::prelude::*;
 
 use crate::config::TerrainKind;
-use crate::rng::SplitMix64;
+use ftcpg_rand::SplitMix64;
 
 /// Side of the square terrain patch, m. A 20 s episode at 0.5 m/s covers 10 m.
 const EXTENT: f32 = 30.0;

@@ -97,7 +97,7 @@ mod tests {
         assert_eq!(next.curriculum.unwrap().start_iteration, 7);
 
         amended.ppo.learning_rate = 5e-6;
-        amended.ppo.schedule = crate::ppo::Schedule::Fixed;
+        amended.ppo.schedule = ftcpg_learn::ppo::Schedule::Fixed;
         amended.ppo.desired_kl = 0.002;
         assert_eq!(stored.amend(&amended).unwrap().ppo, amended.ppo);
 

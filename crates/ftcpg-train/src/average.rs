@@ -6,8 +6,8 @@
 //! then the weights, biases and log-stds are averaged uniformly. Everything else — config,
 //! normaliser, optimiser state, iteration counters — is the last snapshot's.
 
-use crate::nn::{Mlp, Normalizer};
-use crate::ppo::Ppo;
+use ftcpg_learn::nn::{Mlp, Normalizer};
+use ftcpg_learn::ppo::Ppo;
 
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum AverageError {
@@ -91,8 +91,8 @@ fn reexpress(mlp: &Mlp, from: &Normalizer, to: &Normalizer) -> Vec<f32> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ppo::PpoConfig;
-    use ftcpg_sim::SplitMix64;
+    use ftcpg_learn::ppo::PpoConfig;
+    use ftcpg_rand::SplitMix64;
 
     fn snapshot(seed: u64, offset: f32, spread: f32) -> Ppo {
         let mut ppo = Ppo::new(

@@ -4,7 +4,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::ppo::Ppo;
+use ftcpg_learn::ppo::Ppo;
 
 const FORMAT_VERSION: u32 = 1;
 

@@ -9,7 +9,7 @@ pub use crate::config_error::ConfigError;
 use crate::config_error::one_line;
 use crate::curriculum::CurriculumConfig;
 use crate::estimated::EstimatedLegStateConfig;
-use crate::ppo::PpoConfig;
+use ftcpg_learn::ppo::PpoConfig;
 
 /// How long and how wide to train, and where progress is saved.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -3,7 +3,7 @@
 
 use ftcpg_env::EnvConfigError;
 
-use crate::ppo::PpoConfigError;
+use ftcpg_learn::ppo::PpoConfigError;
 
 /// Why a config was refused.
 #[derive(Debug, thiserror::Error)]

@@ -2,9 +2,9 @@
 
 use ftcpg_nn::{DenseLayer, EncoderWeights, LayerNormWeights, MlpWeights};
 
-use crate::nn::encoder::Part;
-use crate::nn::{Encoder, Mlp, Normalizer, normalizer};
-use crate::ppo::Ppo;
+use ftcpg_learn::nn::encoder::Part;
+use ftcpg_learn::nn::{Encoder, Mlp, Normalizer, normalizer};
+use ftcpg_learn::ppo::Ppo;
 
 /// An MLP and the normaliser in front of it as plain weights.
 pub fn mlp_weights(mlp: &Mlp, norm: &Normalizer) -> MlpWeights {
@@ -72,8 +72,8 @@ pub fn encoder_weights(encoder: &Encoder, norm: &Normalizer) -> EncoderWeights {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ppo::PpoConfig;
-    use ftcpg_sim::SplitMix64;
+    use ftcpg_learn::ppo::PpoConfig;
+    use ftcpg_rand::SplitMix64;
 
     #[test]
     fn the_interpreter_runs_the_exported_policy_like_the_trainer() {
@@ -111,7 +111,7 @@ mod tests {
 
     #[test]
     fn the_interpreter_runs_the_exported_discriminator_like_the_trainer() {
-        use crate::nn::{Encoder, EncoderShape};
+        use ftcpg_learn::nn::{Encoder, EncoderShape};
         let shape = EncoderShape {
             steps: 10,
             features: 73,

@@ -1,4 +1,4 @@
-//! Training for FT-CPG: hand-written layers with analytic gradients, Adam, PPO, checkpoints.
+//! Training runs for FT-CPG: the two phases, the leg-state curriculum, the discriminator, configs, checkpoints and export.
 
 pub mod amend;
 pub mod average;
@@ -10,8 +10,7 @@ pub mod curriculum;
 pub mod discriminator;
 pub mod estimated;
 pub mod export;
-pub mod nn;
 pub mod phase;
 pub mod phase_error;
-pub mod ppo;
 pub mod runner;
+pub mod smoke;

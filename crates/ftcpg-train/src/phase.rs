@@ -11,7 +11,7 @@ use rayon::prelude::*;
 use crate::config::TrainConfig;
 use crate::curriculum::LegStateCurriculum;
 use crate::estimated::LegStateEstimates;
-use crate::ppo::VecEnvironment;
+use ftcpg_learn::ppo::VecEnvironment;
 
 /// A phase-2 run's own copy of the frozen π^h.
 pub const HEALTHY_POLICY_FILE: &str = "healthy_policy.nnef.tar";

@@ -15,7 +15,7 @@ use crate::config::TrainConfig;
 use crate::curriculum::LegStateCurriculum;
 use crate::estimated::{DISCRIMINATOR_FILE, load_discriminator, read_discriminator};
 use crate::phase::{FaultPhaseEnv, HEALTHY_POLICY_FILE, Phase, load_healthy_policy};
-use crate::ppo::{IterationStats, Ppo, VecEnvironment};
+use ftcpg_learn::ppo::{IterationStats, Ppo, VecEnvironment};
 
 pub use ftcpg_schema::files::{
     CHECKPOINT_FILE, COMMANDS_FILE, CONFIG_FILE, CURRICULUM_FILE, METRICS_FILE,

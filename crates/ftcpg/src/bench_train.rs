@@ -5,9 +5,9 @@ use std::path::PathBuf;
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use ftcpg_env::VecEnv;
+use ftcpg_learn::ppo::{Ppo, VecEnvironment};
 use ftcpg_train::config::TrainConfig;
 use ftcpg_train::phase::{FaultPhaseEnv, Phase, load_healthy_policy};
-use ftcpg_train::ppo::{Ppo, VecEnvironment};
 use serde::Serialize;
 
 #[derive(Args, Debug, Clone)]

@@ -7,12 +7,12 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
+use ftcpg_learn::ppo::IterationStats;
 use ftcpg_train::config::TrainConfig;
 use ftcpg_train::config_file::read_config;
 use ftcpg_train::discriminator::{
     DISCRIMINATOR_CHECKPOINT_FILE, DiscriminatorConfig, DiscriminatorRun,
 };
-use ftcpg_train::ppo::IterationStats;
 use ftcpg_train::runner::{COMMANDS_FILE, Run, StopReason};
 
 #[derive(Args, Debug)]

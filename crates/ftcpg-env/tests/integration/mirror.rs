@@ -4,9 +4,10 @@
 use ftcpg_cpg::{CpgParams, Oscillators, foot_targets, joint_targets};
 use ftcpg_env::VelocityCommand;
 use ftcpg_env::mirror::{mirror_command, mirror_joints, mirror_oscillators, mirror_sensors};
+use ftcpg_rand::SplitMix64;
 use ftcpg_robot::{Leg, RobotSpec};
 use ftcpg_sim::reference::reference_trot;
-use ftcpg_sim::{SimConfig, Simulation, SplitMix64};
+use ftcpg_sim::{SimConfig, Simulation};
 
 fn close(a: &[f32], b: &[f32], tol: f32, what: &str) {
     for (i, (x, y)) in a.iter().zip(b).enumerate() {

@@ -6,8 +6,8 @@ use ftcpg_control::{DISCRIMINATOR_HISTORY, FtCpgOptions, masked_fault_action};
 use ftcpg_env::layout::{FAULT_ACTION_DIM, HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM};
 use ftcpg_env::{EnvConfig, EnvConfigError, FaultSampling, LocomotionEnv};
 use ftcpg_nn::Network;
+use ftcpg_rand::SplitMix64;
 use ftcpg_robot::{Leg, LegState, NUM_JOINTS, RobotHealth};
-use ftcpg_sim::SplitMix64;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 

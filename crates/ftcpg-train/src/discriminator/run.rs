@@ -9,8 +9,8 @@ use std::time::Instant;
 use ftcpg_control::DISCRIMINATOR_HISTORY;
 use ftcpg_env::FaultSampling;
 use ftcpg_env::layout::HEALTHY_OBS_DIM;
+use ftcpg_rand::SplitMix64;
 use ftcpg_robot::{Leg, NUM_JOINTS};
-use ftcpg_sim::SplitMix64;
 use serde::{Deserialize, Serialize};
 
 use super::config::DiscriminatorConfig;
@@ -23,8 +23,8 @@ use super::report::{
     CLASSES, DiscriminatorReport, JOINTS, cross_entropy, predicted_health, report,
 };
 use crate::checkpoint::write_atomic;
-use crate::nn::{Adam, Encoder, EncoderCache, EncoderShape, Normalizer, clip_grad_norm};
 use crate::runner::{CONFIG_FILE, METRICS_FILE, StopReason, TrainError, io_error, read_error};
+use ftcpg_learn::nn::{Adam, Encoder, EncoderCache, EncoderShape, Normalizer, clip_grad_norm};
 
 pub use ftcpg_schema::files::DISCRIMINATOR_CHECKPOINT_FILE;
 /// 2: reports hold one accuracy per joint named (3 or 12); 1 held 3 (a build before

@@ -6,16 +6,16 @@ use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
 use ftcpg_env::layout::HEALTHY_OBS_DIM;
+use ftcpg_learn::nn::{Adam, Encoder, EncoderCache, EncoderShape};
 use ftcpg_nn::{MlpWeights, write_nnef};
-use ftcpg_robot::LegState;
-use ftcpg_sim::SplitMix64;
+use ftcpg_rand::SplitMix64;
+use ftcpg_robot::{Leg, LegState};
 use ftcpg_train::discriminator::data::{Walkers, record};
 use ftcpg_train::discriminator::recording::ON_POLICY_TRAIN_FILE;
 use ftcpg_train::discriminator::report::cross_entropy;
 use ftcpg_train::discriminator::{
     DISCRIMINATOR_CHECKPOINT_FILE, DiscriminatorConfig, DiscriminatorRun,
 };
-use ftcpg_train::nn::{Adam, Encoder, EncoderCache, EncoderShape};
 use ftcpg_train::runner::StopReason;
 
 fn policy(inputs: usize, outputs: usize) -> Vec<u8> {
@@ -23,13 +23,10 @@ fn policy(inputs: usize, outputs: usize) -> Vec<u8> {
 }
 
 fn config(healthy: &Path, fault: &Path) -> DiscriminatorConfig {
-    let mut c = DiscriminatorConfig::from_toml(&format!(
-        "[run]\nhealthy_model = \"{}\"\nfault_model = \"{}\"\n[discriminator]\nnum_envs = 3\ntrain_steps = 90\nvalidation_steps = 30\nwidth = 8\nheads = 2\nfeed_forward = 8\nepochs = 2\nbatch_size = 16\non_policy_after_epochs = 1\non_policy_train_steps = 30\non_policy_validation_steps = 30\n[env]\nfaults = {{ leg = \"HR\" }}\n",
-        healthy.display(),
-        fault.display()
-    ))
-    .unwrap();
-    c.env.episode_seconds = 0.4;
+    let mut c = DiscriminatorConfig::smoke(Leg::HindRight, healthy, fault);
+    c.discriminator.on_policy_after_epochs = 1;
+    c.discriminator.on_policy_train_steps = 30;
+    c.discriminator.on_policy_validation_steps = 30;
     c
 }
 
@@ -40,7 +37,7 @@ fn recorded_windows_pad_at_episode_starts_and_labels_follow_the_leg() {
         fault: ftcpg_nn::Network::from_nnef(&policy(106, 24)).unwrap(),
     };
     let mut env = DiscriminatorConfig::default().env;
-    env.faults = ftcpg_env::FaultSampling::Leg(ftcpg_robot::Leg::HindRight);
+    env.faults = ftcpg_env::FaultSampling::Leg(Leg::HindRight);
     env.episode_seconds = 0.3;
     let data = record(env, &walkers, 2, 60, 1.0, 7, None).unwrap();
     assert_eq!(data.len(), 60);
@@ -193,7 +190,7 @@ fn a_discriminator_for_any_leg_labels_all_twelve_joints() {
                 .zip(health.0)
                 .all(|(l, h)| *l as usize == h.label())
         );
-        let leg = ftcpg_robot::Leg::from_index(data.legs[i] as usize).unwrap();
+        let leg = Leg::from_index(data.legs[i] as usize).unwrap();
         assert_eq!(health.leg(leg), data.state(i));
         legs.insert(leg);
     }

@@ -8,12 +8,12 @@ use std::sync::atomic::AtomicBool;
 use ftcpg_control::DISCRIMINATOR_HISTORY;
 use ftcpg_env::layout::{self, FAULT_ACTION_DIM, FAULT_OBS_DIM, HEALTHY_OBS_DIM};
 use ftcpg_env::{EnvConfig, FaultSampling, VecEnv};
+use ftcpg_learn::ppo::VecEnvironment;
 use ftcpg_nn::{DenseLayer, MlpWeights, Network, write_nnef};
 use ftcpg_robot::{JointHealth, Leg, LegState};
 use ftcpg_train::config::TrainConfig;
 use ftcpg_train::estimated::{DISCRIMINATOR_FILE, EstimatedLegStateConfig, LegStateEstimates};
 use ftcpg_train::phase::FaultPhaseEnv;
-use ftcpg_train::ppo::VecEnvironment;
 use ftcpg_train::runner::Run;
 
 fn network(inputs: usize, weight: f32, bias: Vec<f32>) -> Vec<u8> {
@@ -173,20 +173,11 @@ fn estimates_read_the_last_ten_steps_and_restart_with_an_episode() {
 }
 
 fn config(healthy: &Path, discriminator: Option<&Path>) -> TrainConfig {
-    let estimated = discriminator
-        .map(|d| {
-            format!(
-                "[estimated_leg_state]\ndiscriminator = \"{}\"\n",
-                d.display()
-            )
-        })
-        .unwrap_or_default();
-    let mut c = TrainConfig::from_toml(&format!(
-        "[run]\nname = \"est\"\nnum_envs = 4\niterations = 2\ncheckpoint_every = 1\nhealthy_model = \"{}\"\n[ppo]\nhidden = [16]\nsteps_per_env = 8\nepochs = 2\nminibatches = 2\n[env]\nfaults = {{ leg = \"HR\" }}\n{estimated}",
-        healthy.display()
-    ))
-    .unwrap();
-    c.env.episode_seconds = 0.1;
+    let mut c = TrainConfig::smoke("est").with_fault_leg(Leg::HindRight, healthy);
+    c.estimated_leg_state = discriminator.map(|d| EstimatedLegStateConfig {
+        discriminator: d.display().to_string(),
+        share: 0.5,
+    });
     c
 }
 

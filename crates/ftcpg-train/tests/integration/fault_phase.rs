@@ -8,6 +8,7 @@ use std::sync::atomic::AtomicBool;
 
 use ftcpg_env::FaultSampling;
 use ftcpg_nn::{MlpWeights, write_nnef};
+use ftcpg_robot::Leg;
 use ftcpg_train::config::TrainConfig;
 use ftcpg_train::curriculum::CurriculumConfig;
 use ftcpg_train::phase::HEALTHY_POLICY_FILE;
@@ -18,13 +19,7 @@ fn policy(inputs: usize, outputs: usize) -> Vec<u8> {
 }
 
 fn config(healthy_model: &Path) -> TrainConfig {
-    let mut c = TrainConfig::from_toml(&format!(
-        "[run]\nname = \"fault\"\nnum_envs = 4\niterations = 2\ncheckpoint_every = 1\nhealthy_model = \"{}\"\n[ppo]\nhidden = [16]\nsteps_per_env = 8\nepochs = 2\nminibatches = 2\n[env]\nfaults = {{ leg = \"HR\" }}\n",
-        healthy_model.display()
-    ))
-    .unwrap();
-    c.env.episode_seconds = 0.1;
-    c
+    TrainConfig::smoke("fault").with_fault_leg(Leg::HindRight, healthy_model)
 }
 
 #[test]

@@ -5,5 +5,4 @@
 mod discriminator;
 mod estimated_leg_state;
 mod fault_phase;
-mod ppo_point_mass;
 mod run_resume;

@@ -2,18 +2,13 @@
 
 use std::sync::atomic::AtomicBool;
 
+use ftcpg_learn::ppo::Schedule;
 use ftcpg_train::checkpoint::Checkpoint;
 use ftcpg_train::config::{CriticConfig, TrainConfig};
-use ftcpg_train::ppo::Schedule;
 use ftcpg_train::runner::{CHECKPOINT_FILE, METRICS_FILE, Run, StopReason};
 
 fn tiny_config() -> TrainConfig {
-    let mut c = TrainConfig::from_toml(
-        "[run]\nname = \"smoke\"\nnum_envs = 4\niterations = 2\ncheckpoint_every = 1\n[ppo]\nhidden = [16]\nsteps_per_env = 8\nepochs = 2\nminibatches = 2\n",
-    )
-    .unwrap();
-    c.env.episode_seconds = 0.1;
-    c
+    TrainConfig::smoke("smoke")
 }
 
 #[test]

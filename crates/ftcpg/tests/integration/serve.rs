@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
+use ftcpg_train::config::TrainConfig;
 use serde_json::{Value, json};
 
 const TOKEN: &str = "serve-test-token";
@@ -103,15 +104,13 @@ fn post(url: &str, body: &Value) -> (u16, Value) {
     )
 }
 
-fn config(iterations: u32) -> String {
-    format!(
-        "[run]\nname = \"smoke\"\nnum_envs = 4\niterations = {iterations}\ncheckpoint_every = 1\n\
-         [ppo]\nhidden = [16]\nsteps_per_env = 8\nepochs = 2\nminibatches = 2\n\
-         [env]\nepisode_seconds = 0.2\n"
-    )
+fn config(iterations: u64) -> String {
+    let mut c = TrainConfig::smoke("smoke").with_iterations(iterations);
+    c.env.episode_seconds = 0.2;
+    c.to_toml()
 }
 
-fn start_job(server: &ServerProcess, iterations: u32) -> String {
+fn start_job(server: &ServerProcess, iterations: u64) -> String {
     let (status, job) = post(
         &format!("{}/api/jobs", server.url),
         &json!({ "config": config(iterations) }),
@@ -322,10 +321,9 @@ fn jobs_for_any_leg_register_their_own_kinds_evaluated_on_every_leg() {
     let server = ServerProcess::start(data.path());
     let fault = model_of_finished(
         &server,
-        "[run]\nname = \"any\"\nnum_envs = 2\niterations = 1\n\
-         healthy_model = \"models/healthy/policy.nnef.tar\"\n\
-         [ppo]\nhidden = [8]\nsteps_per_env = 4\nepochs = 1\nminibatches = 1\n\
-         [env]\nepisode_seconds = 0.1\nfaults = \"any_leg\"\n",
+        &crate::tiny("any")
+            .with_any_leg(Path::new("models/healthy/policy.nnef.tar"))
+            .to_toml(),
     );
     assert_eq!(
         (fault["kind"].as_str(), fault["input_dim"].as_u64()),
@@ -355,14 +353,11 @@ fn jobs_for_any_leg_register_their_own_kinds_evaluated_on_every_leg() {
     // Its discriminator names the policy by its registry name and records with it.
     let disc = model_of_finished(
         &server,
-        &format!(
-            "[run]\nname = \"any_d\"\nhealthy_model = \"models/healthy/policy.nnef.tar\"\n\
-             fault_model = \"{}\"\n\
-             [discriminator]\nnum_envs = 2\ntrain_steps = 40\nvalidation_steps = 20\nwidth = 8\n\
-             heads = 2\nfeed_forward = 8\nepochs = 1\nbatch_size = 16\non_policy_after_epochs = 0\n\
-             [env]\nepisode_seconds = 0.2\nfaults = \"any_leg\"\n",
-            fault["name"].as_str().unwrap()
-        ),
+        &crate::tiny_discriminator_any_leg(
+            Path::new("models/healthy/policy.nnef.tar"),
+            Path::new(fault["name"].as_str().unwrap()),
+        )
+        .to_toml(),
     );
     assert_eq!(
         (disc["kind"].as_str(), disc["output_dim"].as_u64()),

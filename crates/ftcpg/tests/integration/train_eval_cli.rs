@@ -1,11 +1,15 @@
 //! `ftcpg train`, `export` and `eval` reject bad input with one clear line.
 
+use std::path::Path;
 use std::process::Command;
 
+use crate::tiny;
+use ftcpg_robot::Leg;
 use ftcpg_schema::{ModelCard, ModelKind, TrainingLength};
+use ftcpg_train::config::TrainConfig;
 
 /// A model folder's card, typed.
-fn read_card(dir: &std::path::Path) -> ModelCard {
+fn read_card(dir: &Path) -> ModelCard {
     ModelCard::from_json(&std::fs::read(dir.join("card.json")).unwrap()).unwrap()
 }
 
@@ -86,7 +90,9 @@ fn bad_configs_models_and_states_are_named() {
     let missing = dir.join("missing_model.toml");
     std::fs::write(
         &missing,
-        "[run]\nname = \"m\"\nhealthy_model = \"/nonexistent/h.nnef.tar\"\n[env]\nfaults = { leg = \"FL\" }\n",
+        TrainConfig::smoke("m")
+            .with_fault_leg(Leg::FrontLeft, Path::new("/nonexistent/h.nnef.tar"))
+            .to_toml(),
     )
     .unwrap();
     let (code, err) = ftcpg(&[
@@ -130,11 +136,7 @@ fn an_export_averages_snapshots_of_its_run_and_names_a_bad_one() {
     let dir = tmp.path().join("ftcpg-cli-average");
     std::fs::create_dir_all(&dir).unwrap();
     let config = dir.join("tiny.toml");
-    std::fs::write(
-        &config,
-        "[run]\nname = \"tiny\"\nnum_envs = 2\niterations = 1\n[ppo]\nhidden = [8]\nsteps_per_env = 4\nepochs = 1\nminibatches = 1\n[env]\nepisode_seconds = 0.1\n",
-    )
-    .unwrap();
+    std::fs::write(&config, tiny("tiny").to_toml()).unwrap();
     let run = dir.join("run");
     let (run_s, config_s) = (run.to_str().unwrap(), config.to_str().unwrap());
     assert_eq!(ftcpg(&["train", "--config", config_s, "--out", run_s]).0, 0);
@@ -200,7 +202,7 @@ fn an_export_averages_snapshots_of_its_run_and_names_a_bad_one() {
 /// so the files cannot drift from the code that describes the layouts.
 #[test]
 fn the_shipped_policy_json_files_are_what_ftcpg_interface_writes() {
-    let models = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../models");
+    let models = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../models");
     let dir = tempfile::tempdir().unwrap();
     for name in ["healthy", "fault_HR", "discriminator_FL", "fault_any_leg"] {
         let copy = dir.path().join(name);
@@ -210,7 +212,7 @@ fn the_shipped_policy_json_files_are_what_ftcpg_interface_writes() {
         }
         let (code, err) = ftcpg(&["interface", copy.to_str().unwrap()]);
         assert_eq!(code, 0, "{err}");
-        let read = |d: &std::path::Path| std::fs::read_to_string(d.join("policy.json")).unwrap();
+        let read = |d: &Path| std::fs::read_to_string(d.join("policy.json")).unwrap();
         assert_eq!(
             read(&copy),
             read(&models.join(name)),
@@ -236,9 +238,9 @@ fn a_fault_policy_for_any_leg_exports_as_such_and_serves_every_leg_unmirrored() 
     let config = dir.join("any.toml");
     std::fs::write(
         &config,
-        format!(
-            "[run]\nname = \"any\"\nnum_envs = 2\niterations = 1\nhealthy_model = \"{healthy}/policy.nnef.tar\"\n[ppo]\nhidden = [8]\nsteps_per_env = 4\nepochs = 1\nminibatches = 1\n[env]\nepisode_seconds = 0.1\nfaults = \"any_leg\"\n"
-        ),
+        tiny("any")
+            .with_any_leg(&Path::new(healthy).join("policy.nnef.tar"))
+            .to_toml(),
     )
     .unwrap();
     let (run, out) = (dir.join("run"), dir.join("model"));
@@ -294,9 +296,11 @@ fn a_fault_policy_for_any_leg_exports_as_such_and_serves_every_leg_unmirrored() 
     let disc_config = dir.join("disc.toml");
     std::fs::write(
         &disc_config,
-        format!(
-            "[run]\nhealthy_model = \"{healthy}/policy.nnef.tar\"\nfault_model = \"{out_s}/policy.nnef.tar\"\n[discriminator]\nnum_envs = 2\ntrain_steps = 40\nvalidation_steps = 20\nwidth = 8\nheads = 2\nfeed_forward = 8\nepochs = 1\nbatch_size = 16\non_policy_after_epochs = 0\n[env]\nepisode_seconds = 0.2\nfaults = \"any_leg\"\n"
-        ),
+        crate::tiny_discriminator_any_leg(
+            &Path::new(healthy).join("policy.nnef.tar"),
+            &out.join("policy.nnef.tar"),
+        )
+        .to_toml(),
     )
     .unwrap();
     let (disc_run, disc_out) = (dir.join("disc_run"), dir.join("disc"));
@@ -376,9 +380,9 @@ fn bench_train_measures_a_phase_two_config_with_its_frozen_healthy_policy() {
     let config = dir.join("fault.toml");
     std::fs::write(
         &config,
-        format!(
-            "[run]\nnum_envs = 2\nhealthy_model = \"{healthy}\"\n[ppo]\nhidden = [16]\nsteps_per_env = 4\nepochs = 1\nminibatches = 1\n[env]\nfaults = {{ leg = \"HR\" }}\n"
-        ),
+        tiny("bench")
+            .with_fault_leg(Leg::HindRight, Path::new(healthy))
+            .to_toml(),
     )
     .unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_ftcpg"))

@@ -4,7 +4,7 @@
 use std::time::Instant;
 
 use ftcpg_env::EpisodeStats;
-use ftcpg_sim::SplitMix64;
+use ftcpg_rand::SplitMix64;
 use serde::{Deserialize, Serialize};
 
 use super::config::{PpoConfig, Schedule};

@@ -1,4 +1,5 @@
-//! A small seeded generator with the same output on every platform.
+//! A small seeded generator (SplitMix64) with the same output on every platform: terrain, resets,
+//! command draws and weight initialisation all draw from it, natively and in wasm.
 
 /// SplitMix64 (Steele, Lea, Flood 2014): tiny, fast, and good enough for terrain and resets.
 #[derive(Clone, Debug)]

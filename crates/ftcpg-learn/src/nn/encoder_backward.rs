@@ -111,7 +111,7 @@ impl Encoder {
 
 #[cfg(test)]
 mod tests {
-    use ftcpg_sim::SplitMix64;
+    use ftcpg_rand::SplitMix64;
 
     use super::super::encoder::{Encoder, EncoderCache, EncoderShape};
 

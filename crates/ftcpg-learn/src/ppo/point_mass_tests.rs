@@ -1,8 +1,8 @@
 //! PPO learns a tiny task in seconds: steer a point mass onto a random target.
 
+use super::{Ppo, PpoConfig, VecEnvironment};
 use ftcpg_env::{EpisodeStats, VecStep};
-use ftcpg_sim::SplitMix64;
-use ftcpg_train::ppo::{Ppo, PpoConfig, VecEnvironment};
+use ftcpg_rand::SplitMix64;
 
 const EPISODE: u32 = 30;
 

@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::mlp::{Mlp, MlpCache};
-use ftcpg_sim::SplitMix64;
+use ftcpg_rand::SplitMix64;
 
 const LOG_2PI: f32 = 1.837_877_1;
 

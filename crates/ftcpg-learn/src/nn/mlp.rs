@@ -5,7 +5,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::matmul::{MatRef, matmul};
-use ftcpg_sim::SplitMix64;
+use ftcpg_rand::SplitMix64;
 
 /// Layer sizes and all weights and biases in one vector: for each layer, W [out × in]
 /// (row-major, the NNEF/ONNX `linear` layout) then b [out].

@@ -5,7 +5,7 @@
 use std::ops::Range;
 
 use ftcpg_nn::LAYER_NORM_EPSILON;
-use ftcpg_sim::SplitMix64;
+use ftcpg_rand::SplitMix64;
 use serde::{Deserialize, Serialize};
 
 use super::layers::{LayerNormCache, layer_norm, linear};

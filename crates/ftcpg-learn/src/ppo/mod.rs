@@ -7,3 +7,6 @@ mod env;
 pub use algorithm::{IterationStats, Ppo};
 pub use config::{PpoConfig, PpoConfigError, Schedule};
 pub use env::VecEnvironment;
+
+#[cfg(test)]
+mod point_mass_tests;
