@@ -26,27 +26,26 @@ pub fn ensure_chromium() -> Result<()> {
     if PathBuf::from("/usr/bin/chromium").exists() {
         return Ok(());
     }
+    apt_install(&["chromium"])
+}
+
+/// Installs Debian packages (as root, or through sudo).
+pub fn apt_install(packages: &[&str]) -> Result<()> {
     let (program, prefix): (&str, &[&str]) = if is_root() {
         ("apt-get", &[])
     } else {
         ("sudo", &["apt-get"])
     };
-    let with = |args: &[&str]| -> Vec<String> {
-        prefix.iter().chain(args).map(|s| s.to_string()).collect()
-    };
     let env = [("DEBIAN_FRONTEND", "noninteractive")];
-    let update = with(&["update", "-qq"]);
-    run_with_env(
-        program,
-        &update.iter().map(String::as_str).collect::<Vec<_>>(),
-        &env,
-    )?;
-    let install = with(&["install", "-y", "-qq", "chromium"]);
-    run_with_env(
-        program,
-        &install.iter().map(String::as_str).collect::<Vec<_>>(),
-        &env,
-    )
+    let update: Vec<&str> = prefix.iter().copied().chain(["update", "-qq"]).collect();
+    run_with_env(program, &update, &env)?;
+    let install: Vec<&str> = prefix
+        .iter()
+        .copied()
+        .chain(["install", "-y", "-qq"])
+        .chain(packages.iter().copied())
+        .collect();
+    run_with_env(program, &install, &env)
 }
 
 /// npm packages under target/tools: playwright-core (driving Debian's chromium) and binaryen

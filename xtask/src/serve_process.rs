@@ -1,5 +1,5 @@
 //! `ftcpg serve` as a child process on a free port, for the browser tests and the benchmarks:
-//! started with a fresh data folder and the repository's models and configs, killed on drop.
+//! started with a fresh data folder and the repository's models and configs, stopped on drop.
 
 use std::io::{BufRead, BufReader};
 use std::path::Path;
@@ -53,7 +53,18 @@ impl ServeProcess {
 }
 
 impl Drop for ServeProcess {
+    /// SIGTERM, so that the server stops its jobs' trainers with it; SIGKILL if it has not
+    /// exited within a minute.
     fn drop(&mut self) {
+        let pid = self.child.id().to_string();
+        let _ = Command::new("kill").args(["-TERM", &pid]).status();
+        let start = std::time::Instant::now();
+        while start.elapsed() < std::time::Duration::from_secs(60) {
+            if !matches!(self.child.try_wait(), Ok(None)) {
+                return;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(100));
+        }
         let _ = self.child.kill();
         let _ = self.child.wait();
     }

@@ -236,6 +236,10 @@ pub fn test() -> Result<()> {
     })?;
     let passed = passed + vendored;
     stages.run(
+        "API conformance (schemathesis)",
+        crate::api_check::api_conformance,
+    )?;
+    stages.run(
         "wasm32: clippy, wasi builds, digests under Node",
         wasm_check,
     )?;
@@ -258,8 +262,8 @@ pub fn test() -> Result<()> {
     })?;
     let browser = crate::browser::browser_tests(&mut stages)?;
     eprintln!("{}", stages.table());
-    // The closing line CI reads: every cargo test binary's totals, the wasm determinism
-    // check, and the browser test.
-    println!("tests: {} passed, {failed} failed", passed + 1 + browser);
+    // The closing line CI reads: every cargo test binary's totals, the API conformance run,
+    // the wasm determinism check, and the browser test.
+    println!("tests: {} passed, {failed} failed", passed + 2 + browser);
     Ok(())
 }

@@ -158,12 +158,22 @@ pub struct NewJob {
     /// such as `run.healthy_model` name registry models: `models/<name>/policy.nnef.tar`,
     /// a name, or an id.
     pub config: String,
-    /// Stop each chunk after this many minutes (resumable).
+    /// Stop each chunk after this many minutes (resumable), at most [`NewJob::MAX_MINUTES`].
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[cfg_attr(feature = "openapi", schema(exclusive_minimum = 0, maximum = 100000))]
     pub max_minutes: Option<f64>,
-    /// Replaces the config's `run.iterations` (`discriminator.epochs` for a discriminator).
+    /// Replaces the config's `run.iterations` (`discriminator.epochs` for a discriminator),
+    /// 1 to [`NewJob::MAX_ITERATIONS`].
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[cfg_attr(feature = "openapi", schema(minimum = 1, maximum = 1000000000))]
     pub iterations: Option<u64>,
+}
+
+impl NewJob {
+    /// The largest `max_minutes` (the API document repeats it: a test compares them).
+    pub const MAX_MINUTES: f64 = 100_000.0;
+    /// The largest `iterations`.
+    pub const MAX_ITERATIONS: u64 = 1_000_000_000;
 }
 
 /// A config the server offers to train from (`GET /api/presets`).

@@ -53,6 +53,7 @@ impl Server {
             token,
             wake: tokio::sync::Notify::new(),
             running: Default::default(),
+            stopping: Default::default(),
         });
         let interrupted = supervisor::recover(&state)?;
         Ok(Self {
@@ -72,20 +73,41 @@ impl Server {
         &self.state.token
     }
 
-    /// Serves on `listener` until the process ends; the server's own origin is allowed for CORS.
-    pub async fn serve(self, listener: tokio::net::TcpListener) -> std::io::Result<()> {
+    /// Serves on `listener` until `shutdown` completes, then stops the running jobs
+    /// ([`Server::stop_jobs`]); the server's own origin is allowed for CORS.
+    pub async fn serve(
+        self,
+        listener: tokio::net::TcpListener,
+        shutdown: impl Future<Output = ()>,
+    ) -> std::io::Result<()> {
         let addr: SocketAddr = listener.local_addr()?;
         let mut own = vec![format!("http://{addr}")];
         if addr.ip().is_loopback() {
             own.push(format!("http://localhost:{}", addr.port()));
         }
         self.start_queue();
-        axum::serve(listener, router(self.state.clone(), &own)).await
+        // Not axum's graceful shutdown: it waits for every connection to close, and a page
+        // following a job keeps its event stream open for as long as the tab lives.
+        tokio::select! {
+            served = axum::serve(listener, router(self.state.clone(), &own)).into_future() => served,
+            () = shutdown => {
+                self.stop_jobs().await;
+                Ok(())
+            }
+        }
+    }
+
+    /// Stops accepting jobs and asks each running one to save a checkpoint and end (SIGINT to
+    /// its process group, SIGKILL after a grace period); each ends interrupted, to resume later.
+    pub async fn stop_jobs(&self) {
+        supervisor::stop_all(&self.state).await;
     }
 }
 
 /// Opens the server, binds `addr`, calls `ready` with the bound address (to print the URL and
-/// a new token) and serves until the process ends, on a tokio runtime of its own.
+/// a new token) and serves until SIGINT or SIGTERM, on a tokio runtime of its own: then the
+/// running jobs are stopped with a checkpoint and recorded as interrupted, so that neither a
+/// Ctrl-C nor a service manager leaves trainers running without their server.
 pub fn serve_blocking(
     options: ServerOptions,
     addr: SocketAddr,
@@ -98,6 +120,28 @@ pub fn serve_blocking(
         let server = Server::open(options).map_err(std::io::Error::other)?;
         let listener = tokio::net::TcpListener::bind(addr).await?;
         ready(&server, listener.local_addr()?);
-        server.serve(listener).await
+        server.serve(listener, stop_signal()).await
     })
+}
+
+/// SIGINT (Ctrl-C) or SIGTERM. A server that cannot install the handlers serves on without
+/// them (it is then stopped the hard way, and its next start marks its jobs interrupted).
+async fn stop_signal() {
+    use tokio::signal::unix::{SignalKind, signal};
+    match (
+        signal(SignalKind::interrupt()),
+        signal(SignalKind::terminate()),
+    ) {
+        (Ok(mut int), Ok(mut term)) => {
+            tokio::select! {
+                _ = int.recv() => {}
+                _ = term.recv() => {}
+            }
+            tracing::info!("asked to stop: stopping the running jobs");
+        }
+        (Err(e), _) | (_, Err(e)) => {
+            tracing::warn!(error = %e, "cannot handle SIGINT/SIGTERM; jobs are not stopped with the server");
+            std::future::pending::<()>().await;
+        }
+    }
 }

@@ -66,6 +66,8 @@ pub struct ServerState {
     /// Wakes the queue when a job is added, resumed or cancelled.
     pub wake: tokio::sync::Notify,
     pub running: Mutex<HashMap<String, RunningJob>>,
+    /// Set when the server is asked to stop: no job starts, and those running end interrupted.
+    pub stopping: std::sync::atomic::AtomicBool,
 }
 
 impl ServerState {
@@ -76,5 +78,9 @@ impl ServerState {
     /// Whether the job's cancel was asked for while it runs.
     pub fn cancel_requested(&self, id: &str) -> bool {
         self.running().get(id).is_some_and(|j| j.cancel_requested)
+    }
+
+    pub fn is_stopping(&self) -> bool {
+        self.stopping.load(std::sync::atomic::Ordering::SeqCst)
     }
 }

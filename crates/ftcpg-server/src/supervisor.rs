@@ -24,6 +24,11 @@ fn has_checkpoint(run: &Path) -> bool {
             .exists()
 }
 
+/// Why a job that ran when its server stopped is interrupted (at the stop, or at the next
+/// start when the server was killed).
+const STOPPED_WHILE_RUNNING: &str =
+    "the server stopped while the job ran; resume it to continue from its last checkpoint";
+
 /// Marks jobs that were running when the server last stopped as interrupted, killing their
 /// processes if they outlived it (checked by their command line naming the job's folder).
 pub fn recover(state: &ServerState) -> Result<Vec<String>, crate::error::StoreError> {
@@ -45,7 +50,7 @@ pub fn recover(state: &ServerState) -> Result<Vec<String>, crate::error::StoreEr
             j.status = JobStatus::Interrupted;
             j.pid = None;
             j.finished_at = Some(now());
-            j.error = Some("the server stopped while the job ran; resume it to continue from its last checkpoint".into());
+            j.error = Some(STOPPED_WHILE_RUNNING.into());
         })?;
         interrupted.push(job.id);
     }
@@ -55,6 +60,9 @@ pub fn recover(state: &ServerState) -> Result<Vec<String>, crate::error::StoreEr
 /// The queue's loop: starts the oldest queued jobs while fewer than the limit run.
 pub async fn run_queue(state: Arc<ServerState>) {
     loop {
+        if state.is_stopping() {
+            return;
+        }
         let running = state.running().len();
         let free = state.options.max_running_jobs.saturating_sub(running);
         let queued: Vec<JobRecord> = state
@@ -81,6 +89,32 @@ pub async fn run_queue(state: Arc<ServerState>) {
             });
         }
         let _ = tokio::time::timeout(Duration::from_secs(1), state.wake.notified()).await;
+    }
+}
+
+/// The server's stop: no job starts any more; every running job's process group gets SIGINT
+/// (the trainer saves a checkpoint and exits), and SIGKILL if it has not ended within the
+/// grace period. Returns when every job's task has recorded it interrupted, or after the grace
+/// period and a second for the records.
+pub async fn stop_all(state: &Arc<ServerState>) {
+    state
+        .stopping
+        .store(true, std::sync::atomic::Ordering::SeqCst);
+    let groups: Vec<i32> = state.running().values().filter_map(|j| j.pgid).collect();
+    for &pgid in &groups {
+        let _ = killpg(Pid::from_raw(pgid), Signal::SIGINT);
+    }
+    let ended = async {
+        while !state.running().is_empty() {
+            tokio::time::sleep(Duration::from_millis(100)).await;
+        }
+    };
+    if tokio::time::timeout(CANCEL_GRACE, ended).await.is_err() {
+        let left: Vec<i32> = state.running().values().filter_map(|j| j.pgid).collect();
+        for pgid in left {
+            let _ = killpg(Pid::from_raw(pgid), Signal::SIGKILL);
+        }
+        tokio::time::sleep(Duration::from_secs(1)).await;
     }
 }
 
@@ -215,7 +249,9 @@ async fn run_job(state: &Arc<ServerState>, job: JobRecord) {
         }
     };
     // How the trainer ended, unless it ran to the end and the job goes on to evaluation.
-    let ended = if state.cancel_requested(&id) {
+    let ended = if state.is_stopping() {
+        Some((JobStatus::Interrupted, STOPPED_WHILE_RUNNING.to_owned()))
+    } else if state.cancel_requested(&id) {
         Some((
             JobStatus::Cancelled,
             "cancelled; resume it to continue from its last checkpoint".to_owned(),
@@ -251,6 +287,12 @@ async fn run_job(state: &Arc<ServerState>, job: JobRecord) {
             j.model_id = Some(model_id);
             j.finished_at = Some(now());
         }),
+        Err(_) if state.is_stopping() => set_status(
+            state,
+            &log,
+            &id,
+            finished(JobStatus::Interrupted, Some(STOPPED_WHILE_RUNNING.into())),
+        ),
         Err(_) if state.cancel_requested(&id) => {
             set_status(
                 state,

@@ -153,6 +153,48 @@ async fn health_and_the_openapi_document() {
         assert!(doc["paths"][path].is_object(), "{path} missing");
     }
     assert!(doc["components"]["securitySchemes"]["token"].is_object());
+    // What the server refuses, the document says (a schema-driven fuzzer relies on it): every
+    // id has the server's shape and a malformed one answers 400; query parameters are in the
+    // query; the job request's bounds are the server's.
+    for (path, item) in doc["paths"].as_object().unwrap() {
+        for (method, op) in item.as_object().unwrap() {
+            let params = op["parameters"].as_array().cloned().unwrap_or_default();
+            for p in &params {
+                let name = p["name"].as_str().unwrap();
+                let place = if path.contains(&format!("{{{name}}}")) {
+                    "path"
+                } else {
+                    "query"
+                };
+                assert_eq!(p["in"], place, "{method} {path} {name}");
+            }
+            if path.contains("{id}") {
+                let id = params.iter().find(|p| p["name"] == "id").unwrap();
+                let prefix = if path.starts_with("/api/jobs") {
+                    "j"
+                } else {
+                    "m"
+                };
+                assert_eq!(
+                    id["schema"]["pattern"],
+                    format!("^{prefix}_[0-9a-f]{{16}}$")
+                );
+                assert!(
+                    op["responses"]["400"].is_object(),
+                    "{method} {path}: no 400"
+                );
+            }
+        }
+    }
+    let new_job = &doc["components"]["schemas"]["NewJob"]["properties"];
+    assert_eq!(
+        new_job["max_minutes"]["maximum"],
+        ftcpg_schema::NewJob::MAX_MINUTES
+    );
+    assert_eq!(
+        new_job["iterations"]["maximum"],
+        ftcpg_schema::NewJob::MAX_ITERATIONS
+    );
     let missing = f.get("/api/nothing").await;
     assert_eq!(missing.status, StatusCode::NOT_FOUND);
     assert!(missing.error().contains("no such API route"));

@@ -32,7 +32,8 @@ pub struct ServeArgs {
     /// The bearer token for writes and jobs (default: made at first start, kept in the data dir).
     #[arg(long, env = "FTCPG_TOKEN", hide_env_values = true)]
     pub token: Option<String>,
-    /// Training jobs that run at once.
+    /// Training jobs that run at once; with 0 jobs are accepted and queue, and none runs until
+    /// a server with a limit starts (a registry only, or a client under test).
     #[arg(long, default_value_t = 1)]
     pub max_jobs: usize,
     /// Robots per leg state when a finished job's policy is evaluated.
@@ -62,7 +63,7 @@ pub fn serve(args: &ServeArgs) -> Result<()> {
     options.configs_dir = Some(args.configs_dir.clone());
     options.web_dir = args.web_dir.clone();
     options.token = args.token.clone();
-    options.max_running_jobs = args.max_jobs.max(1);
+    options.max_running_jobs = args.max_jobs;
     options.eval_robots = args.eval_robots;
     options.max_upload_bytes = args.max_upload_mib.max(1) * 1024 * 1024;
     options.allowed_origins = args.allow_origins.clone();

@@ -12,6 +12,7 @@ use axum::http::{HeaderMap, StatusCode, header};
 use axum::response::IntoResponse;
 use axum::response::sse::{Event, KeepAlive, Sse};
 use futures_util::Stream;
+use utoipa::ToSchema;
 
 use super::{AppState, Authorized, LAST_EVENT_ID, checked_id, json_error};
 use crate::data_dir::{IdKind, new_id, write_atomic};
@@ -83,7 +84,7 @@ fn find(state: &AppState, id: &str) -> Result<JobRecord, ApiError> {
         .ok_or_else(|| ApiError::not_found(format!("no job {id}")))
 }
 
-#[utoipa::path(get, path = "/api/jobs/{id}", params(("id" = String, Path)),
+#[utoipa::path(get, path = "/api/jobs/{id}", params(("id" = String, Path, pattern = "^j_[0-9a-f]{16}$", description = "A job id, as the server made it")),
     responses((status = 200, body = JobRecord), (status = 400, body = ErrorBody), (status = 404, body = ErrorBody)))]
 pub async fn get(
     State(state): State<AppState>,
@@ -104,10 +105,19 @@ pub async fn create(
 ) -> Result<(StatusCode, Json<JobRecord>), ApiError> {
     let Json(new) = body.map_err(|r| json_error(&r))?;
     if let Some(m) = new.max_minutes
-        && !(m > 0.0 && m <= 100_000.0)
+        && !(m > 0.0 && m <= NewJob::MAX_MINUTES)
     {
         return Err(ApiError::unprocessable(format!(
-            "max_minutes = {m}: must be within (0, 100000]"
+            "max_minutes = {m}: must be within (0, {}]",
+            NewJob::MAX_MINUTES
+        )));
+    }
+    if let Some(n) = new.iterations
+        && !(1..=NewJob::MAX_ITERATIONS).contains(&n)
+    {
+        return Err(ApiError::unprocessable(format!(
+            "iterations = {n}: must be within 1..={}",
+            NewJob::MAX_ITERATIONS
         )));
     }
     // Resolving model references and writing the job's folder, config and record touch the
@@ -158,8 +168,8 @@ pub async fn create(
 
 /// Stops a job: a queued one at once, a running one with SIGINT to its process group (the
 /// trainer saves a checkpoint), killed if it has not stopped after a grace period.
-#[utoipa::path(post, path = "/api/jobs/{id}/cancel", params(("id" = String, Path)), security(("token" = [])),
-    responses((status = 202, body = JobRecord), (status = 401, body = ErrorBody), (status = 404, body = ErrorBody), (status = 409, body = ErrorBody)))]
+#[utoipa::path(post, path = "/api/jobs/{id}/cancel", params(("id" = String, Path, pattern = "^j_[0-9a-f]{16}$", description = "A job id, as the server made it")), security(("token" = [])),
+    responses((status = 202, body = JobRecord), (status = 400, body = ErrorBody), (status = 401, body = ErrorBody), (status = 404, body = ErrorBody), (status = 409, body = ErrorBody)))]
 pub async fn cancel(
     _auth: Authorized,
     State(state): State<AppState>,
@@ -194,8 +204,8 @@ pub async fn cancel(
 }
 
 /// Queues an interrupted, cancelled or failed job again; it continues from its last checkpoint.
-#[utoipa::path(post, path = "/api/jobs/{id}/resume", params(("id" = String, Path)), security(("token" = [])),
-    responses((status = 202, body = JobRecord), (status = 401, body = ErrorBody), (status = 404, body = ErrorBody), (status = 409, body = ErrorBody)))]
+#[utoipa::path(post, path = "/api/jobs/{id}/resume", params(("id" = String, Path, pattern = "^j_[0-9a-f]{16}$", description = "A job id, as the server made it")), security(("token" = [])),
+    responses((status = 202, body = JobRecord), (status = 400, body = ErrorBody), (status = 401, body = ErrorBody), (status = 404, body = ErrorBody), (status = 409, body = ErrorBody)))]
 pub async fn resume(
     _auth: Authorized,
     State(state): State<AppState>,
@@ -221,8 +231,8 @@ pub async fn resume(
 }
 
 /// The trainer's output (the last megabyte).
-#[utoipa::path(get, path = "/api/jobs/{id}/logs", params(("id" = String, Path)),
-    responses((status = 200, content_type = "text/plain", body = String), (status = 404, body = ErrorBody)))]
+#[utoipa::path(get, path = "/api/jobs/{id}/logs", params(("id" = String, Path, pattern = "^j_[0-9a-f]{16}$", description = "A job id, as the server made it")),
+    responses((status = 200, content_type = "text/plain", body = String), (status = 400, body = ErrorBody), (status = 404, body = ErrorBody)))]
 pub async fn logs(
     State(state): State<AppState>,
     Path(id): Path<String>,
@@ -238,11 +248,27 @@ pub async fn logs(
     ))
 }
 
+/// One event of a job's stream as an SSE client parses it (for the API document): `event`
+/// names what `data` holds as JSON text, a `StatusChange` for `status` and a `MetricsPoint`
+/// for `metrics` (both among the document's schemas).
+#[derive(ToSchema)]
+#[allow(dead_code)]
+pub struct JobEventFrame {
+    #[schema(pattern = "^(status|metrics)$")]
+    event: String,
+    /// Counts from 0 over the job's events; sent back as `Last-Event-ID`, the stream continues
+    /// after it.
+    #[schema(pattern = "^[0-9]+$")]
+    id: String,
+    /// The payload, JSON.
+    data: String,
+}
+
 /// Server-Sent Events: every metrics line (`event: metrics`) and status change
 /// (`event: status`) from the job's start, then live ones; ends when the job finishes. Event
 /// ids count from 0; `Last-Event-ID` continues after one.
-#[utoipa::path(get, path = "/api/jobs/{id}/events", params(("id" = String, Path)),
-    responses((status = 200, content_type = "text/event-stream", body = String), (status = 404, body = ErrorBody)))]
+#[utoipa::path(get, path = "/api/jobs/{id}/events", params(("id" = String, Path, pattern = "^j_[0-9a-f]{16}$", description = "A job id, as the server made it")),
+    responses((status = 200, content_type = "text/event-stream", body = JobEventFrame), (status = 400, body = ErrorBody), (status = 404, body = ErrorBody)))]
 pub async fn events(
     State(state): State<AppState>,
     Path(id): Path<String>,

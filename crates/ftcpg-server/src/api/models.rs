@@ -25,11 +25,14 @@ use ftcpg_schema::{ModelCard, Upload};
 const LEGS: [&str; 4] = ["FL", "FR", "HL", "HR"];
 
 #[derive(Debug, Deserialize, IntoParams)]
+#[into_params(parameter_in = Query)]
 #[serde(deny_unknown_fields)]
 pub struct ListQuery {
     /// healthy, fault, discriminator, baseline, fault_any_leg or discriminator_any_leg.
+    #[param(value_type = Option<ModelKind>)]
     pub kind: Option<String>,
     /// FL, FR, HL or HR.
+    #[param(pattern = "^(FL|FR|HL|HR)$")]
     pub leg: Option<String>,
 }
 
@@ -83,7 +86,7 @@ pub struct ModelDetail {
 }
 
 /// One model with its card.
-#[utoipa::path(get, path = "/api/models/{id}", params(("id" = String, Path)),
+#[utoipa::path(get, path = "/api/models/{id}", params(("id" = String, Path, pattern = "^m_[0-9a-f]{16}$", description = "A model id, as the server made it")),
     responses((status = 200, body = ModelDetail), (status = 400, body = ErrorBody), (status = 404, body = ErrorBody)))]
 pub async fn get(
     State(state): State<AppState>,
@@ -126,8 +129,8 @@ async fn download(
 }
 
 /// The NNEF archive (what the playground loads).
-#[utoipa::path(get, path = "/api/models/{id}/nnef", params(("id" = String, Path)),
-    responses((status = 200, content_type = "application/octet-stream", body = Vec<u8>), (status = 404, body = ErrorBody)))]
+#[utoipa::path(get, path = "/api/models/{id}/nnef", params(("id" = String, Path, pattern = "^m_[0-9a-f]{16}$", description = "A model id, as the server made it")),
+    responses((status = 200, content_type = "application/octet-stream", body = Vec<u8>), (status = 400, body = ErrorBody), (status = 404, body = ErrorBody)))]
 pub async fn download_nnef(
     State(state): State<AppState>,
     Path(id): Path<String>,
@@ -136,8 +139,8 @@ pub async fn download_nnef(
 }
 
 /// The model's `policy.json` (its inputs, outputs, joints, gains and rates), when it has one.
-#[utoipa::path(get, path = "/api/models/{id}/interface", params(("id" = String, Path)),
-    responses((status = 200, content_type = "application/json", body = Object), (status = 404, body = ErrorBody)))]
+#[utoipa::path(get, path = "/api/models/{id}/interface", params(("id" = String, Path, pattern = "^m_[0-9a-f]{16}$", description = "A model id, as the server made it")),
+    responses((status = 200, content_type = "application/json", body = Object), (status = 400, body = ErrorBody), (status = 404, body = ErrorBody)))]
 pub async fn download_interface(
     State(state): State<AppState>,
     Path(id): Path<String>,
@@ -146,8 +149,8 @@ pub async fn download_interface(
 }
 
 /// The ONNX file, when the model has one.
-#[utoipa::path(get, path = "/api/models/{id}/onnx", params(("id" = String, Path)),
-    responses((status = 200, content_type = "application/octet-stream", body = Vec<u8>), (status = 404, body = ErrorBody)))]
+#[utoipa::path(get, path = "/api/models/{id}/onnx", params(("id" = String, Path, pattern = "^m_[0-9a-f]{16}$", description = "A model id, as the server made it")),
+    responses((status = 200, content_type = "application/octet-stream", body = Vec<u8>), (status = 400, body = ErrorBody), (status = 404, body = ErrorBody)))]
 pub async fn download_onnx(
     State(state): State<AppState>,
     Path(id): Path<String>,
@@ -156,18 +159,29 @@ pub async fn download_onnx(
 }
 
 #[derive(Debug, Deserialize, IntoParams)]
+#[into_params(parameter_in = Query)]
 #[serde(deny_unknown_fields)]
 pub struct UploadQuery {
     /// healthy, fault, discriminator, baseline, fault_any_leg or discriminator_any_leg: fixes
     /// the sizes the model must have.
+    #[param(value_type = ModelKind)]
     pub kind: String,
-    /// A new registry name: 1–64 of letters, digits, `_ - .`.
+    /// A new registry name: 1–64 of letters, digits, `_ - .`, not starting with a dot.
+    #[param(pattern = "^[A-Za-z0-9_-][A-Za-z0-9_.-]{0,63}$")]
     pub name: String,
     /// The leg of a fault policy or discriminator of one leg.
+    #[param(pattern = "^(FL|FR|HL|HR)$")]
     pub leg: Option<String>,
     /// nnef or onnx (default: recognised from the bytes).
+    #[param(pattern = "^(nnef|onnx)$")]
     pub format: Option<String>,
 }
+
+/// The bytes of `POST /api/models`'s plain body (for the API document).
+#[derive(ToSchema)]
+#[schema(value_type = String, format = Binary)]
+#[allow(dead_code)]
+pub struct ModelBytes(Vec<u8>);
 
 /// The form `POST /api/models` also takes (for the API document).
 #[derive(ToSchema)]
@@ -246,7 +260,7 @@ async fn read_upload(request: Request, limit: usize) -> Result<(Bytes, Option<By
 /// with the kind's sizes.
 #[utoipa::path(post, path = "/api/models", params(UploadQuery),
     request_body(content(
-        (Vec<u8> = "application/octet-stream"),
+        (ModelBytes = "application/octet-stream"),
         (UploadForm = "multipart/form-data"),
     )),
     security(("token" = [])),
@@ -376,7 +390,7 @@ pub async fn upload(
 }
 
 /// Removes a model and its files.
-#[utoipa::path(delete, path = "/api/models/{id}", params(("id" = String, Path)), security(("token" = [])),
+#[utoipa::path(delete, path = "/api/models/{id}", params(("id" = String, Path, pattern = "^m_[0-9a-f]{16}$", description = "A model id, as the server made it")), security(("token" = [])),
     responses((status = 204), (status = 400, body = ErrorBody), (status = 401, body = ErrorBody), (status = 404, body = ErrorBody)))]
 pub async fn delete(
     _auth: Authorized,

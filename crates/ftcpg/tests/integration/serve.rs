@@ -63,6 +63,26 @@ impl ServerProcess {
         }
     }
 
+    /// SIGTERM, and waits (at most a minute) for the server to stop its jobs and exit.
+    fn stop(mut self) {
+        let pid = self.child.id().to_string();
+        assert!(
+            Command::new("kill")
+                .args(["-TERM", &pid])
+                .status()
+                .unwrap()
+                .success()
+        );
+        let start = Instant::now();
+        while self.child.try_wait().unwrap().is_none() {
+            assert!(
+                start.elapsed() < Duration::from_secs(60),
+                "the server did not stop"
+            );
+            std::thread::sleep(Duration::from_millis(100));
+        }
+    }
+
     /// SIGKILL: no chance to clean up.
     fn kill(mut self) {
         self.child.kill().unwrap();
@@ -295,6 +315,37 @@ fn a_job_trains_registers_survives_a_killed_server_and_resumes() {
     assert!(logs(&server, &cancelled).contains("interrupted at iteration"));
     let (_, models) = get(&format!("{}/api/models?kind=healthy", server.url));
     assert_eq!(models.as_array().unwrap().len(), 3, "{models}");
+
+    // Stopped (SIGTERM, as a service manager or Ctrl-C stops it) mid-job: the trainer saves a
+    // checkpoint and ends with the server, and the job is recorded interrupted at the stop.
+    let stopped = start_job(&server, 100_000);
+    wait_for(&server, &stopped, "started", |j| {
+        j["step"].as_u64() >= Some(1)
+    });
+    server.stop();
+    let job_dir = data.path().join("jobs").join(&stopped);
+    assert!(
+        !process_running_in(&job_dir),
+        "a trainer outlived its server"
+    );
+    let server = ServerProcess::start(data.path());
+    assert!(
+        !server.startup.iter().any(|l| l.contains(&stopped)),
+        "the stop left the job recorded as running: {:?}",
+        server.startup
+    );
+    let (_, job) = get(&format!("{}/api/jobs/{stopped}", server.url));
+    assert_eq!(job["status"], "interrupted", "{job}");
+    assert!(logs(&server, &stopped).contains("interrupted at iteration"));
+}
+
+/// Whether a process runs with `dir` in its command line (a job's trainer names its folder).
+fn process_running_in(dir: &Path) -> bool {
+    let needle = dir.display().to_string();
+    std::fs::read_dir("/proc").unwrap().flatten().any(|p| {
+        std::fs::read(p.path().join("cmdline"))
+            .is_ok_and(|c| String::from_utf8_lossy(&c).contains(&needle))
+    })
 }
 
 /// Polls a job until it succeeds; its registered model.
