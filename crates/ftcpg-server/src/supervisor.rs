@@ -163,11 +163,12 @@ fn set_status(state: &ServerState, log: &EventLog, id: &str, f: impl FnOnce(&mut
 
 async fn run_job(state: &Arc<ServerState>, job: JobRecord) {
     let id = job.id.clone();
-    // Cancelled between the queue's look and now.
-    if state
-        .store
-        .job(&id)
-        .is_none_or(|j| j.status != JobStatus::Queued)
+    // Cancelled between the queue's look and now, or the server is stopping (it stays queued).
+    if state.is_stopping()
+        || state
+            .store
+            .job(&id)
+            .is_none_or(|j| j.status != JobStatus::Queued)
     {
         return;
     }
