@@ -52,6 +52,14 @@ pub(crate) fn spawn(
         .spawn()?;
     if let (Some(pid), Some(job)) = (child.id(), state.running().get_mut(id)) {
         job.pgid = Some(pid as i32);
+        // Under the lock `stop_all` signals under: a child started as the stop began is
+        // signalled here or there, never by neither.
+        if state.is_stopping() {
+            let _ = nix::sys::signal::killpg(
+                nix::unistd::Pid::from_raw(pid as i32),
+                nix::sys::signal::Signal::SIGINT,
+            );
+        }
     }
     Ok(child)
 }
@@ -63,6 +71,9 @@ pub(crate) async fn run_step(
     args: Vec<String>,
 ) -> Result<(), String> {
     let what = format!("ftcpg {}", args.join(" "));
+    if state.is_stopping() {
+        return Err(format!("`{what}` not started: the server is stopping"));
+    }
     let mut child = spawn(state, id, &args).map_err(|e| format!("cannot start `{what}`: {e}"))?;
     let status = child.wait().await.map_err(|e| format!("`{what}`: {e}"))?;
     if state.cancel_requested(id) {

@@ -97,7 +97,7 @@ impl Server {
         }
     }
 
-    /// Stops accepting jobs and asks each running one to save a checkpoint and end (SIGINT to
+    /// Starts no more jobs and asks each running one to save a checkpoint and end (SIGINT to
     /// its process group, SIGKILL after a grace period); each ends interrupted, to resume later.
     pub async fn stop_jobs(&self) {
         supervisor::stop_all(&self.state).await;
@@ -119,29 +119,42 @@ pub fn serve_blocking(
     runtime.block_on(async move {
         let server = Server::open(options).map_err(std::io::Error::other)?;
         let listener = tokio::net::TcpListener::bind(addr).await?;
+        let stop = stop_signal();
         ready(&server, listener.local_addr()?);
-        server.serve(listener, stop_signal()).await
+        server.serve(listener, stop).await
     })
 }
 
-/// SIGINT (Ctrl-C) or SIGTERM. A server that cannot install the handlers serves on without
-/// them (it is then stopped the hard way, and its next start marks its jobs interrupted).
-async fn stop_signal() {
+/// SIGINT (Ctrl-C) or SIGTERM, the handlers installed now (inside the runtime, before the
+/// address is printed); a second one while the jobs stop exits at once. A server that cannot
+/// install them serves on without them, is stopped the hard way, and its next start marks its
+/// jobs interrupted.
+fn stop_signal() -> impl Future<Output = ()> {
     use tokio::signal::unix::{SignalKind, signal};
-    match (
+    let handlers = (
         signal(SignalKind::interrupt()),
         signal(SignalKind::terminate()),
-    ) {
-        (Ok(mut int), Ok(mut term)) => {
-            tokio::select! {
-                _ = int.recv() => {}
-                _ = term.recv() => {}
+    );
+    async move {
+        match handlers {
+            (Ok(mut int), Ok(mut term)) => {
+                tokio::select! {
+                    _ = int.recv() => {}
+                    _ = term.recv() => {}
+                }
+                tracing::info!("asked to stop: stopping the running jobs");
+                tokio::spawn(async move {
+                    tokio::select! {
+                        _ = int.recv() => {}
+                        _ = term.recv() => {}
+                    }
+                    std::process::exit(130);
+                });
             }
-            tracing::info!("asked to stop: stopping the running jobs");
-        }
-        (Err(e), _) | (_, Err(e)) => {
-            tracing::warn!(error = %e, "cannot handle SIGINT/SIGTERM; jobs are not stopped with the server");
-            std::future::pending::<()>().await;
+            (Err(e), _) | (_, Err(e)) => {
+                tracing::warn!(error = %e, "cannot handle SIGINT/SIGTERM; jobs are not stopped with the server");
+                std::future::pending::<()>().await;
+            }
         }
     }
 }

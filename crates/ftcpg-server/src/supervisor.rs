@@ -97,10 +97,14 @@ pub async fn run_queue(state: Arc<ServerState>) {
 /// grace period. Returns when every job's task has recorded it interrupted, or after the grace
 /// period and a second for the records.
 pub async fn stop_all(state: &Arc<ServerState>) {
-    state
-        .stopping
-        .store(true, std::sync::atomic::Ordering::SeqCst);
-    let groups: Vec<i32> = state.running().values().filter_map(|j| j.pgid).collect();
+    let groups: Vec<i32> = {
+        // Under the lock `spawn` records a child's group under (see there).
+        let running = state.running();
+        state
+            .stopping
+            .store(true, std::sync::atomic::Ordering::SeqCst);
+        running.values().filter_map(|j| j.pgid).collect()
+    };
     for &pgid in &groups {
         let _ = killpg(Pid::from_raw(pgid), Signal::SIGINT);
     }
@@ -250,9 +254,13 @@ async fn run_job(state: &Arc<ServerState>, job: JobRecord) {
         }
     };
     // How the trainer ended, unless it ran to the end and the job goes on to evaluation.
-    let ended = if state.is_stopping() {
-        Some((JobStatus::Interrupted, STOPPED_WHILE_RUNNING.to_owned()))
-    } else if state.cancel_requested(&id) {
+    // A trainer the server's stop ended saved and exited, or was killed by a signal; one that
+    // finished or failed on its own keeps that outcome.
+    let stopped = |status: &std::process::ExitStatus| {
+        use std::os::unix::process::ExitStatusExt;
+        state.is_stopping() && (status.success() || status.signal().is_some())
+    };
+    let ended = if state.cancel_requested(&id) {
         Some((
             JobStatus::Cancelled,
             "cancelled; resume it to continue from its last checkpoint".to_owned(),
@@ -260,6 +268,9 @@ async fn run_job(state: &Arc<ServerState>, job: JobRecord) {
     } else {
         match exit {
             Ok(status) if status.success() && step >= job.total_steps => None,
+            Ok(status) if stopped(&status) => {
+                Some((JobStatus::Interrupted, STOPPED_WHILE_RUNNING.to_owned()))
+            }
             Ok(status) if status.success() => Some((
                 JobStatus::Interrupted,
                 format!(
