@@ -72,13 +72,17 @@ pub fn api_conformance() -> Result<()> {
         &["--token", TOKEN, "--max-jobs", "0"],
     )?;
     let document = format!("{}api/openapi.json", server.url());
+    // Schemathesis and Hypothesis keep their caches where they run: in target/, not the tree.
+    let scratch = root().join("target/api-check");
+    std::fs::create_dir_all(&scratch)
+        .with_context(|| format!("cannot create {}", scratch.display()))?;
     let status = Command::new(&schemathesis)
         .arg("--config-file")
         .arg(root().join("tests/api/schemathesis.toml"))
         .args(["run", &document, "--checks", "all", "--seed", SEED])
         .args(["--header", &format!("Authorization: Bearer {TOKEN}")])
         .env("SCHEMATHESIS_TELEMETRY", "false")
-        .current_dir(root())
+        .current_dir(&scratch)
         .status()
         .context("cannot start schemathesis")?;
     drop(server);

@@ -27,6 +27,7 @@ fn tiny(name: &str) -> TrainConfig {
 /// A discriminator for any leg (all 12 joints) over 2 robots, 40 + 20 recorded steps, 1 epoch.
 fn tiny_discriminator_any_leg(healthy_model: &Path, fault_model: &Path) -> DiscriminatorConfig {
     let mut c = DiscriminatorConfig::smoke(Leg::FrontLeft, healthy_model, fault_model);
+    c.run.name = "any_d".into();
     c.env.faults = FaultSampling::AnyLeg;
     c.env.episode_seconds = 0.2;
     let d = &mut c.discriminator;
