@@ -50,15 +50,21 @@ def by_joints(d):
     print()
 
 
-def per_state(d):
+def per_state(d, rows=None):
+    rows = d["states"] if rows is None else rows
     print("| leg state | survival % | 95 % interval | RMSE v_x | RMSE v_y | RMSE ω_z | RMSE avg | falls at (s) |")
     print("|---|---|---|---|---|---|---|---|")
-    for s in d["states"]:
+    for s in rows:
         r = s["rmse"]
         falls = ", ".join(f"{f['at_s']:.1f}" for f in s["falls"]) or "–"
         print(f"| {s['state']} | {s['survival_pct']:.0f} | {ci(s)} | {r[0]:.4f} | {r[1]:.4f} | "
               f"{r[2]:.4f} | {s['rmse_avg']:.4f} | {falls} |")
     print()
+
+
+def seed_text(d):
+    kind = d.get("seed_set")
+    return f"{kind} seed {d['seed']}" if kind in ("test", "validation") else f"seed {d['seed']}"
 
 
 def headline(d):
@@ -68,21 +74,43 @@ def headline(d):
     faulty = [s["rmse_avg"] for s in d["states"] if s["faulty_joints"] > 0]
     lowest = (f"every state 100 %" if worst["survival_pct"] == 100.0 else
               f"lowest {worst['state']} {worst['survival_pct']:.0f} %; states below 99 %: {', '.join(below) or 'none'}")
-    print(f"{d['leg']}, {d['robots_per_state']} robots per state, seed {d['seed']}: "
+    extra = ", robots randomised" if d.get("randomized") else ""
+    print(f"{d['leg']}, {d['robots_per_state']} robots per state, {seed_text(d)}{extra}: "
           f"**{pct(t['survival_pct'])} %** over {t['states']} states; {lowest}; "
           f"mean RMSE avg of the faulty states {sum(faulty) / len(faulty):.3f}.\n")
+
+
+def from_start(d):
+    """Tables I/II: the groups, then only the states that miss ≥ 99 % (the JSON has all 27)."""
+    headline(d)
+    by_joints(d)
+    below = [s for s in d["states"] if s["survival_pct"] < 99.0]
+    if below:
+        print("States below 99 %:\n")
+        per_state(d, below)
 
 
 def sudden(d):
     headline(d)
     slow = [s["state"] for s in d["states"] if (s["recovery"]["median_seconds"] or 99) > 1.0]
-    print(f"Median recovery over 1 s: {', '.join(slow) or 'none'}.\n")
-    print("| leg state | survival % | 95 % interval | RMSE avg | recovered | median s | 95th pct s |")
-    print("|---|---|---|---|---|---|---|")
-    for s in d["states"]:
+    print(f"Median recovery over 1 s: {', '.join(slow) or 'none'}. "
+          f"Recovered: {sum(s['recovery']['recovered'] for s in d['states'])} of "
+          f"{sum(s['recovery']['robots'] for s in d['states'])} robots; median recovery per state "
+          f"{min(secs(s['recovery']['median_seconds']) for s in d['states'])}–"
+          f"{max(secs(s['recovery']['median_seconds']) for s in d['states'])} s.\n")
+    by_joints(d)
+    missed = [s for s in d["states"]
+              if s["survival_pct"] < 99.0 or (s["recovery"]["median_seconds"] or 99) > 1.0]
+    if not missed:
+        return
+    print("States that miss a target (survival ≥ 99 %, median recovery ≤ 1 s):\n")
+    print("| leg state | survival % | 95 % interval | RMSE avg | recovered | median s | 95th pct s | falls at (s) |")
+    print("|---|---|---|---|---|---|---|---|")
+    for s in missed:
         r = s["recovery"]
+        falls = ", ".join(f"{f['at_s']:.1f}" for f in s["falls"]) or "–"
         print(f"| {s['state']} | {s['survival_pct']:.0f} | {ci(s)} | {s['rmse_avg']:.3f} | "
-              f"{r['recovered']}/{r['robots']} | {secs(r['median_seconds'])} | {secs(r['p95_seconds'])} |")
+              f"{r['recovered']}/{r['robots']} | {secs(r['median_seconds'])} | {secs(r['p95_seconds'])} | {falls} |")
     print()
 
 
@@ -124,16 +152,20 @@ def columns(leg):
 
 
 TABLES = {
-    "FL": lambda: (headline(load("FL")), by_joints(load("FL")), per_state(load("FL"))),
-    "HR": lambda: (headline(load("HR")), by_joints(load("HR")), per_state(load("HR"))),
+    "FL": lambda: from_start(load("FL")),
+    "HR": lambda: from_start(load("HR")),
+    "FL_states": lambda: per_state(load("FL")),
+    "HR_states": lambda: per_state(load("HR")),
     "FL_columns": lambda: columns("FL"),
     "HR_columns": lambda: columns("HR"),
     "FL_sudden": lambda: sudden(load("FL_sudden")),
     "HR_sudden": lambda: sudden(load("HR_sudden")),
-    "FL_oracle": lambda: (headline(load("FL_oracle")), by_joints(load("FL_oracle"))),
-    "HR_oracle": lambda: (headline(load("HR_oracle")), by_joints(load("HR_oracle"))),
-    "FR": lambda: (headline(load("FR")), by_joints(load("FR"))),
-    "HL": lambda: (headline(load("HL")), by_joints(load("HL"))),
+    "FL_randomized": lambda: from_start(load("FL_randomized")),
+    "HR_randomized": lambda: from_start(load("HR_randomized")),
+    "FL_oracle": lambda: from_start(load("FL_oracle")),
+    "HR_oracle": lambda: from_start(load("HR_oracle")),
+    "FR": lambda: from_start(load("FR")),
+    "HL": lambda: from_start(load("HL")),
 }
 
 def rendered(name):

@@ -2,6 +2,7 @@
 
 use ftcpg_cpg::CpgParams;
 use ftcpg_robot::{Leg, LegState, NUM_LEGS};
+use ftcpg_schema::FaultOutputs;
 use ftcpg_sim::{SimConfig, TerrainKind};
 use serde::{Deserialize, Serialize};
 
@@ -116,6 +117,8 @@ pub struct EnvConfig {
     pub faults: FaultSampling,
     /// Phase 2, beyond the paper: a share of episodes get their leg state mid-episode.
     pub sudden_faults: Option<SuddenFaults>,
+    /// Phase 2: the parts of a^f that act (the paper's ablations remove one).
+    pub fault_outputs: FaultOutputs,
 }
 
 impl Default for EnvConfig {
@@ -133,6 +136,7 @@ impl Default for EnvConfig {
             randomization: Randomization::default(),
             faults: FaultSampling::None,
             sudden_faults: None,
+            fault_outputs: FaultOutputs::All,
         }
     }
 }
@@ -222,6 +226,13 @@ impl EnvConfig {
                 );
             }
             sudden.validate(self.episode_seconds)?;
+        }
+        if !self.fault_outputs.is_all() && self.faults == FaultSampling::None {
+            return range(
+                "fault_outputs",
+                format!("{:?}", self.fault_outputs),
+                "removes a part of a^f, so it needs phase 2 (faults names a leg or any_leg)",
+            );
         }
         let w = &self.rewards;
         if !(w.tracking_sigma.is_finite() && w.tracking_sigma > 0.0) {

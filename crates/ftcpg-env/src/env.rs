@@ -241,10 +241,14 @@ impl LocomotionEnv {
         let cfg = self.config;
         // The policy chose this step's a^f seeing a healthy leg: masked, as the controller
         // masks it while ẑ says healthy, even when the fault strikes now.
-        let fault = if self.pending.is_some() {
-            fault.map(|_| &[0.0; FAULT_ACTION_DIM])
-        } else {
-            fault
+        let fault = match fault {
+            Some(_) if self.pending.is_some() => Some([0.0; FAULT_ACTION_DIM]),
+            Some(a) => {
+                let mut a = *a;
+                cfg.fault_outputs.apply(&mut a);
+                Some(a)
+            }
+            None => None,
         };
         if let Some(p) = self.pending
             && self.steps >= p.at_step
@@ -252,7 +256,7 @@ impl LocomotionEnv {
             self.apply_leg_state(p.leg, p.state);
             self.pending = None;
         }
-        self.actuator.set_actions(healthy, fault);
+        self.actuator.set_actions(healthy, fault.as_ref());
         let mut power = 0.0;
         for _ in 0..cfg.decimation {
             let targets = self.actuator.joint_targets(cfg.sim.dt);
@@ -421,5 +425,32 @@ mod tests {
         };
         let e = config.validate().unwrap_err().to_string();
         assert!(e.contains("sudden_faults") && e.contains("phase 2"), "{e}");
+    }
+
+    #[test]
+    fn removed_fault_outputs_act_on_nothing() {
+        use crate::FaultOutputs;
+        let config = |fault_outputs| EnvConfig {
+            faults: FaultSampling::Leg(Leg::FrontLeft),
+            fault_outputs,
+            ..EnvConfig::default()
+        };
+        let healthy = [0.0; HEALTHY_ACTION_DIM];
+        let mut fault = [0.7; FAULT_ACTION_DIM];
+        let mut plain = LocomotionEnv::new(config(FaultOutputs::All), 4).unwrap();
+        let mut ablated = LocomotionEnv::new(config(FaultOutputs::NoResidual), 4).unwrap();
+        ablated.step(&healthy, Some(&fault));
+        assert_eq!(residual(&ablated), 0.0);
+        // The same as a^f with its Δq part zeroed by hand.
+        fault[12..].fill(0.0);
+        plain.step(&healthy, Some(&fault));
+        assert_eq!(plain.actuator().plan(), ablated.actuator().plan());
+        assert_eq!(plain.sim().digest(), ablated.sim().digest());
+        let e = EnvConfig {
+            fault_outputs: FaultOutputs::NoFaultCpg,
+            ..EnvConfig::default()
+        };
+        let e = e.validate().unwrap_err().to_string();
+        assert!(e.contains("fault_outputs") && e.contains("phase 2"), "{e}");
     }
 }

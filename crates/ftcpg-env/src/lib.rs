@@ -19,6 +19,7 @@ pub use actuator::{CpgActuator, CpgPlan};
 pub use command::{CommandRanges, VelocityCommand};
 pub use config::{EnvConfig, EnvConfigError, FaultSampling, Randomization};
 pub use env::{LocomotionEnv, StepOutcome};
+pub use ftcpg_schema::FaultOutputs;
 pub use reward::{RewardScales, RewardTerms};
 pub use sudden::{PendingFault, SuddenFaults};
 pub use vec_env::{EpisodeStats, VecEnv, VecStep};

@@ -3,6 +3,7 @@
 pub mod factory;
 pub mod model_dir;
 pub mod protocol;
+pub mod robot_draw;
 pub mod tables;
 
 pub use factory::{ControllerFactory, ControllerSetup, FactoryError, LegStateFrom};
@@ -12,4 +13,5 @@ pub use protocol::{
     EvalSpec, FaultOnset, ONSET_SPREAD_SECONDS, PROTOCOL_ONSETS, SEGMENT_SECONDS, TracePoint,
     evaluate, protocol_command, trace,
 };
+pub use robot_draw::{PROTOCOL_VERSION, RobotDraw, TEST_SEED, VALIDATION_SEEDS, seed_set};
 pub use tables::markdown;

@@ -1,28 +1,30 @@
 //! The paper's evaluation protocol (Section IV.A): per leg state, N robots on ±4 cm terrain
 //! track 0–5 s v_x = ±0.5 m/s, 5–10 s v_y = ±0.4 m/s, 10–15 s ω_z = ±0.6 rad/s; survival and
-//! RMSE of each axis against the command, as in Tables I and II.
+//! RMSE of each axis against the command, as in Tables I and II. What the paper leaves open —
+//! each robot's terrain, signs and physics — comes from [`RobotDraw`].
 
 use ftcpg_control::{ControlError, Controller, RecoveryClock};
 use ftcpg_env::VelocityCommand;
-use ftcpg_rand::SplitMix64;
-use ftcpg_robot::{JointId, JointKind, Leg, LegState, RobotSpec};
+use ftcpg_robot::{JointId, JointKind, Leg, LegState};
 use ftcpg_sim::{SimConfig, Simulation, TerrainKind};
 use rayon::prelude::*;
 use serde::Serialize;
 
 pub use ftcpg_schema::eval::{EvalReport, Fall, GroupResult, Recovery, StateResult};
 
+use crate::robot_draw::{PROTOCOL_VERSION, RobotDraw, seed_set};
+
 /// Length of each command segment, s.
 pub const SEGMENT_SECONDS: f32 = 5.0;
 const POLICY_DT: f32 = 0.02;
 const DECIMATION: usize = 4;
 
-/// The protocol's command at time `t` for a robot whose commands have sign `sign`.
-pub fn protocol_command(t: f32, sign: f32) -> VelocityCommand {
+/// The protocol's command at time `t` for a robot whose three segments have `signs`.
+pub fn protocol_command(t: f32, signs: [f32; 3]) -> VelocityCommand {
     match (t / SEGMENT_SECONDS) as u32 {
-        0 => VelocityCommand::new(0.5 * sign, 0.0, 0.0),
-        1 => VelocityCommand::new(0.0, 0.4 * sign, 0.0),
-        _ => VelocityCommand::new(0.0, 0.0, 0.6 * sign),
+        0 => VelocityCommand::new(0.5 * signs[0], 0.0, 0.0),
+        1 => VelocityCommand::new(0.0, 0.4 * signs[1], 0.0),
+        _ => VelocityCommand::new(0.0, 0.0, 0.6 * signs[2]),
     }
 }
 
@@ -44,14 +46,13 @@ pub enum FaultOnset {
 
 impl FaultOnset {
     /// Seconds from the start at which robot `robot` of an evaluation with `seed` is struck;
-    /// the protocol's draw comes from a stream of its own per (seed, robot).
+    /// the protocol's phase is the robot's own draw.
     pub fn seconds(self, seed: u64, robot: usize) -> f32 {
         match self {
             FaultOnset::At(t) => t,
             FaultOnset::Protocol => {
-                let key = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ robot as u64;
-                let mut rng = SplitMix64::new(key ^ 0x0F5E_70A5_E7D1_CE00);
-                PROTOCOL_ONSETS[robot % 3] + rng.range(0.0, ONSET_SPREAD_SECONDS)
+                let phase = RobotDraw::new(seed, robot).onset_phase;
+                PROTOCOL_ONSETS[robot % 3] + phase * ONSET_SPREAD_SECONDS
             }
         }
     }
@@ -83,6 +84,9 @@ pub struct EvalSpec {
     pub onset: Option<FaultOnset>,
     /// A constant command instead of the protocol's schedule (e.g. 0.5 m/s forward).
     pub command: Option<VelocityCommand>,
+    /// Each robot with its own friction, trunk mass and motor strength from the training's
+    /// ranges, instead of the nominal robot.
+    pub randomize: bool,
 }
 
 /// One robot's run.
@@ -124,12 +128,15 @@ fn run_robot(
     robot: usize,
     mut trace: Option<&mut Vec<TracePoint>>,
 ) -> Result<RobotRun, ControlError> {
-    let config = SimConfig {
+    let draw = RobotDraw::new(spec.seed, robot);
+    let terrain = SimConfig {
         terrain: spec.terrain,
         ..SimConfig::default()
     };
-    let seed = spec.seed.wrapping_add(robot as u64);
-    let mut sim = Simulation::new(RobotSpec::go1(), config, seed).expect("default config is valid");
+    let (robot_spec, config) = draw.robot(terrain, spec.randomize);
+    // The draws stay within the ranges training validates; a failure is a bug here.
+    let mut sim = Simulation::new(robot_spec, config, draw.terrain_seed)
+        .expect("the default config, randomised within the training's ranges, is valid");
     let apply_faults = |sim: &mut Simulation| {
         for (kind, health) in JointKind::ALL.into_iter().zip(leg_state.0) {
             sim.set_joint_health(JointId::new(spec.leg, kind), health);
@@ -140,7 +147,6 @@ fn run_robot(
         apply_faults(&mut sim);
     }
     controller.reset();
-    let sign = if robot.is_multiple_of(2) { 1.0 } else { -1.0 };
     let steps = (3.0 * SEGMENT_SECONDS / POLICY_DT).round() as usize;
     let mut clock = RecoveryClock::new(POLICY_DT);
     let mut run = RobotRun {
@@ -160,7 +166,9 @@ fn run_robot(
             apply_faults(&mut sim);
             faulted_at = Some(t);
         }
-        let command = spec.command.unwrap_or_else(|| protocol_command(t, sign));
+        let command = spec
+            .command
+            .unwrap_or_else(|| protocol_command(t, draw.signs));
         controller.observe_faults(sim.health());
         controller.update(sim.sensors(), command)?;
         for _ in 0..DECIMATION {
@@ -318,6 +326,9 @@ pub fn evaluate(
         leg: spec.leg,
         robots_per_state: spec.robots,
         seed: spec.seed,
+        protocol: Some(PROTOCOL_VERSION),
+        seed_set: Some(seed_set(spec.seed).to_owned()),
+        randomized: spec.randomize,
         terrain: spec.terrain.to_string(),
         onset: spec.onset.map(|o| o.to_string()),
         states,
@@ -327,78 +338,4 @@ pub fn evaluate(
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn protocol_onsets_fall_in_every_segment_at_spread_phases() {
-        let onsets: Vec<f32> = (0..300)
-            .map(|r| FaultOnset::Protocol.seconds(1000, r))
-            .collect();
-        for (r, t) in onsets.iter().enumerate() {
-            let base = PROTOCOL_ONSETS[r % 3];
-            assert!((base..base + ONSET_SPREAD_SECONDS).contains(t), "{r}: {t}");
-        }
-        // Spread over the whole gait period, and another seed draws other phases.
-        let phases: Vec<f32> = (0..300)
-            .map(|r| onsets[r] - PROTOCOL_ONSETS[r % 3])
-            .collect();
-        assert!(phases.iter().any(|p| *p < 0.1) && phases.iter().any(|p| *p > 0.4));
-        assert_ne!(FaultOnset::Protocol.seconds(1001, 0), onsets[0]);
-        assert_eq!(FaultOnset::At(5.0).seconds(3, 7), 5.0);
-    }
-
-    #[test]
-    fn survival_intervals_are_wilsons() {
-        // 100/100: the lower end is n / (n + z²); 97/100 as published Wilson tables give it.
-        let [lo, hi] = wilson_interval_pct(97, 100);
-        assert!(
-            (lo - 91.548).abs() < 0.01 && (hi - 98.975).abs() < 0.01,
-            "{lo} {hi}"
-        );
-        let [lo, hi] = wilson_interval_pct(100, 100);
-        assert!((lo - 96.301).abs() < 0.01 && hi == 100.0, "{lo} {hi}");
-        assert_eq!(wilson_interval_pct(0, 0), [0.0, 100.0]);
-        assert_eq!(wilson_interval_pct(0, 10)[0], 0.0);
-    }
-
-    #[test]
-    fn recovery_percentiles_are_nearest_rank() {
-        let runs: Vec<RobotRun> = (1..=20)
-            .map(|k| RobotRun {
-                survived: true,
-                sq: [0.0; 3],
-                samples: 1,
-                recovery: (k <= 19).then_some(k as f32 * 0.1),
-                fall: None,
-            })
-            .collect();
-        let refs: Vec<&RobotRun> = runs.iter().collect();
-        let r = recovery_of(&refs);
-        assert_eq!((r.recovered, r.robots), (19, 20));
-        let close = |a: Option<f64>, b: f64| (a.unwrap() - b).abs() < 1e-6;
-        assert!(close(r.median_seconds, 1.0), "{:?}", r.median_seconds);
-        assert!(close(r.p95_seconds, 1.9), "{:?}", r.p95_seconds);
-        assert!(close(r.max_seconds, 1.9));
-    }
-
-    #[test]
-    fn the_command_schedule_is_the_papers() {
-        assert_eq!(
-            protocol_command(0.0, 1.0),
-            VelocityCommand::new(0.5, 0.0, 0.0)
-        );
-        assert_eq!(
-            protocol_command(4.99, -1.0),
-            VelocityCommand::new(-0.5, 0.0, 0.0)
-        );
-        assert_eq!(
-            protocol_command(5.0, 1.0),
-            VelocityCommand::new(0.0, 0.4, 0.0)
-        );
-        assert_eq!(
-            protocol_command(14.99, -1.0),
-            VelocityCommand::new(0.0, 0.0, -0.6)
-        );
-    }
-}
+mod tests;

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::eval::{DiscriminatorReport, EvalReport};
 use crate::job::ModelFigures;
-use crate::kind::ModelKind;
+use crate::kind::{FaultOutputs, ModelKind};
 
 /// A model card.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -31,6 +31,10 @@ pub struct ModelCard {
     /// How the trainer made it (absent for an upload).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub training: Option<Training>,
+    /// A fault policy's parts of a^f, when one was removed in training (the paper's
+    /// ablations); the controller removes it too.
+    #[serde(default, skip_serializing_if = "FaultOutputs::is_all")]
+    pub fault_outputs: FaultOutputs,
     /// The run's config, resolved (TOML as JSON).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub config: Option<serde_json::Value>,
@@ -193,7 +197,7 @@ mod tests {
     }
 
     /// That `written` holds every value of `original` (numbers to f32 precision), and adds
-    /// only defaults (`null`, `[]`, 0: fields of a card older than the field).
+    /// only defaults (`null`, `[]`, 0, `false`: fields of a card older than the field).
     fn assert_kept(original: &serde_json::Value, written: &serde_json::Value, at: &str) {
         use serde_json::Value;
         match (original, written) {
@@ -207,7 +211,8 @@ mod tests {
                 for (key, value) in w {
                     let empty = value.is_null()
                         || value.as_array().is_some_and(Vec::is_empty)
-                        || value.as_f64() == Some(0.0);
+                        || value.as_f64() == Some(0.0)
+                        || value.as_bool() == Some(false);
                     assert!(o.contains_key(key) || empty, "{at}.{key} added: {value}");
                 }
             }

@@ -12,6 +12,17 @@ pub struct EvalReport {
     pub leg: Leg,
     pub robots_per_state: usize,
     pub seed: u64,
+    /// The version of the protocol's per-robot draws (`ftcpg_eval::PROTOCOL_VERSION`);
+    /// absent in reports of version 1, written before the field.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub protocol: Option<u32>,
+    /// The declared set the seed is in: "validation", "test" or "other" (absent before it
+    /// was reported).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed_set: Option<String>,
+    /// Whether each robot had its own friction, trunk mass and motor strength.
+    #[serde(default)]
+    pub randomized: bool,
     pub terrain: String,
     /// When sudden faults struck (absent: from the first step).
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -92,6 +92,58 @@ impl std::fmt::Display for ModelKind {
     }
 }
 
+/// Which parts of a^f a fault policy acts through: both (FT-CPG), or one removed, as the
+/// paper's ablations retrain it. The removed part is zero wherever the policy runs — in
+/// training and in the controller — and the learner leaves those outputs out of its
+/// distribution.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum FaultOutputs {
+    /// CPG offsets (μ^f_x, μ^f_y, ω^f) and residual joint positions Δq.
+    #[default]
+    All,
+    /// "No-Residual joint position": the CPG offsets only.
+    NoResidual,
+    /// "No-Fault CPG input": Δq only.
+    NoFaultCpg,
+}
+
+/// Where a^f's CPG offsets sit; the residual joint positions follow them.
+pub const FAULT_CPG_OFFSETS: core::ops::Range<usize> = 0..HEALTHY_ACTION_DIM;
+
+impl FaultOutputs {
+    pub fn residual(self) -> bool {
+        self != FaultOutputs::NoResidual
+    }
+
+    pub fn fault_cpg(self) -> bool {
+        self != FaultOutputs::NoFaultCpg
+    }
+
+    pub fn is_all(&self) -> bool {
+        *self == FaultOutputs::All
+    }
+
+    /// Whether output `i` of a^f is used.
+    pub fn uses(self, i: usize) -> bool {
+        if FAULT_CPG_OFFSETS.contains(&i) {
+            self.fault_cpg()
+        } else {
+            self.residual()
+        }
+    }
+
+    /// a^f with the removed part zeroed.
+    pub fn apply(self, action: &mut [f32; FAULT_ACTION_DIM]) {
+        for (i, a) in action.iter_mut().enumerate() {
+            if !self.uses(i) {
+                *a = 0.0;
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -114,5 +166,23 @@ mod tests {
         assert_eq!(ModelKind::Discriminator.dims(), (730, 9));
         assert_eq!(ModelKind::FaultAnyLeg.dims(), (133, 24));
         assert_eq!(ModelKind::DiscriminatorAnyLeg.dims(), (730, 36));
+    }
+
+    #[test]
+    fn fault_outputs_zero_the_part_they_remove() {
+        let mut a = [1.0; FAULT_ACTION_DIM];
+        FaultOutputs::NoResidual.apply(&mut a);
+        assert!(a[..12].iter().all(|x| *x == 1.0) && a[12..].iter().all(|x| *x == 0.0));
+        let mut a = [1.0; FAULT_ACTION_DIM];
+        FaultOutputs::NoFaultCpg.apply(&mut a);
+        assert!(a[..12].iter().all(|x| *x == 0.0) && a[12..].iter().all(|x| *x == 1.0));
+        let mut a = [1.0; FAULT_ACTION_DIM];
+        FaultOutputs::All.apply(&mut a);
+        assert!(a.iter().all(|x| *x == 1.0));
+        let names: Vec<String> = [FaultOutputs::NoResidual, FaultOutputs::NoFaultCpg]
+            .iter()
+            .map(|o| serde_json::to_string(o).unwrap())
+            .collect();
+        assert_eq!(names, ["\"no_residual\"", "\"no_fault_cpg\""]);
     }
 }

@@ -15,5 +15,5 @@ pub use eval::{DiscriminatorReport, EvalReport, Fall, GroupResult, Recovery, Sta
 pub use job::{
     ErrorBody, Health, JobRecord, JobStatus, ModelFigures, ModelRecord, ModelSource, NewJob, Preset,
 };
-pub use kind::ModelKind;
+pub use kind::{FaultOutputs, ModelKind};
 pub use metrics::{IterationStats, LossStats, MetricsLine, MetricsPoint, StatusChange};

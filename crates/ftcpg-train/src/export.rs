@@ -5,6 +5,7 @@ use ftcpg_nn::{DenseLayer, EncoderWeights, LayerNormWeights, MlpWeights};
 use ftcpg_learn::nn::encoder::Part;
 use ftcpg_learn::nn::{Encoder, Mlp, Normalizer, normalizer};
 use ftcpg_learn::ppo::Ppo;
+use ftcpg_schema::FaultOutputs;
 
 /// An MLP and the normaliser in front of it as plain weights.
 pub fn mlp_weights(mlp: &Mlp, norm: &Normalizer) -> MlpWeights {
@@ -28,9 +29,21 @@ pub fn mlp_weights(mlp: &Mlp, norm: &Normalizer) -> MlpWeights {
     }
 }
 
-/// The deterministic policy (the Gaussian's mean) of a PPO run.
-pub fn policy_weights(ppo: &Ppo) -> MlpWeights {
-    mlp_weights(&ppo.model.actor, &ppo.normalizer)
+/// The deterministic policy (the Gaussian's mean) of a PPO run. The outputs that `outputs`
+/// removes get zero weights and bias, so the network itself puts out exactly 0 there and
+/// any controller that runs it acts as the run trained.
+pub fn policy_weights(ppo: &Ppo, outputs: FaultOutputs) -> MlpWeights {
+    let mut weights = mlp_weights(&ppo.model.actor, &ppo.normalizer);
+    if !outputs.is_all()
+        && let Some(last) = weights.layers.last_mut()
+    {
+        let inputs = last.inputs;
+        for o in (0..last.outputs).filter(|o| !outputs.uses(*o)) {
+            last.weight[o * inputs..(o + 1) * inputs].fill(0.0);
+            last.bias[o] = 0.0;
+        }
+    }
+    weights
 }
 
 /// The discriminator's encoder and the normaliser of its tokens as plain weights.
@@ -93,9 +106,10 @@ mod tests {
             .collect();
         ppo.normalizer.update(&rows);
         ppo.model.actor.params.iter_mut().for_each(|p| *p *= 5.0);
-        let net =
-            ftcpg_nn::Network::from_nnef(&ftcpg_nn::write_nnef(&policy_weights(&ppo)).unwrap())
-                .unwrap();
+        let net = ftcpg_nn::Network::from_nnef(
+            &ftcpg_nn::write_nnef(&policy_weights(&ppo, FaultOutputs::All)).unwrap(),
+        )
+        .unwrap();
         let mut worst: f32 = 0.0;
         for _ in 0..50 {
             let mut x: Vec<f32> = (0..73).map(|_| rng.range(-20.0, 20.0)).collect();
@@ -107,6 +121,20 @@ mod tests {
             }
         }
         assert!(worst < 1e-5, "trainer and interpreter differ by {worst}");
+    }
+
+    #[test]
+    fn an_exported_ablation_puts_out_zero_where_its_part_was_removed() {
+        let mut ppo = Ppo::new(PpoConfig::default(), 106, 24, 4);
+        ppo.model.actor.params.iter_mut().for_each(|p| *p += 0.3);
+        let weights = policy_weights(&ppo, FaultOutputs::NoResidual);
+        let net = ftcpg_nn::Network::from_nnef(&ftcpg_nn::write_nnef(&weights).unwrap()).unwrap();
+        let out = net.run(&[0.5; 106]).unwrap();
+        assert!(out[..12].iter().all(|a| *a != 0.0), "{out:?}");
+        assert!(out[12..].iter().all(|a| *a == 0.0), "{out:?}");
+        let full = policy_weights(&ppo, FaultOutputs::All);
+        let net = ftcpg_nn::Network::from_nnef(&ftcpg_nn::write_nnef(&full).unwrap()).unwrap();
+        assert_eq!(net.run(&[0.5; 106]).unwrap()[..12], out[..12]);
     }
 
     #[test]

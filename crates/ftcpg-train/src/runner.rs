@@ -144,6 +144,7 @@ impl Run {
         let (obs_dim, act_dim) = phase.dims();
         let mut ppo = Ppo::new(config.ppo.clone(), obs_dim, act_dim, config.run.seed);
         ppo.critic_learning_rate = config.critic.map(|c| c.learning_rate);
+        ppo.model.unused = unused_outputs(&config, act_dim);
         Ok(Self {
             curriculum: config
                 .curriculum
@@ -205,6 +206,7 @@ impl Run {
         }
         ppo.config = config.ppo.clone();
         ppo.critic_learning_rate = config.critic.map(|c| c.learning_rate);
+        ppo.model.unused = unused_outputs(&config, ppo.model.act_dim());
         let run = Self {
             config,
             dir: dir.to_path_buf(),
@@ -388,4 +390,13 @@ fn load_curriculum(
             source,
         }),
     }
+}
+
+/// The outputs of a^f that the run's `env.fault_outputs` removes (none in phase 1).
+fn unused_outputs(config: &TrainConfig, act_dim: usize) -> Vec<bool> {
+    let outputs = config.env.fault_outputs;
+    if outputs.is_all() {
+        return Vec::new();
+    }
+    (0..act_dim).map(|i| !outputs.uses(i)).collect()
 }

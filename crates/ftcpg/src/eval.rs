@@ -65,8 +65,14 @@ pub struct EvalArgs {
     /// `all` (27 states), `healthy`, or leg states like 120,222.
     #[arg(long, default_value = "healthy")]
     pub states: String,
+    /// Every robot's terrain, command signs and physics come from (seed, robot): seeds 0–99
+    /// are for choices (validation), 2027 for reported tables (test).
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+    /// Each robot with its own friction, trunk mass and motor strength from the training's
+    /// ranges, instead of the nominal robot.
+    #[arg(long)]
+    pub randomize: bool,
     #[arg(long, default_value = "rough")]
     pub terrain: TerrainKind,
     /// Print the report as JSON.
@@ -75,8 +81,8 @@ pub struct EvalArgs {
     /// Record the figures in the model folder's card.json (one entry per distinct command).
     #[arg(long)]
     pub update_card: bool,
-    /// Also write an SVG like the paper's Fig. 4: command and response of the first robot
-    /// (+ signs) in each evaluated state (at most 8 states).
+    /// Also write an SVG like the paper's Fig. 4: command and response of robot 0 in each
+    /// evaluated state (at most 8 states).
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
 }
@@ -155,6 +161,7 @@ pub fn eval(args: &EvalArgs) -> Result<()> {
             (false, at) => at.map(FaultOnset::At),
         },
         command: args.command,
+        randomize: args.randomize,
     };
     if args.plot.is_some() && eval_spec.states.len() > 8 {
         bail!("--plot draws at most 8 leg states; pick them with --states, e.g. 000,100,110,111");

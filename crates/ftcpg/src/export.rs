@@ -171,6 +171,7 @@ fn export_discriminator(args: &ExportArgs) -> Result<()> {
             weights.input_dim(),
             weights.output_dim(),
         )),
+        fault_outputs: ftcpg_schema::FaultOutputs::All,
         files: model_files(),
         git_revision: Some(git_revision()),
         training: Some(Training {
@@ -243,12 +244,12 @@ pub fn export(args: &ExportArgs) -> Result<()> {
             .collect();
         checkpoint.ppo = average_snapshots(&snapshots)?;
     }
-    let weights = policy_weights(&checkpoint.ppo);
+    let train_config = TrainConfig::from_toml(&checkpoint.config_toml)?;
+    let weights = policy_weights(&checkpoint.ppo, train_config.env.fault_outputs);
     let nnef = ftcpg_nn::write_nnef(&weights)?;
     // Refuse to write what tract cannot load.
     ftcpg_nn::Network::from_nnef(&nnef).context("the exported NNEF does not load back")?;
     let onnx = ftcpg_nn::write_onnx(&weights)?;
-    let train_config = TrainConfig::from_toml(&checkpoint.config_toml)?;
     let phase = Phase::of(&train_config);
     let leg = match train_config.env.faults {
         FaultSampling::Leg(leg) => Some(leg),
@@ -263,6 +264,7 @@ pub fn export(args: &ExportArgs) -> Result<()> {
         input_dim: weights.input_dim(),
         output_dim: weights.output_dim(),
         layout: None,
+        fault_outputs: train_config.env.fault_outputs,
         files: model_files(),
         git_revision: Some(git_revision()),
         training: Some(Training {

@@ -13,6 +13,11 @@ pub struct ActorCritic {
     pub actor: Mlp,
     pub critic: Mlp,
     pub log_std: Vec<f32>,
+    /// Outputs that act on nothing (a removed part of the action): left out of the
+    /// distribution's log-probability, entropy and KL, so they get no gradient. Empty: every
+    /// output is used. Not in checkpoints: the run sets it at every start and resume.
+    #[serde(skip)]
+    pub unused: Vec<bool>,
 }
 
 /// One minibatch of PPO data (observations already normalised).
@@ -61,7 +66,13 @@ impl ActorCritic {
             actor: Mlp::new(&sizes(act_dim), 0.01, rng),
             critic: Mlp::new(&sizes(1), 1.0, rng),
             log_std: vec![libm::logf(init_std); act_dim],
+            unused: Vec::new(),
         }
+    }
+
+    /// Whether output `i` is part of the distribution.
+    pub fn used(&self, i: usize) -> bool {
+        !self.unused.get(i).copied().unwrap_or(false)
     }
 
     pub fn act_dim(&self) -> usize {
@@ -83,13 +94,16 @@ impl ActorCritic {
     /// log π(a | mean, σ) of each row.
     pub fn log_prob(&self, mean: &[f32], actions: &[f32]) -> Vec<f32> {
         let d = self.act_dim();
-        let base: f32 = -self.log_std.iter().sum::<f32>() - 0.5 * d as f32 * LOG_2PI;
+        let used: Vec<usize> = (0..d).filter(|i| self.used(*i)).collect();
+        let base: f32 =
+            -used.iter().map(|i| self.log_std[*i]).sum::<f32>() - 0.5 * used.len() as f32 * LOG_2PI;
         let inv_std: Vec<f32> = self.log_std.iter().map(|s| libm::expf(-s)).collect();
         mean.chunks_exact(d)
             .zip(actions.chunks_exact(d))
             .map(|(m, a)| {
-                let q: f32 = (0..d)
-                    .map(|i| {
+                let q: f32 = used
+                    .iter()
+                    .map(|&i| {
                         let z = (a[i] - m[i]) * inv_std[i];
                         z * z
                     })
@@ -100,7 +114,10 @@ impl ActorCritic {
     }
 
     pub fn entropy(&self) -> f32 {
-        self.log_std.iter().map(|s| s + 0.5 * (LOG_2PI + 1.0)).sum()
+        (0..self.act_dim())
+            .filter(|i| self.used(*i))
+            .map(|i| self.log_std[i] + 0.5 * (LOG_2PI + 1.0))
+            .sum()
     }
 
     /// The PPO loss on one minibatch and its gradient with respect to every parameter.
@@ -129,6 +146,7 @@ impl ActorCritic {
         let log_prob = self.log_prob(&mean, b.actions);
         let inv_var: Vec<f32> = self.log_std.iter().map(|s| libm::expf(-2.0 * s)).collect();
         let old_var: Vec<f32> = b.old_log_std.iter().map(|s| libm::expf(2.0 * s)).collect();
+        let used: Vec<usize> = (0..d).filter(|i| self.used(*i)).collect();
 
         let mut stats = LossStats {
             entropy: self.entropy(),
@@ -152,7 +170,7 @@ impl ActorCritic {
             } else {
                 0.0
             };
-            for i in 0..d {
+            for &i in &used {
                 let diff = b.actions[k * d + i] - mean[k * d + i];
                 d_mean[k * d + i] = d_logp * diff * inv_var[i];
                 d_log_std[i] += d_logp * (diff * diff * inv_var[i] - 1.0);
@@ -160,15 +178,15 @@ impl ActorCritic {
 
             // KL(old ‖ new) of diagonal Gaussians.
             let mut kl = 0.0;
-            for i in 0..d {
+            for &i in &used {
                 let (s_old, s_new) = (b.old_log_std[i], self.log_std[i]);
                 let dm = b.old_mean[k * d + i] - mean[k * d + i];
                 kl += s_new - s_old + (old_var[i] + dm * dm) * 0.5 * inv_var[i] - 0.5;
             }
             stats.kl += kl / nf;
         }
-        for g in &mut d_log_std {
-            *g -= c.entropy;
+        for &i in &used {
+            d_log_std[i] -= c.entropy;
         }
         let mut grad = vec![0.0; self.actor.params.len()];
         self.actor.backward(&cache, &d_mean, &mut grad);
@@ -338,5 +356,55 @@ mod tests {
             })
             .sum();
         assert!((total - 1.0).abs() < 1e-3, "{total}");
+    }
+
+    #[test]
+    fn unused_outputs_are_left_out_of_the_distribution_and_get_no_gradient() {
+        let mut rng = SplitMix64::new(9);
+        let mut model = ActorCritic::new(4, 3, &[6], 0.7, &mut rng);
+        model.actor.params.iter_mut().for_each(|p| *p *= 3.0);
+        let d = data(&model, 16, &mut rng);
+        let full_entropy = model.entropy();
+        model.unused = vec![false, true, false];
+        let c = LossCoefficients {
+            clip: 0.2,
+            value: 1.0,
+            entropy: 0.01,
+            clipped_value_loss: true,
+        };
+        // The old log-probabilities of the data over the used outputs only.
+        let mut old = model.clone();
+        old.log_std.clone_from(&d.old_log_std);
+        let old_log_prob = old.log_prob(&d.old_mean, &d.actions);
+        let batch = PpoBatch {
+            old_log_prob: &old_log_prob,
+            ..d.batch()
+        };
+        let (stats, g) = model.ppo_loss(&batch, &c);
+        assert_eq!(g.log_std[1], 0.0);
+        assert!(g.log_std[0] != 0.0 && g.log_std[2] != 0.0);
+        let one_dim = model.log_std[1] + 0.5 * (LOG_2PI + 1.0);
+        assert!((model.entropy() - (full_entropy - one_dim)).abs() < 1e-5);
+        // Neither the unused output's actions nor its spread change the loss.
+        let mut actions = d.actions.clone();
+        actions
+            .iter_mut()
+            .skip(1)
+            .step_by(3)
+            .for_each(|a| *a += 5.0);
+        let mut wider = model.clone();
+        wider.log_std[1] += 1.0;
+        for (m, a) in [(&model, &actions), (&wider, &d.actions)] {
+            let moved = PpoBatch {
+                actions: a,
+                ..batch
+            };
+            assert_eq!(
+                m.log_prob(&d.old_mean, a),
+                model.log_prob(&d.old_mean, &d.actions)
+            );
+            assert_eq!(m.ppo_loss(&moved, &c).0.surrogate, stats.surrogate);
+            assert_eq!(m.ppo_loss(&moved, &c).0.kl, stats.kl);
+        }
     }
 }

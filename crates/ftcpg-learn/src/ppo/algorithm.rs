@@ -96,10 +96,19 @@ impl Ppo {
             self.normalizer.apply(&mut obs);
             let (mean, values) =
                 rayon::join(|| self.model.mean(&obs, n), || self.model.value(&obs, n));
+            // An unused output takes its mean (the draw is still made, so that the stream of
+            // the used outputs does not depend on which are unused).
             let actions: Vec<f32> = mean
                 .iter()
                 .enumerate()
-                .map(|(k, m)| m + std[k % ad] * rng.normal())
+                .map(|(k, m)| {
+                    let noise = std[k % ad] * rng.normal();
+                    if self.model.used(k % ad) {
+                        m + noise
+                    } else {
+                        *m
+                    }
+                })
                 .collect();
             let step = env.step(&actions);
             for k in 0..n {

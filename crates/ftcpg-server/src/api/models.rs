@@ -354,6 +354,7 @@ pub async fn upload(
         input_dim,
         output_dim,
         layout: None,
+        fault_outputs: ftcpg_schema::FaultOutputs::All,
         files: files
             .into_iter()
             .map(|(role, file)| (role.to_owned(), file.to_owned()))

@@ -150,3 +150,29 @@ fn a_fault_policy_for_any_leg_sees_the_whole_robot_and_every_leg_fails() {
     let err = estimated.validate().unwrap_err().to_string();
     assert!(err.contains("any_leg"), "{err}");
 }
+
+#[test]
+fn a_fault_policy_without_residuals_learns_through_its_cpg_offsets_only() {
+    let tmp = tempfile::tempdir().unwrap();
+    let healthy = tmp.path().join("healthy.nnef.tar");
+    std::fs::write(&healthy, policy(73, 12)).unwrap();
+    let mut config = config(&healthy);
+    config.env.fault_outputs = ftcpg_env::FaultOutputs::NoResidual;
+    let dir = tmp.path().join("run");
+    let mut run = Run::start(config, &dir).unwrap();
+    let initial = run.ppo.model.log_std.clone();
+    let stop = AtomicBool::new(false);
+    run.train(None, &stop, |_, _| {}).unwrap();
+    // Δq's spread gets no gradient, the offsets' does; a resumed run keeps the mask.
+    let moved = |run: &Run, range: std::ops::Range<usize>| {
+        range
+            .filter(|&i| run.ppo.model.log_std[i] != initial[i])
+            .count()
+    };
+    assert_eq!(moved(&run, 12..24), 0);
+    assert!(moved(&run, 0..12) > 0);
+    let mut resumed = Run::resume(&dir).unwrap();
+    resumed.config.run.iterations = 3;
+    resumed.train(None, &stop, |_, _| {}).unwrap();
+    assert_eq!(moved(&resumed, 12..24), 0);
+}
