@@ -17,8 +17,11 @@ run() {
     FR) eval_ FR --controller ft-cpg $(pair FL) --leg FR --states all --robots 100 ;;
     HL) eval_ HL --controller ft-cpg $(pair HR) --leg HL --states all --robots 100 ;;
     *_baseline) eval_ "$1" --controller healthy --model models/healthy --leg "${1%_*}" --states all --robots 20 ;;
-    *_no_residual) eval_ "$1" --controller ft-cpg $(pair "${1%%_*}") --leg "${1%%_*}" --states all --robots 20 --no-residual ;;
-    *_no_fault_cpg) eval_ "$1" --controller ft-cpg $(pair "${1%%_*}") --leg "${1%%_*}" --states all --robots 20 --no-fault-cpg ;;
+    *_minus_residual) eval_ "$1" --controller ft-cpg $(pair "${1%%_*}") --leg "${1%%_*}" --states all --robots 20 --no-residual ;;
+    *_minus_fault_cpg) eval_ "$1" --controller ft-cpg $(pair "${1%%_*}") --leg "${1%%_*}" --states all --robots 20 --no-fault-cpg ;;
+    *_no_residual | *_no_fault_cpg) # the ablation retrained (models/fault_LEG_no_...), with the leg's discriminator
+      eval_ "$1" --controller ft-cpg --model models/healthy --fault-model "models/fault_$1" \
+        --discriminator "models/discriminator_${1%%_*}" --leg "${1%%_*}" --states all --robots 100 ;;
     *_oracle) eval_ "$1" --controller ft-cpg --oracle --model models/healthy --fault-model "models/fault_${1%_*}" --leg "${1%_*}" --states all --robots 20 ;;
     *_sudden) eval_ "$1" --controller ft-cpg $(pair "${1%_*}") --leg "${1%_*}" --states all --sudden --robots 100 ;;
     *_randomized) eval_ "$1" --controller ft-cpg $(pair "${1%_*}") --leg "${1%_*}" --states all --randomize --robots 100 ;;
@@ -28,8 +31,8 @@ run() {
 }
 tables=("$@")
 [ ${#tables[@]} -gt 0 ] || tables=(FL HR FL_sudden HR_sudden FL_randomized HR_randomized FL_baseline
-  HR_baseline FL_no_residual HR_no_residual FL_no_fault_cpg HR_no_fault_cpg FL_oracle HR_oracle FR HL
-  fig4)
+  HR_baseline FL_minus_residual HR_minus_residual FL_minus_fault_cpg HR_minus_fault_cpg
+  FL_no_residual FL_no_fault_cpg FL_oracle HR_oracle FR HL fig4)
 for t in "${tables[@]}"; do
   start=$(date +%s)
   run "$t"

@@ -90,6 +90,14 @@ def from_start(d):
         per_state(d, below)
 
 
+def summary(d):
+    """One line per record, and the states below 99 % if there are any (the JSON has the rest)."""
+    headline(d)
+    below = [s for s in d["states"] if s["survival_pct"] < 99.0]
+    if below:
+        per_state(d, below)
+
+
 def sudden(d):
     headline(d)
     slow = [s["state"] for s in d["states"] if (s["recovery"]["median_seconds"] or 99) > 1.0]
@@ -102,6 +110,12 @@ def sudden(d):
     missed = [s for s in d["states"]
               if s["survival_pct"] < 99.0 or (s["recovery"]["median_seconds"] or 99) > 1.0]
     if not missed:
+        return
+    if len(missed) > 8:
+        print("States that miss a target (survival ≥ 99 %, median recovery ≤ 1 s), survival % and "
+              "median recovery s: " + " · ".join(
+                  f"{s['state']} {s['survival_pct']:.0f}, {secs(s['recovery']['median_seconds'])}"
+                  for s in missed) + ".\n")
         return
     print("States that miss a target (survival ≥ 99 %, median recovery ≤ 1 s):\n")
     print("| leg state | survival % | 95 % interval | RMSE avg | recovered | median s | 95th pct s | falls at (s) |")
@@ -124,23 +138,34 @@ PAPER = {  # Tables I and II of the paper: survival %, RMSE avg for 0-3 faulty j
     ("HR", "no_fault_cpg"): ([100.00, 48.33, 36.92, 18.83, 34.38], [0.2205, 0.3460, 0.3871, 0.3835]),
     ("HR", "ft_cpg"): ([100.00, 100.00, 100.00, 100.00, 100.00], [0.1706, 0.1656, 0.1704, 0.1781]),
 }
-COLUMNS = [("baseline", "baseline: π^h alone"), ("no_residual", "no residual Δq"),
-           ("no_fault_cpg", "no fault CPG input"), ("ft_cpg", "FT-CPG")]
+COLUMNS = [  # (record suffix, paper column, heading); a record that is missing is left out.
+    ("baseline", "baseline", "baseline: π^h alone"),
+    ("no_residual", "no_residual", "no residual Δq, retrained"),
+    ("minus_residual", "no_residual", "FT-CPG − Δq at evaluation"),
+    ("no_fault_cpg", "no_fault_cpg", "no fault CPG input, retrained"),
+    ("minus_fault_cpg", "no_fault_cpg", "FT-CPG − CPG offsets at evaluation"),
+    ("ft_cpg", "ft_cpg", "FT-CPG"),
+]
 
 
 def columns(leg):
-    runs = {c: load(f"{leg}_{c}" if c != "ft_cpg" else leg) for c, _ in COLUMNS}
-    head = " | ".join(h for _, h in COLUMNS)
+    def record(suffix):
+        path = here / (f"{leg}_{suffix}.json" if suffix != "ft_cpg" else f"{leg}.json")
+        return json.loads(path.read_text()) if path.exists() else None
+
+    cols = [(paper, head, r) for suffix, paper, head in COLUMNS if (r := record(suffix))]
+    print("Robots per state: " + ", ".join(f"{head} {r['robots_per_state']}" for _, head, r in cols) + ".\n")
+    head = " | ".join(h for _, h, _ in cols)
     for what in ["survival", "rmse"]:
         print(f"{'Survival %' if what == 'survival' else 'RMSE avg'}, ours (paper's):\n")
         print(f"| faulty joints ({leg}) | {head} |")
-        print("|---|" + "---|" * len(COLUMNS))
+        print("|---|" + "---|" * len(cols))
         rows = range(5) if what == "survival" else range(4)
         for k in rows:
             cells = []
-            for c, _ in COLUMNS:
-                groups = runs[c]["groups"]
-                surv, rmse = PAPER[(leg, c)]
+            for paper, _, run in cols:
+                groups = run["groups"]
+                surv, rmse = PAPER[(leg, paper)]
                 if what == "survival":
                     ours = (sum(g["survival_pct"] for g in groups[1:]) / 3 if k == 4
                             else groups[k]["survival_pct"])
@@ -160,12 +185,12 @@ TABLES = {
     "HR_columns": lambda: columns("HR"),
     "FL_sudden": lambda: sudden(load("FL_sudden")),
     "HR_sudden": lambda: sudden(load("HR_sudden")),
-    "FL_randomized": lambda: from_start(load("FL_randomized")),
-    "HR_randomized": lambda: from_start(load("HR_randomized")),
-    "FL_oracle": lambda: from_start(load("FL_oracle")),
-    "HR_oracle": lambda: from_start(load("HR_oracle")),
-    "FR": lambda: from_start(load("FR")),
-    "HL": lambda: from_start(load("HL")),
+    "FL_randomized": lambda: summary(load("FL_randomized")),
+    "HR_randomized": lambda: summary(load("HR_randomized")),
+    "FL_oracle": lambda: summary(load("FL_oracle")),
+    "HR_oracle": lambda: summary(load("HR_oracle")),
+    "FR": lambda: summary(load("FR")),
+    "HL": lambda: summary(load("HL")),
 }
 
 def rendered(name):
