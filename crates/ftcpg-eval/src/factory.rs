@@ -97,9 +97,14 @@ impl ControllerFactory {
                     LegStateFrom::Oracle => (LegStateSource::Oracle, None),
                 };
                 let (healthy, fault) = (load_network(healthy_dir)?, load_network(fault_dir)?);
+                // A π^f retrained without a part puts out 0 there already; the options say so,
+                // and so does the controller's name in the report.
+                let trained = crate::model_dir::read_card(fault_dir)?
+                    .map(|card| card.fault_outputs)
+                    .unwrap_or_default();
                 let options = FtCpgOptions {
-                    residual: *residual,
-                    fault_cpg: *fault_cpg,
+                    residual: *residual && trained.residual(),
+                    fault_cpg: *fault_cpg && trained.fault_cpg(),
                     mirrored: serves_mirrored(
                         fault_dir,
                         discriminator_dir.map(PathBuf::as_path),

@@ -32,7 +32,7 @@ pub struct ModelCard {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub training: Option<Training>,
     /// A fault policy's parts of a^f, when one was removed in training (the paper's
-    /// ablations); the controller removes it too.
+    /// ablations); the exported network puts out 0 there, and evaluations name it.
     #[serde(default, skip_serializing_if = "FaultOutputs::is_all")]
     pub fault_outputs: FaultOutputs,
     /// The run's config, resolved (TOML as JSON).
@@ -125,15 +125,21 @@ impl ModelCard {
         self.evaluations.push(evaluation);
     }
 
-    /// The evaluations the figures come from: the widest (most leg states; the latest of
-    /// equals), or for a π^f of any leg the widest of each leg evaluated.
+    /// The evaluations the figures come from: the widest of the nominal robot's (most leg
+    /// states; then the newest protocol, then the latest), or for a π^f of any leg the widest
+    /// of each leg evaluated.
     fn widest_evaluations(&self) -> Vec<&Evaluation> {
         let widest_of = |leg: Option<Leg>| {
             self.evaluations
                 .iter()
                 .enumerate()
                 .filter(|(_, e)| leg.is_none_or(|l| e.report.leg == l))
-                .max_by_key(|(i, e)| (e.report.states.len(), *i))
+                // The nominal robot first (the paper's protocol), then the most states, then
+                // the newest protocol's draws.
+                .max_by_key(|(i, e)| {
+                    let r = &e.report;
+                    (!r.randomized, r.states.len(), r.protocol.unwrap_or(1), *i)
+                })
                 .map(|(_, e)| e)
         };
         if self.kind == ModelKind::FaultAnyLeg {
@@ -268,6 +274,23 @@ mod tests {
                 .is_some_and(|a| (0.5..=1.0).contains(&a))
         );
         assert!(discriminator.command.is_some_and(|c| c.contains("train")));
+    }
+
+    #[test]
+    fn a_randomised_evaluation_never_heads_the_figures_and_protocol_2_wins_a_tie() {
+        let mut card = shipped("fault_FL");
+        let widest = card.widest_evaluations()[0].clone();
+        let mut randomised = widest.clone();
+        randomised.command.push_str(" --randomize");
+        randomised.report.randomized = true;
+        randomised.report.total.survival_pct = 1.0;
+        card.evaluations.push(randomised);
+        assert_eq!(card.widest_evaluations()[0], &widest);
+        let mut newer = widest.clone();
+        newer.command.push_str(" --seed 2027");
+        newer.report.protocol = Some(2);
+        card.evaluations.insert(0, newer.clone());
+        assert_eq!(card.widest_evaluations()[0], &newer);
     }
 
     #[test]

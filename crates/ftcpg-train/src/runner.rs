@@ -393,7 +393,7 @@ fn load_curriculum(
 }
 
 /// The outputs of a^f that the run's `env.fault_outputs` removes (none in phase 1).
-fn unused_outputs(config: &TrainConfig, act_dim: usize) -> Vec<bool> {
+pub fn unused_outputs(config: &TrainConfig, act_dim: usize) -> Vec<bool> {
     let outputs = config.env.fault_outputs;
     if outputs.is_all() {
         return Vec::new();

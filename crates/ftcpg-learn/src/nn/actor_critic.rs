@@ -72,6 +72,10 @@ impl ActorCritic {
 
     /// Whether output `i` is part of the distribution.
     pub fn used(&self, i: usize) -> bool {
+        debug_assert!(
+            self.unused.is_empty() || self.unused.len() == self.act_dim(),
+            "one unused flag per output"
+        );
         !self.unused.get(i).copied().unwrap_or(false)
     }
 
@@ -382,6 +386,11 @@ mod tests {
         };
         let (stats, g) = model.ppo_loss(&batch, &c);
         assert_eq!(g.log_std[1], 0.0);
+        // The last layer's weights and bias of output 1 get nothing; those of 0 and 2 do.
+        let (w, b, fan_in, _) = model.actor.layer(model.actor.num_layers() - 1);
+        let row = |o: usize| &g.actor[w + o * fan_in..w + (o + 1) * fan_in];
+        assert!(row(1).iter().all(|x| *x == 0.0) && g.actor[b + 1] == 0.0);
+        assert!(row(0).iter().any(|x| *x != 0.0) && row(2).iter().any(|x| *x != 0.0));
         assert!(g.log_std[0] != 0.0 && g.log_std[2] != 0.0);
         let one_dim = model.log_std[1] + 0.5 * (LOG_2PI + 1.0);
         assert!((model.entropy() - (full_entropy - one_dim)).abs() < 1e-5);

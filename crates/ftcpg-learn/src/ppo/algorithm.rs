@@ -283,13 +283,14 @@ impl Ppo {
             }),
             loss,
             learning_rate: self.learning_rate,
-            mean_noise_std: self
-                .model
-                .log_std
-                .iter()
-                .map(|s| libm::expf(*s))
-                .sum::<f32>()
-                / self.model.act_dim() as f32,
+            // Over the outputs in the distribution: an unused one keeps its initial spread.
+            mean_noise_std: {
+                let used: Vec<f32> = (0..self.model.act_dim())
+                    .filter(|i| self.model.used(*i))
+                    .map(|i| libm::expf(self.model.log_std[i]))
+                    .collect();
+                used.iter().sum::<f32>() / used.len().max(1) as f32
+            },
             collect_seconds,
             learn_seconds,
         }
