@@ -21,7 +21,7 @@ run() {
     *_minus_fault_cpg) eval_ "$1" --controller ft-cpg $(pair "${1%%_*}") --leg "${1%%_*}" --states all --robots 20 --no-fault-cpg ;;
     *_no_residual | *_no_fault_cpg) # the ablation retrained (models/fault_LEG_no_...), with the leg's discriminator
       eval_ "$1" --controller ft-cpg --model models/healthy --fault-model "models/fault_$1" \
-        --discriminator "models/discriminator_${1%%_*}" --leg "${1%%_*}" --states all --robots 100 ;;
+        --discriminator "models/discriminator_${1%%_*}" --leg "${1%%_*}" --states all --robots 100 --update-card ;;
     *_oracle) eval_ "$1" --controller ft-cpg --oracle --model models/healthy --fault-model "models/fault_${1%_*}" --leg "${1%_*}" --states all --robots 20 ;;
     *_sudden) eval_ "$1" --controller ft-cpg $(pair "${1%_*}") --leg "${1%_*}" --states all --sudden --robots 100 ;;
     *_randomized) eval_ "$1" --controller ft-cpg $(pair "${1%_*}") --leg "${1%_*}" --states all --randomize --robots 100 ;;
