@@ -6,6 +6,8 @@ mod bench;
 mod bench_server;
 mod bench_web;
 mod browser;
+#[cfg(test)]
+mod module_cycles;
 mod serve_process;
 mod stages;
 mod tasks;

@@ -9,6 +9,7 @@ mod model_ref;
 mod models;
 pub mod reference;
 mod replay;
+mod replay_state;
 mod session;
 mod settings;
 mod sudden;
@@ -20,7 +21,7 @@ pub use format::{
 };
 pub use model_ref::{FaultScope, ModelRef};
 pub use models::{ModelNames, ModelSource, Models};
-pub use replay::{Outcome, ReplayStatus};
+pub use replay_state::{Outcome, ReplayStatus};
 pub use session::{DECIMATION, PUSH_FORCE, PUSH_STEPS, PushDirection, Session, StepReport};
 pub use settings::{ControllerChoice, LabSettings};
 pub use sudden::{SuddenFault, SuddenPhase};

@@ -1,57 +1,12 @@
 //! Replaying a scenario: a session built from its set-up that applies each recorded input at
 //! its step, until the run's last step (its digest) or until the user takes over.
 
-use std::collections::VecDeque;
-
-use serde::Serialize;
-
 use crate::ScenarioError;
 use crate::format::{Event, Input, Scenario};
 use crate::model_ref::ModelRef;
 use crate::models::{ModelSource, Models, fetch};
+use crate::replay_state::{Outcome, Replay, ReplayStatus};
 use crate::session::Session;
-
-/// A replay in progress.
-#[derive(Clone, Debug)]
-pub(crate) struct Replay {
-    /// What is replayed, for a timeline and for seeking (replaying again to another step).
-    scenario: Scenario,
-    pending: VecDeque<Event>,
-    status: ReplayStatus,
-}
-
-/// Where a replay is: `window.ftcpg.state().replay` and what `ftcpg replay` reports.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
-pub struct ReplayStatus {
-    /// The scenario's last step was run (`digest` is the state after it).
-    pub done: bool,
-    /// The user took over before the end; inputs still to come were dropped.
-    pub interrupted: bool,
-    /// Physics steps the scenario lasts.
-    pub steps: u64,
-    #[serde(serialize_with = "hex")]
-    pub digest: Option<u64>,
-}
-
-fn hex<S: serde::Serializer>(digest: &Option<u64>, s: S) -> Result<S::Ok, S::Error> {
-    match digest {
-        Some(d) => s.collect_str(&format_args!("{d:#018x}")),
-        None => s.serialize_none(),
-    }
-}
-
-/// What a headless replay ends with.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Outcome {
-    pub steps: u64,
-    pub sim_seconds: f64,
-    /// The trunk touched the ground or tipped over at some step.
-    pub fell: bool,
-    /// Horizontal distance from the trunk's start to its end, m.
-    pub distance_m: f64,
-    /// The simulation's state digest after the last step, as "0x…".
-    pub digest: String,
-}
 
 impl Session {
     /// A session at the scenario's first step that will apply its inputs as it steps; every

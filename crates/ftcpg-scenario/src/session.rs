@@ -17,7 +17,7 @@ use ftcpg_sim::{LivePhysics, SimConfig, Simulation, TerrainKind};
 use crate::format::{Event, Input, ModelRole, SCENARIO_VERSION, Scenario};
 use crate::model_ref::ModelRef;
 use crate::models::Models;
-use crate::replay::Replay;
+use crate::replay_state::Replay;
 use crate::settings::{ControllerChoice, LabSettings};
 use crate::sudden::SuddenFault;
 

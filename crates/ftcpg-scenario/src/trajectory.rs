@@ -10,7 +10,7 @@ use ftcpg_sim::Simulation;
 use crate::ScenarioError;
 use crate::format::Scenario;
 use crate::models::ModelSource;
-use crate::replay::Outcome;
+use crate::replay_state::Outcome;
 use crate::session::Session;
 
 /// The trajectory CSV's columns (`ftcpg walk --csv`, `ftcpg replay --csv`).

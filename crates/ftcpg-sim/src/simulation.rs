@@ -7,7 +7,7 @@ use rapier3d::prelude::*;
 use crate::config::{SimConfig, SimConfigError};
 use crate::contacts::BallOnHeightfield;
 use crate::digest::StateDigest;
-use crate::live::{LivePhysics, Push};
+use crate::live_physics::{LivePhysics, Push};
 use crate::model::{self, RobotModel};
 use crate::sensors::Sensors;
 use crate::terrain::Terrain;
