@@ -46,21 +46,26 @@ fn mujoco_python() -> Option<String> {
     ok.then_some(python)
 }
 
+/// What `bench-sim` builds natively: the `ftcpg` binary and the simulation's `scenario`
+/// example. Two commands, because a target flag (`--example`) limits a build to the targets it
+/// names: with both packages in one command, a clean clone got no `ftcpg` binary.
+const NATIVE_BUILDS: [&[&str]; 2] = [
+    &["build", "--release", "-p", "ftcpg", "--bin", "ftcpg"],
+    &[
+        "build",
+        "--release",
+        "-p",
+        "ftcpg-sim",
+        "--example",
+        "scenario",
+    ],
+];
+
 pub fn bench_sim(extra: &[String]) -> Result<()> {
     ensure_wasm_targets()?;
-    run(
-        "cargo",
-        &[
-            "build",
-            "--release",
-            "-p",
-            "ftcpg",
-            "-p",
-            "ftcpg-sim",
-            "--example",
-            "scenario",
-        ],
-    )?;
+    for args in NATIVE_BUILDS {
+        run("cargo", args)?;
+    }
     crate::tasks::build_wasi_example("ftcpg-sim", "scenario")?;
 
     let ftcpg = root().join("target/release/ftcpg");
@@ -119,4 +124,18 @@ pub fn bench_sim(extra: &[String]) -> Result<()> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_ftcpg_binary_is_built_by_a_command_without_an_example_flag() {
+        // Regression: `-p ftcpg -p ftcpg-sim --example scenario` built the example only.
+        let builds_ftcpg = NATIVE_BUILDS.iter().any(|args| {
+            args.windows(2).any(|w| w == ["--bin", "ftcpg"]) && !args.contains(&"--example")
+        });
+        assert!(builds_ftcpg, "{NATIVE_BUILDS:?}");
+    }
 }
