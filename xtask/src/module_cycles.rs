@@ -252,7 +252,7 @@ mod tests {
             &[
                 ("lib.rs", "mod a;\nmod b;\nmod c;\npub use a::A;\n"),
                 ("a.rs", "use crate::{b::B, c};\npub struct A;\n"),
-                ("b.rs", "pub struct B;\nfn f() -> super::a::A { todo!() }\n"),
+                ("b.rs", "pub struct B;\npub fn f(_: super::a::A) {}\n"),
                 // Only a comment, a test and the root name a: no edge back.
                 (
                     "c.rs",
