@@ -3,8 +3,8 @@
 //! files that each need the other; the fix is a leaf module for what both use.
 //!
 //! It reads source, not the compiler's view: a module's edges are the `crate::…` and
-//! `super::…` paths in its code (comments and `#[cfg(test)]` items after the first are left
-//! out), each resolved to the longest module path it names. Paths into the crate root (its
+//! `super::…` paths in its code (comments and everything from the first `#[cfg(test)] mod`
+//! on are left out), each resolved to the longest module path it names. Paths into the crate root (its
 //! re-exports) are not edges, so a cycle through `lib.rs` goes unseen.
 
 use std::collections::{BTreeMap, BTreeSet};
@@ -108,9 +108,15 @@ fn modules(src: &Path, dir: &Path) -> Result<BTreeMap<Module, String>> {
     Ok(out)
 }
 
-/// The text before the first `#[cfg(test)]`, without line comments.
+/// The text before the first `#[cfg(test)]` test module, without line comments. A
+/// `#[cfg(test)]` on any other item (a test-only method) cuts nothing.
 fn code_of(text: &str) -> String {
-    let code = text.split("#[cfg(test)]").next().unwrap_or_default();
+    let cut = text
+        .match_indices("#[cfg(test)]")
+        .map(|(at, attr)| at + attr.len())
+        .find(|&end| text[end..].trim_start().starts_with("mod "))
+        .map_or(text.len(), |end| end - "#[cfg(test)]".len());
+    let code = &text[..cut];
     code.lines()
         .map(|line| line.split("//").next().unwrap_or_default())
         .collect::<Vec<_>>()
@@ -252,7 +258,11 @@ mod tests {
             &[
                 ("lib.rs", "mod a;\nmod b;\nmod c;\npub use a::A;\n"),
                 ("a.rs", "use crate::{b::B, c};\npub struct A;\n"),
-                ("b.rs", "pub struct B;\npub fn f(_: super::a::A) {}\n"),
+                // A test-only method before the edge back cuts nothing (it once cut the rest).
+                (
+                    "b.rs",
+                    "pub struct B;\n#[cfg(test)]\nfn probe() {}\npub fn f(_: super::a::A) {}\n",
+                ),
                 // Only a comment, a test and the root name a: no edge back.
                 (
                     "c.rs",

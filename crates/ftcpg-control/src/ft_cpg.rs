@@ -216,12 +216,7 @@ pub fn masked_fault_action(
         return [0.0; FAULT_ACTION_DIM];
     }
     let mut a = *action;
-    if !options.fault_cpg {
-        a[..12].fill(0.0);
-    }
-    if !options.residual {
-        a[12..].fill(0.0);
-    }
+    ftcpg_schema::kind::zero_fault_parts(&mut a, options.residual, options.fault_cpg);
     a
 }
 

@@ -3,7 +3,7 @@
 use ftcpg_cpg::CpgParams;
 use ftcpg_robot::{Leg, LegState, NUM_LEGS};
 use ftcpg_schema::FaultOutputs;
-use ftcpg_sim::{SimConfig, TerrainKind};
+use ftcpg_sim::{LivePhysics, SimConfig, TerrainKind};
 use serde::{Deserialize, Serialize};
 
 use crate::command::CommandRanges;
@@ -92,6 +92,17 @@ impl Default for Randomization {
 }
 
 impl Randomization {
+    /// One episode's (or one evaluated robot's) physics: friction, added trunk mass and motor
+    /// strength, drawn in that order; a range with lo = hi draws nothing.
+    pub fn draw(&self, rng: &mut ftcpg_rand::SplitMix64) -> LivePhysics {
+        let mut draw = |[lo, hi]: [f32; 2]| if hi > lo { rng.range(lo, hi) } else { lo };
+        LivePhysics {
+            friction: draw(self.friction),
+            added_trunk_mass: draw(self.added_trunk_mass),
+            motor_strength: draw(self.motor_strength),
+        }
+    }
+
     /// No randomisation: the nominal robot (evaluation uses this).
     pub fn none() -> Self {
         Self {
@@ -230,7 +241,7 @@ impl EnvConfig {
         if !self.fault_outputs.is_all() && self.faults == FaultSampling::None {
             return range(
                 "fault_outputs",
-                format!("{:?}", self.fault_outputs),
+                self.fault_outputs.as_str().to_owned(),
                 "removes a part of a^f, so it needs phase 2 (faults names a leg or any_leg)",
             );
         }

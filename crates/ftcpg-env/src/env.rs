@@ -71,19 +71,9 @@ impl LocomotionEnv {
     /// leg state drawn 1:1:1 per joint, or by the weights a curriculum set (with
     /// `faults = "any_leg"`, on a leg drawn uniformly first).
     pub fn reset(&mut self) {
-        let r = self.config.randomization;
-        let mut draw = |[lo, hi]: [f32; 2]| if hi > lo { self.rng.range(lo, hi) } else { lo };
-        let friction = draw(r.friction);
-        let mass = draw(r.added_trunk_mass);
-        let strength = draw(r.motor_strength);
-        let mut spec = self.spec.clone();
-        spec.trunk.mass += mass;
-        let sim_config = ftcpg_sim::SimConfig {
-            friction,
-            kp: self.config.sim.kp * strength,
-            kd: self.config.sim.kd * strength,
-            ..self.config.sim
-        };
+        let physics = self.config.randomization.draw(&mut self.rng);
+        let (mut spec, mut sim_config) = (self.spec.clone(), self.config.sim);
+        physics.apply(&mut spec, &mut sim_config);
         let seed = self.rng.next_u64();
         // Randomised values stay inside what validate() allowed; a failure is a bug here.
         self.sim = Simulation::new(spec, sim_config, seed).expect("randomised config stays valid");

@@ -45,14 +45,13 @@ pub enum FaultOnset {
 }
 
 impl FaultOnset {
-    /// Seconds from the start at which robot `robot` of an evaluation with `seed` is struck;
-    /// the protocol's phase is the robot's own draw.
-    pub fn seconds(self, seed: u64, robot: usize) -> f32 {
+    /// Seconds from the start at which robot `robot`, with its `draw`, is struck; the
+    /// protocol's phase is the robot's own draw.
+    pub fn seconds(self, draw: &RobotDraw, robot: usize) -> f32 {
         match self {
             FaultOnset::At(t) => t,
             FaultOnset::Protocol => {
-                let phase = RobotDraw::new(seed, robot).onset_phase;
-                PROTOCOL_ONSETS[robot % 3] + phase * ONSET_SPREAD_SECONDS
+                PROTOCOL_ONSETS[robot % 3] + draw.onset_phase * ONSET_SPREAD_SECONDS
             }
         }
     }
@@ -129,11 +128,11 @@ fn run_robot(
     mut trace: Option<&mut Vec<TracePoint>>,
 ) -> Result<RobotRun, ControlError> {
     let draw = RobotDraw::new(spec.seed, robot);
-    let terrain = SimConfig {
+    let nominal = SimConfig {
         terrain: spec.terrain,
         ..SimConfig::default()
     };
-    let (robot_spec, config) = draw.robot(terrain, spec.randomize);
+    let (robot_spec, config) = draw.robot(nominal, spec.randomize);
     // The draws stay within the ranges training validates; a failure is a bug here.
     let mut sim = Simulation::new(robot_spec, config, draw.terrain_seed)
         .expect("the default config, randomised within the training's ranges, is valid");
@@ -142,7 +141,7 @@ fn run_robot(
             sim.set_joint_health(JointId::new(spec.leg, kind), health);
         }
     };
-    let onset = spec.onset.map(|o| o.seconds(spec.seed, robot));
+    let onset = spec.onset.map(|o| o.seconds(&draw, robot));
     if onset.is_none() {
         apply_faults(&mut sim);
     }

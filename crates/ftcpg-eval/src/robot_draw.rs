@@ -7,7 +7,7 @@ use std::ops::RangeInclusive;
 use ftcpg_env::Randomization;
 use ftcpg_rand::SplitMix64;
 use ftcpg_robot::RobotSpec;
-use ftcpg_sim::SimConfig;
+use ftcpg_sim::{LivePhysics, SimConfig};
 
 /// The seeds that any choice — a snapshot, a pair of models, a recipe — may be scored on.
 pub const VALIDATION_SEEDS: RangeInclusive<u64> = 0..=99;
@@ -40,19 +40,9 @@ pub struct RobotDraw {
     pub signs: [f32; 3],
     /// Friction, added trunk mass and motor strength, drawn from the training's ranges; the
     /// robot uses them only when the evaluation randomises.
-    pub physics: RobotPhysics,
+    pub physics: LivePhysics,
     /// Uniform in [0, 1): where within the spread of its onset a sudden fault strikes.
     pub onset_phase: f32,
-}
-
-/// The quantities training randomises per episode.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct RobotPhysics {
-    pub friction: f32,
-    /// kg on the trunk.
-    pub added_trunk_mass: f32,
-    /// Factor on Kp and Kd.
-    pub motor_strength: f32,
 }
 
 impl RobotDraw {
@@ -62,13 +52,7 @@ impl RobotDraw {
         let mut rng = SplitMix64::new(stream_key(seed, robot));
         let terrain_seed = rng.next_u64();
         let signs = core::array::from_fn(|_| if rng.below(2) == 0 { 1.0 } else { -1.0 });
-        let ranges = Randomization::default();
-        let mut draw = |[lo, hi]: [f32; 2]| rng.range(lo, hi);
-        let physics = RobotPhysics {
-            friction: draw(ranges.friction),
-            added_trunk_mass: draw(ranges.added_trunk_mass),
-            motor_strength: draw(ranges.motor_strength),
-        };
+        let physics = Randomization::default().draw(&mut rng);
         let onset_phase = rng.next_f32();
         Self {
             terrain_seed,
@@ -83,11 +67,7 @@ impl RobotDraw {
     pub fn robot(&self, mut config: SimConfig, randomize: bool) -> (RobotSpec, SimConfig) {
         let mut spec = RobotSpec::go1();
         if randomize {
-            let p = self.physics;
-            spec.trunk.mass += p.added_trunk_mass;
-            config.friction = p.friction;
-            config.kp *= p.motor_strength;
-            config.kd *= p.motor_strength;
+            self.physics.apply(&mut spec, &mut config);
         }
         (spec, config)
     }

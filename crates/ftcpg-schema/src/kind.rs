@@ -136,11 +136,28 @@ impl FaultOutputs {
 
     /// a^f with the removed part zeroed.
     pub fn apply(self, action: &mut [f32; FAULT_ACTION_DIM]) {
-        for (i, a) in action.iter_mut().enumerate() {
-            if !self.uses(i) {
-                *a = 0.0;
-            }
+        zero_fault_parts(action, self.residual(), self.fault_cpg());
+    }
+
+    /// The name a config writes.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            FaultOutputs::All => "all",
+            FaultOutputs::NoResidual => "no_residual",
+            FaultOutputs::NoFaultCpg => "no_fault_cpg",
         }
+    }
+}
+
+/// Zeroes the parts of a^f that do not act: the residual joint positions unless `residual`,
+/// the CPG offsets unless `fault_cpg`. Training (`FaultOutputs`) and the controller's ablation
+/// switches both remove parts through this.
+pub fn zero_fault_parts(action: &mut [f32; FAULT_ACTION_DIM], residual: bool, fault_cpg: bool) {
+    if !fault_cpg {
+        action[FAULT_CPG_OFFSETS].fill(0.0);
+    }
+    if !residual {
+        action[FAULT_CPG_OFFSETS.end..].fill(0.0);
     }
 }
 
@@ -179,10 +196,13 @@ mod tests {
         let mut a = [1.0; FAULT_ACTION_DIM];
         FaultOutputs::All.apply(&mut a);
         assert!(a.iter().all(|x| *x == 1.0));
-        let names: Vec<String> = [FaultOutputs::NoResidual, FaultOutputs::NoFaultCpg]
-            .iter()
-            .map(|o| serde_json::to_string(o).unwrap())
-            .collect();
-        assert_eq!(names, ["\"no_residual\"", "\"no_fault_cpg\""]);
+        for o in [
+            FaultOutputs::All,
+            FaultOutputs::NoResidual,
+            FaultOutputs::NoFaultCpg,
+        ] {
+            let json = serde_json::to_string(&o).unwrap();
+            assert_eq!(json, format!("\"{}\"", o.as_str()));
+        }
     }
 }

@@ -29,6 +29,17 @@ impl LivePhysics {
     }
 }
 
+impl LivePhysics {
+    /// The robot and config of a new simulation with these physics on the nominal `spec` and
+    /// `config`: how an episode's reset (and a randomised evaluation) applies its draws.
+    pub fn apply(&self, spec: &mut ftcpg_robot::RobotSpec, config: &mut SimConfig) {
+        spec.trunk.mass += self.added_trunk_mass;
+        config.friction = self.friction;
+        config.kp *= self.motor_strength;
+        config.kd *= self.motor_strength;
+    }
+}
+
 impl Default for LivePhysics {
     fn default() -> Self {
         Self::of(&SimConfig::default())

@@ -143,8 +143,7 @@ impl Run {
         }
         let (obs_dim, act_dim) = phase.dims();
         let mut ppo = Ppo::new(config.ppo.clone(), obs_dim, act_dim, config.run.seed);
-        ppo.critic_learning_rate = config.critic.map(|c| c.learning_rate);
-        ppo.model.unused = unused_outputs(&config, act_dim);
+        configure_ppo(&mut ppo, &config);
         Ok(Self {
             curriculum: config
                 .curriculum
@@ -205,8 +204,7 @@ impl Run {
             ppo.learning_rate = config.ppo.learning_rate;
         }
         ppo.config = config.ppo.clone();
-        ppo.critic_learning_rate = config.critic.map(|c| c.learning_rate);
-        ppo.model.unused = unused_outputs(&config, ppo.model.act_dim());
+        configure_ppo(&mut ppo, &config);
         let run = Self {
             config,
             dir: dir.to_path_buf(),
@@ -392,11 +390,16 @@ fn load_curriculum(
     }
 }
 
-/// The outputs of a^f that the run's `env.fault_outputs` removes (none in phase 1).
-pub fn unused_outputs(config: &TrainConfig, act_dim: usize) -> Vec<bool> {
+/// What a run's config sets on its learner beyond `[ppo]`, at every start and resume (none of
+/// it is in a checkpoint): the critic's own step size, and the outputs of a^f that
+/// `env.fault_outputs` removes (none in phase 1).
+pub fn configure_ppo(ppo: &mut Ppo, config: &TrainConfig) {
+    ppo.critic_learning_rate = config.critic.map(|c| c.learning_rate);
     let outputs = config.env.fault_outputs;
-    if outputs.is_all() {
-        return Vec::new();
-    }
-    (0..act_dim).map(|i| !outputs.uses(i)).collect()
+    let unused = if outputs.is_all() {
+        Vec::new()
+    } else {
+        (0..ppo.model.act_dim()).map(|i| !outputs.uses(i)).collect()
+    };
+    ppo.model.set_unused(unused);
 }

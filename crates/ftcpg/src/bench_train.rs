@@ -61,7 +61,7 @@ pub fn run_train_bench(opts: &TrainBenchOptions) -> Result<()> {
     let phase = Phase::of(&config);
     let (obs_dim, act_dim) = phase.dims();
     let mut ppo = Ppo::new(config.ppo.clone(), obs_dim, act_dim, config.run.seed);
-    ppo.model.unused = ftcpg_train::runner::unused_outputs(&config, act_dim);
+    ftcpg_train::runner::configure_ppo(&mut ppo, &config);
     let envs = VecEnv::new(config.env, config.run.num_envs, config.run.seed)?;
     let mut envs: Box<dyn VecEnvironment> = match phase {
         Phase::Healthy => Box::new(envs),

@@ -3,7 +3,7 @@ use super::*;
 #[test]
 fn protocol_onsets_fall_in_every_segment_at_spread_phases() {
     let onsets: Vec<f32> = (0..300)
-        .map(|r| FaultOnset::Protocol.seconds(1000, r))
+        .map(|r| FaultOnset::Protocol.seconds(&RobotDraw::new(1000, r), r))
         .collect();
     for (r, t) in onsets.iter().enumerate() {
         let base = PROTOCOL_ONSETS[r % 3];
@@ -14,8 +14,11 @@ fn protocol_onsets_fall_in_every_segment_at_spread_phases() {
         .map(|r| onsets[r] - PROTOCOL_ONSETS[r % 3])
         .collect();
     assert!(phases.iter().any(|p| *p < 0.1) && phases.iter().any(|p| *p > 0.4));
-    assert_ne!(FaultOnset::Protocol.seconds(1001, 0), onsets[0]);
-    assert_eq!(FaultOnset::At(5.0).seconds(3, 7), 5.0);
+    assert_ne!(
+        FaultOnset::Protocol.seconds(&RobotDraw::new(1001, 0), 0),
+        onsets[0]
+    );
+    assert_eq!(FaultOnset::At(5.0).seconds(&RobotDraw::new(3, 7), 7), 5.0);
 }
 
 #[test]
@@ -94,13 +97,6 @@ fn groups_pool_robots_and_steps_across_states() {
     assert!((g.rmse_avg - 0.188_561_808).abs() < 1e-8, "{}", g.rmse_avg);
 }
 
-/// FNV-1a of the bytes: enough to pin a report without a hashing dependency.
-fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| {
-        (h ^ u64::from(*b)).wrapping_mul(0x0100_0000_01b3)
-    })
-}
-
 #[test]
 fn the_shipped_fl_pair_evaluates_to_its_pinned_report() {
     // Two states × two robots on the sudden-fault protocol with randomised robots: a change
@@ -128,8 +124,10 @@ fn the_shipped_fl_pair_evaluates_to_its_pinned_report() {
     };
     let report = evaluate("ft-cpg", factory.as_fn(), &spec).unwrap();
     let json = serde_json::to_string(&report).unwrap();
+    let mut digest = ftcpg_sim::StateDigest::default();
+    digest.add_bytes(json.as_bytes());
     assert_eq!(
-        fnv1a(json.as_bytes()),
+        digest.value(),
         11_521_486_689_670_414_220,
         "the report moved: {json}"
     );

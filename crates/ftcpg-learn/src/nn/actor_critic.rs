@@ -17,7 +17,7 @@ pub struct ActorCritic {
     /// distribution's log-probability, entropy and KL, so they get no gradient. Empty: every
     /// output is used. Not in checkpoints: the run sets it at every start and resume.
     #[serde(skip)]
-    pub unused: Vec<bool>,
+    unused: Vec<bool>,
 }
 
 /// One minibatch of PPO data (observations already normalised).
@@ -70,12 +70,19 @@ impl ActorCritic {
         }
     }
 
+    /// Which outputs act on nothing: one flag per output, or none at all (every one used).
+    pub fn set_unused(&mut self, unused: Vec<bool>) {
+        assert!(
+            unused.is_empty() || unused.len() == self.act_dim(),
+            "{} unused flags for {} outputs",
+            unused.len(),
+            self.act_dim()
+        );
+        self.unused = unused;
+    }
+
     /// Whether output `i` is part of the distribution.
     pub fn used(&self, i: usize) -> bool {
-        debug_assert!(
-            self.unused.is_empty() || self.unused.len() == self.act_dim(),
-            "one unused flag per output"
-        );
         !self.unused.get(i).copied().unwrap_or(false)
     }
 
@@ -369,7 +376,7 @@ mod tests {
         model.actor.params.iter_mut().for_each(|p| *p *= 3.0);
         let d = data(&model, 16, &mut rng);
         let full_entropy = model.entropy();
-        model.unused = vec![false, true, false];
+        model.set_unused(vec![false, true, false]);
         let c = LossCoefficients {
             clip: 0.2,
             value: 1.0,

@@ -89,26 +89,27 @@ impl Ppo {
             dones: Vec::with_capacity(t * n),
         };
         let mut obs = vec![0.0; n * od];
-        let std: Vec<f32> = self.model.log_std.iter().map(|s| libm::expf(*s)).collect();
+        // An unused output takes its mean: no spread (its draw is still made, so that the
+        // stream of the used outputs does not depend on which are unused).
+        let std: Vec<f32> = (0..ad)
+            .map(|i| {
+                if self.model.used(i) {
+                    libm::expf(self.model.log_std[i])
+                } else {
+                    0.0
+                }
+            })
+            .collect();
         for _ in 0..t {
             env.observe(&mut obs);
             self.normalizer.update(&obs);
             self.normalizer.apply(&mut obs);
             let (mean, values) =
                 rayon::join(|| self.model.mean(&obs, n), || self.model.value(&obs, n));
-            // An unused output takes its mean (the draw is still made, so that the stream of
-            // the used outputs does not depend on which are unused).
             let actions: Vec<f32> = mean
                 .iter()
                 .enumerate()
-                .map(|(k, m)| {
-                    let noise = std[k % ad] * rng.normal();
-                    if self.model.used(k % ad) {
-                        m + noise
-                    } else {
-                        *m
-                    }
-                })
+                .map(|(k, m)| m + std[k % ad] * rng.normal())
                 .collect();
             let step = env.step(&actions);
             for k in 0..n {
@@ -285,11 +286,11 @@ impl Ppo {
             learning_rate: self.learning_rate,
             // Over the outputs in the distribution: an unused one keeps its initial spread.
             mean_noise_std: {
-                let used: Vec<f32> = (0..self.model.act_dim())
-                    .filter(|i| self.model.used(*i))
-                    .map(|i| libm::expf(self.model.log_std[i]))
-                    .collect();
-                used.iter().sum::<f32>() / used.len().max(1) as f32
+                let used = (0..self.model.act_dim()).filter(|i| self.model.used(*i));
+                let (sum, n) = used.fold((0.0, 0), |(sum, n), i| {
+                    (sum + libm::expf(self.model.log_std[i]), n + 1)
+                });
+                sum / n.max(1) as f32
             },
             collect_seconds,
             learn_seconds,
