@@ -2,13 +2,13 @@
 
 use crate::config::{ConfigError, TrainConfig};
 
-/// What a resumed run may change: how long it trains, what it is shown, its step sizes (to
+/// What a resumed run may change: how long it trains, what it is shown (commands included), its step sizes (to
 /// fine-tune with smaller steps; the critic's own) and how many samples an iteration collects
 /// and learns from in how many minibatches (to fine-tune with less noisy gradients), the
 /// penalty for a fall, whether robots see the discriminator's estimate and whether faults
 /// arrive mid-episode (to fine-tune a π^f for sudden faults); not its networks,
 /// its discounting (γ, λ), its epochs or its other rewards.
-pub const AMENDABLE: [&str; 14] = [
+pub const AMENDABLE: [&str; 15] = [
     "run.iterations",
     "run.num_envs",
     "ppo.steps_per_env",
@@ -16,6 +16,7 @@ pub const AMENDABLE: [&str; 14] = [
     "curriculum",
     "env.commands.single_axis_probability",
     "env.commands.single_axis_min_fraction",
+    "env.commands.resample_seconds",
     "ppo.learning_rate",
     "ppo.schedule",
     "ppo.desired_kl",
@@ -90,10 +91,12 @@ mod tests {
         amended.run.iterations = 9;
         amended.env.commands.single_axis_probability = 0.3;
         amended.env.commands.single_axis_min_fraction = 0.5;
+        amended.env.commands.resample_seconds = 5.0;
         let next = stored.amend(&amended).unwrap();
         assert_eq!(next.run.iterations, 9);
         assert_eq!(next.env.commands.single_axis_probability, 0.3);
         assert_eq!(next.env.commands.single_axis_min_fraction, 0.5);
+        assert_eq!(next.env.commands.resample_seconds, 5.0);
         assert_eq!(next.curriculum.unwrap().start_iteration, 7);
 
         amended.ppo.learning_rate = 5e-6;
