@@ -32,6 +32,8 @@ pub fn role_of(model: &ModelRecord) -> Option<ModelRole> {
         }
         ModelKind::FaultAnyLeg => Some(ModelRole::Fault(FaultScope::AnyLeg)),
         ModelKind::DiscriminatorAnyLeg => Some(ModelRole::Discriminator(FaultScope::AnyLeg)),
+        // The playground's controllers all drive the CPG.
+        ModelKind::BaselinePd => None,
     }
 }
 

@@ -1,4 +1,5 @@
-//! Controllers behind one trait: the open-loop CPG, the healthy CPG policy π^h, and FT-CPG.
+//! Controllers behind one trait: the open-loop CPG, the healthy CPG policy π^h, FT-CPG, and
+//! the comparison baseline [30] that drives the joints' PD without a CPG.
 //!
 //! A controller runs at the policy rate (50 Hz) through [`Controller::update`], which reads the
 //! sensors and the command, and hands out joint targets at the physics rate (200 Hz) through
@@ -12,6 +13,7 @@ use ftcpg_robot::{NUM_JOINTS, RobotHealth, RobotSpec};
 
 mod estimate;
 mod ft_cpg;
+mod joint_pd;
 mod recovery;
 pub mod reference;
 pub use estimate::{
@@ -20,6 +22,7 @@ pub use estimate::{
 };
 pub use ft_cpg::{FtCpg, FtCpgOptions, LegStateSource, masked_fault_action};
 use ftcpg_sim::Sensors;
+pub use joint_pd::JointPdPolicy;
 pub use recovery::{RECOVERY_ERROR, RECOVERY_WINDOW, RecoveryClock};
 
 /// Why a controller could not be built or could not act.

@@ -20,6 +20,18 @@ fn clip(a: f32) -> f32 {
     }
 }
 
+/// The part of s^h (and s^pd) that is sensors and command: everything before the last action.
+pub(crate) fn write_sensor_observation(s: &Sensors, command: VelocityCommand, o: &mut [f32]) {
+    o[layout::BASE_ANGULAR_VELOCITY].copy_from_slice(&s.base_angular_velocity);
+    o[layout::PROJECTED_GRAVITY].copy_from_slice(&s.projected_gravity);
+    o[layout::COMMAND].copy_from_slice(&command.to_array());
+    o[layout::JOINT_POSITIONS].copy_from_slice(&s.q);
+    o[layout::JOINT_VELOCITIES].copy_from_slice(&s.qd);
+    for (v, c) in o[layout::FOOT_CONTACTS].iter_mut().zip(s.foot_contacts) {
+        *v = if c { 1.0 } else { 0.0 };
+    }
+}
+
 /// What the latest policy actions ask of the CPG until the next policy step.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CpgPlan {
@@ -89,14 +101,7 @@ impl CpgActuator {
         command: VelocityCommand,
     ) -> [f32; HEALTHY_OBS_DIM] {
         let mut o = [0.0; HEALTHY_OBS_DIM];
-        o[layout::BASE_ANGULAR_VELOCITY].copy_from_slice(&s.base_angular_velocity);
-        o[layout::PROJECTED_GRAVITY].copy_from_slice(&s.projected_gravity);
-        o[layout::COMMAND].copy_from_slice(&command.to_array());
-        o[layout::JOINT_POSITIONS].copy_from_slice(&s.q);
-        o[layout::JOINT_VELOCITIES].copy_from_slice(&s.qd);
-        for (v, c) in o[layout::FOOT_CONTACTS].iter_mut().zip(s.foot_contacts) {
-            *v = if c { 1.0 } else { 0.0 };
-        }
+        write_sensor_observation(s, command, &mut o);
         o[layout::LAST_ACTION].copy_from_slice(&self.last_action);
         o[layout::CPG_STATE].copy_from_slice(&self.oscillators.observation());
         o

@@ -7,6 +7,7 @@ use ftcpg_sim::{LivePhysics, SimConfig, TerrainKind};
 use serde::{Deserialize, Serialize};
 
 use crate::command::CommandRanges;
+use crate::joint_pd::ActionSpace;
 use crate::reward::RewardScales;
 use crate::sudden::SuddenFaults;
 
@@ -130,6 +131,8 @@ pub struct EnvConfig {
     pub sudden_faults: Option<SuddenFaults>,
     /// Phase 2: the parts of a^f that act (the paper's ablations remove one).
     pub fault_outputs: FaultOutputs,
+    /// What the policy's action drives: the CPG, or (the comparison baseline) the joints' PD.
+    pub action: ActionSpace,
 }
 
 impl Default for EnvConfig {
@@ -148,6 +151,7 @@ impl Default for EnvConfig {
             faults: FaultSampling::None,
             sudden_faults: None,
             fault_outputs: FaultOutputs::All,
+            action: ActionSpace::Cpg,
         }
     }
 }
@@ -155,6 +159,14 @@ impl Default for EnvConfig {
 pub use crate::config_error::EnvConfigError;
 
 impl EnvConfig {
+    /// Size of the observation of the policy phase 1 trains: s^h, or s^pd for joint targets.
+    pub fn phase_one_obs_dim(&self) -> usize {
+        match self.action {
+            ActionSpace::Cpg => crate::layout::HEALTHY_OBS_DIM,
+            ActionSpace::JointTargets { .. } => crate::layout::JOINT_PD_OBS_DIM,
+        }
+    }
+
     pub fn policy_dt(&self) -> f32 {
         self.sim.dt * self.decimation as f32
     }
@@ -166,6 +178,17 @@ impl EnvConfig {
     pub fn validate(&self) -> Result<(), EnvConfigError> {
         self.sim.validate()?;
         self.cpg.validate()?;
+        self.action.validate()?;
+        if self.action != ActionSpace::Cpg
+            && (self.faults != FaultSampling::None || self.sudden_faults.is_some())
+        {
+            return Err(EnvConfigError::Range {
+                name: "action",
+                value: "joint_targets".to_owned(),
+                reason: "the joint-position baseline trains on healthy robots only (phase 1): \
+                         it takes no faults or sudden_faults",
+            });
+        }
         let range = |name, value: String, reason| {
             Err(EnvConfigError::Range {
                 name,

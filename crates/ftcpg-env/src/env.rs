@@ -10,8 +10,10 @@ use ftcpg_sim::Simulation;
 use crate::actuator::CpgActuator;
 use crate::command::VelocityCommand;
 use crate::config::{EnvConfig, EnvConfigError, FaultSampling};
+use crate::joint_pd::{ActionSpace, JointPdActuator};
 use crate::layout::{
     ANY_LEG_FAULT_OBS_DIM, FAULT_ACTION_DIM, FAULT_OBS_DIM, HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM,
+    JOINT_PD_OBS_DIM,
 };
 use crate::reward::RewardTerms;
 use crate::sudden::PendingFault;
@@ -36,6 +38,8 @@ pub struct LocomotionEnv {
     spec: RobotSpec,
     sim: Simulation,
     actuator: CpgActuator,
+    /// `action = { joint_targets = … }`: the actions drive this instead of the CPG.
+    joint_pd: Option<JointPdActuator>,
     rng: SplitMix64,
     command: VelocityCommand,
     fault_leg: Option<Leg>,
@@ -53,6 +57,10 @@ impl LocomotionEnv {
         let sim = Simulation::new(spec.clone(), config.sim, 0)?;
         let mut env = Self {
             actuator: CpgActuator::new(config.cpg, &spec),
+            joint_pd: match config.action {
+                ActionSpace::Cpg => None,
+                ActionSpace::JointTargets { scale } => Some(JointPdActuator::new(scale, &spec)),
+            },
             config,
             spec,
             sim,
@@ -78,6 +86,9 @@ impl LocomotionEnv {
         // Randomised values stay inside what validate() allowed; a failure is a bug here.
         self.sim = Simulation::new(spec, sim_config, seed).expect("randomised config stays valid");
         self.actuator.reset();
+        if let Some(pd) = &mut self.joint_pd {
+            pd.reset();
+        }
         self.command = self.config.commands.sample(&mut self.rng);
         self.steps = 0;
         self.fault_leg = None;
@@ -191,6 +202,21 @@ impl LocomotionEnv {
             .healthy_observation(self.sim.sensors(), self.command)
     }
 
+    /// s^pd (`action = { joint_targets = … }`): s^h without the CPG state.
+    pub fn joint_pd_observation(&self) -> Option<[f32; JOINT_PD_OBS_DIM]> {
+        let pd = self.joint_pd.as_ref()?;
+        Some(pd.observation(self.sim.sensors(), self.command))
+    }
+
+    /// The observation of the policy phase 1 trains: s^h, or s^pd with
+    /// `action = { joint_targets = … }`; `out` holds [`EnvConfig::phase_one_obs_dim`] values.
+    pub fn write_phase_one_observation(&self, out: &mut [f32]) {
+        match self.joint_pd_observation() {
+            Some(o) => out.copy_from_slice(&o),
+            None => out.copy_from_slice(&self.healthy_observation()),
+        }
+    }
+
     /// s^f: s^h, the last fault action, and the true leg-state matrix Z.
     pub fn fault_observation(&self) -> [f32; FAULT_OBS_DIM] {
         self.actuator
@@ -222,7 +248,8 @@ impl LocomotionEnv {
         self.fault_leg
     }
 
-    /// One policy step: a^h (and in phase 2 a^f) drive the CPG for `decimation` physics steps.
+    /// One policy step: a^h (and in phase 2 a^f) drive the CPG for `decimation` physics steps;
+    /// with `action = { joint_targets = … }`, `healthy` is a^pd and sets the PD's targets.
     pub fn step(
         &mut self,
         healthy: &[f32; HEALTHY_ACTION_DIM],
@@ -246,10 +273,18 @@ impl LocomotionEnv {
             self.apply_leg_state(p.leg, p.state);
             self.pending = None;
         }
-        self.actuator.set_actions(healthy, fault.as_ref());
+        // With joint targets, `healthy` is a^pd and the CPG stands still.
+        if let Some(pd) = &mut self.joint_pd {
+            pd.set_action(healthy);
+        } else {
+            self.actuator.set_actions(healthy, fault.as_ref());
+        }
         let mut power = 0.0;
         for _ in 0..cfg.decimation {
-            let targets = self.actuator.joint_targets(cfg.sim.dt);
+            let targets = match &self.joint_pd {
+                Some(pd) => pd.joint_targets(),
+                None => self.actuator.joint_targets(cfg.sim.dt),
+            };
             self.sim.step(&targets);
             let s = self.sim.sensors();
             power += (0..NUM_JOINTS)
@@ -354,6 +389,51 @@ mod tests {
             })
             .collect();
         assert!(seen.len() > 10, "{seen:?}");
+    }
+
+    #[test]
+    fn joint_target_actions_drive_the_joints_and_the_cpg_stands_still() {
+        let config = EnvConfig {
+            action: ActionSpace::LEGGED_GYM,
+            ..EnvConfig::default()
+        };
+        let mut env = LocomotionEnv::new(config, 3).unwrap();
+        let oscillators = *env.oscillators();
+        let mut a = [0.0; HEALTHY_ACTION_DIM];
+        a[2] = -2.0; // FL calf: bent 0.5 rad further than standing
+        for _ in 0..25 {
+            env.step(&a, None);
+        }
+        assert_eq!(env.oscillators(), &oscillators);
+        let s = env.sim().sensors();
+        let stand = env.spec.standing_pose[2];
+        // The PD holds the loaded calf a little short of its target.
+        assert!(s.q[2] < stand - 0.3, "{} vs {stand}", s.q[2]);
+        let o = env.joint_pd_observation().unwrap();
+        assert_eq!(o[crate::layout::LAST_ACTION], a);
+        let mut row = [0.0; JOINT_PD_OBS_DIM];
+        env.write_phase_one_observation(&mut row);
+        assert_eq!(row, o);
+        assert_eq!(env.config().phase_one_obs_dim(), JOINT_PD_OBS_DIM);
+        env.reset();
+        assert_eq!(
+            env.joint_pd_observation().unwrap()[crate::layout::LAST_ACTION],
+            [0.0; 12]
+        );
+    }
+
+    #[test]
+    fn joint_targets_are_for_healthy_training_only() {
+        let config = EnvConfig {
+            action: ActionSpace::LEGGED_GYM,
+            faults: FaultSampling::Leg(Leg::FrontLeft),
+            ..EnvConfig::default()
+        };
+        let e = LocomotionEnv::new(config, 3).unwrap_err().to_string();
+        assert!(e.contains("action") && e.contains("phase 1"), "{e}");
+        let cpg = LocomotionEnv::new(EnvConfig::default(), 3).unwrap();
+        assert_eq!(cpg.joint_pd_observation(), None);
+        assert_eq!(cpg.config().phase_one_obs_dim(), HEALTHY_OBS_DIM);
     }
 
     fn residual(env: &LocomotionEnv) -> f32 {

@@ -152,6 +152,33 @@ fn healthy_observation() -> Vec<Field> {
     ]
 }
 
+/// s^pd's fields: s^h's sensors, then the last joint action.
+fn joint_pd_observation() -> Vec<Field> {
+    let mut fields: Vec<Field> = healthy_observation()
+        .into_iter()
+        .filter(|f| f.end <= FOOT_CONTACTS.end)
+        .collect();
+    fields.push(field(
+        "last_joint_action",
+        LAST_ACTION,
+        "1",
+        &format!(
+            "the previous output, clipped to ±{}",
+            crate::JOINT_ACTION_CLIP
+        ),
+    ));
+    fields
+}
+
+fn joint_pd_action(scale: f32) -> Vec<Field> {
+    vec![field(
+        "joint_offsets",
+        0..JOINT_PD_ACTION_DIM,
+        "rad",
+        &format!("q* = standing pose + {scale} · a, held for the policy step, in the joint order"),
+    )]
+}
+
 fn leg_state_meaning(leg: Option<Leg>) -> String {
     let leg = leg.map_or_else(|| "the guarded leg".to_owned(), |l| l.to_string());
     format!("Z of {leg}: hip, thigh, calf rows, one-hot over healthy, locked, power loss")
@@ -287,6 +314,28 @@ impl PolicyInterface {
                         fields: fault_observation(leg, any),
                     },
                     policy_out(fault_action(&cpg)),
+                )
+            }
+            ModelKind::BaselinePd => {
+                // `expected` describes a baseline with the default env: legged_gym's scale.
+                let scale = match env.action {
+                    crate::ActionSpace::JointTargets { scale } => scale,
+                    crate::ActionSpace::Cpg => crate::LEGGED_GYM_ACTION_SCALE,
+                };
+                (
+                    VectorLayout {
+                        size: JOINT_PD_OBS_DIM,
+                        scaling: inside.into(),
+                        fields: joint_pd_observation(),
+                    },
+                    VectorLayout {
+                        size: JOINT_PD_ACTION_DIM,
+                        scaling: format!(
+                            "clip each value to ±{}, then as the field says",
+                            crate::JOINT_ACTION_CLIP
+                        ),
+                        fields: joint_pd_action(scale),
+                    },
                 )
             }
             ModelKind::Discriminator => (

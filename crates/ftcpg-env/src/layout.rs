@@ -21,6 +21,10 @@
 //! the first 97 values of s^f, then 97..133 the whole robot's Z (row i is joint i in the
 //! order of s^h's joints), so the policy learns which leg failed from Z itself.
 //!
+//! The comparison baseline [30] (`action = { joint_targets = … }`, no CPG) sees s^pd ∈ R^49:
+//! s^h's first 49 values, its last action 37..49 being the last a^pd; a^pd ∈ R^12 are joint
+//! position offsets from the standing pose (`crate::joint_pd`).
+//!
 //! a^h ∈ R^12: [μ_x (4), μ_y (4), ω (4)], each in [−1, 1], mapped linearly onto the clip
 //! ranges of eqs. (4)–(6). a^f ∈ R^24: [μ^f_x, μ^f_y, ω^f (12), Δq (12)], each in [−1, 1]:
 //! offsets of up to ± half of each range, and Δq = 0.5 · a rad (eq. 10's ±0.5 rad).
@@ -31,7 +35,7 @@ use core::ops::Range;
 // defined with the model kinds; the ranges below tile them.
 pub use ftcpg_schema::kind::{
     ANY_LEG_FAULT_OBS_DIM, DISCRIMINATOR_INPUT_DIM, FAULT_ACTION_DIM, FAULT_OBS_DIM,
-    HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM, HISTORY_LEN,
+    HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM, HISTORY_LEN, JOINT_PD_ACTION_DIM, JOINT_PD_OBS_DIM,
 };
 
 pub const BASE_ANGULAR_VELOCITY: Range<usize> = 0..3;
@@ -76,5 +80,7 @@ mod tests {
         assert_eq!(ROBOT_STATE.len(), 3 * ftcpg_robot::NUM_JOINTS);
         assert_eq!(LAST_FAULT_ACTION.len(), FAULT_ACTION_DIM);
         assert_eq!(LAST_ACTION.len(), HEALTHY_ACTION_DIM);
+        assert_eq!(LAST_ACTION.end, JOINT_PD_OBS_DIM);
+        assert_eq!(LAST_ACTION.len(), JOINT_PD_ACTION_DIM);
     }
 }

@@ -1,5 +1,6 @@
-//! The FT-CPG MDP (Section III.D): observations s^h / s^f, actions a^h / a^f, the CPG-RL
-//! reward, terminations, command sampling, resets with domain randomisation, and [`VecEnv`].
+//! The FT-CPG MDP (Section III.D): observations s^h / s^f, actions a^h / a^f (and the
+//! comparison baseline's s^pd / a^pd), the CPG-RL reward, terminations, command sampling,
+//! resets with domain randomisation, and [`VecEnv`].
 
 mod action;
 mod actuator;
@@ -8,6 +9,7 @@ mod config;
 mod config_error;
 mod env;
 pub mod interface;
+mod joint_pd;
 pub mod layout;
 pub mod mirror;
 mod reward;
@@ -20,6 +22,7 @@ pub use command::{CommandRanges, VelocityCommand};
 pub use config::{EnvConfig, EnvConfigError, FaultSampling, Randomization};
 pub use env::{LocomotionEnv, StepOutcome};
 pub use ftcpg_schema::FaultOutputs;
+pub use joint_pd::{ActionSpace, JOINT_ACTION_CLIP, JointPdActuator, LEGGED_GYM_ACTION_SCALE};
 pub use reward::{RewardScales, RewardTerms};
 pub use sudden::{PendingFault, SuddenFaults};
 pub use vec_env::{EpisodeStats, VecEnv, VecStep};

@@ -86,6 +86,18 @@ impl VecEnv {
         }
     }
 
+    /// Writes every environment's phase-1 observation into `out`: s^h (n × 73), or s^pd
+    /// (n × 49) with `action = { joint_targets = … }`.
+    pub fn phase_one_observations(&self, out: &mut [f32]) {
+        let Some(first) = self.envs.first() else {
+            return;
+        };
+        let dim = first.config().phase_one_obs_dim();
+        for (env, row) in self.envs.iter().zip(out.chunks_exact_mut(dim)) {
+            env.write_phase_one_observation(row);
+        }
+    }
+
     /// Writes every environment's s^f into `out` (n × 106, row-major; n × 133 with
     /// `faults = "any_leg"`).
     pub fn fault_observations(&self, out: &mut [f32]) {

@@ -4,12 +4,13 @@
 use std::path::PathBuf;
 
 use ftcpg_control::{
-    ControlError, Controller, FtCpg, FtCpgOptions, HealthyCpg, LegStateSource, OpenLoopCpg,
+    ControlError, Controller, FtCpg, FtCpgOptions, HealthyCpg, JointPdPolicy, LegStateSource,
+    OpenLoopCpg,
 };
 use ftcpg_cpg::{CpgParams, Modulation};
 use ftcpg_robot::{Leg, RobotSpec};
 
-use crate::model_dir::{ModelDirError, load_network, serves_mirrored};
+use crate::model_dir::{ModelDirError, joint_action_scale, load_network, serves_mirrored};
 
 /// Where FT-CPG's leg-state estimate comes from.
 #[derive(Clone, Debug, PartialEq)]
@@ -36,6 +37,8 @@ pub enum ControllerSetup {
         residual: bool,
         fault_cpg: bool,
     },
+    /// The comparison baseline [30]: joint position targets for the PD, no CPG.
+    JointPd { model: PathBuf },
     /// The CPG with the `ftcpg walk` defaults; ignores commands.
     OpenLoop,
 }
@@ -144,6 +147,19 @@ impl ControllerFactory {
                 Ok(Self {
                     name,
                     make: Box::new(move || Box::new(build().expect("checked above"))),
+                })
+            }
+            ControllerSetup::JointPd { model } => {
+                let net = load_network(model)?;
+                let scale = joint_action_scale(model)?;
+                JointPdPolicy::new(net.clone(), scale, &spec)?;
+                Ok(Self {
+                    name: format!("joint-position baseline ({})", model.display()),
+                    make: Box::new(move || {
+                        Box::new(
+                            JointPdPolicy::new(net.clone(), scale, &spec).expect("checked above"),
+                        )
+                    }),
                 })
             }
             ControllerSetup::OpenLoop => Ok(Self {

@@ -80,6 +80,30 @@ pub fn read_card(dir: &Path) -> Result<Option<ModelCard>, ModelDirError> {
         })
 }
 
+/// The action scale of a joint-position baseline, from the training config on its card.
+pub fn joint_action_scale(dir: &Path) -> Result<f32, ModelDirError> {
+    let path = dir.join(CARD_FILE);
+    let bad = |reason: String| ModelDirError::BadModel {
+        path: shown(&path),
+        reason,
+    };
+    let card = read_card(dir)?.ok_or_else(|| ModelDirError::MissingCard { path: shown(&path) })?;
+    let env = card
+        .config
+        .as_ref()
+        .and_then(|c| c.get("env"))
+        .ok_or_else(|| bad("the card keeps no training config, so no action scale".into()))?;
+    let env: ftcpg_env::EnvConfig =
+        serde_json::from_value(env.clone()).map_err(|e| bad(format!("its env config: {e}")))?;
+    match env.action {
+        ftcpg_env::ActionSpace::JointTargets { scale } => Ok(scale),
+        ftcpg_env::ActionSpace::Cpg => Err(bad(format!(
+            "a {} model, trained to drive the CPG, not the joints",
+            card.kind
+        ))),
+    }
+}
+
 /// The leg a model folder's card says it was trained for (none without a card or a leg).
 fn trained_leg(dir: &Path) -> Result<Option<Leg>, ModelDirError> {
     Ok(read_card(dir)?.and_then(|card| card.leg))

@@ -10,6 +10,10 @@ pub const HEALTHY_OBS_DIM: usize = 73;
 pub const FAULT_OBS_DIM: usize = 106;
 /// s^f_any: s^f's first 97 values and the whole robot's Z (36), for a π^f of any leg.
 pub const ANY_LEG_FAULT_OBS_DIM: usize = 133;
+/// s^pd: s^h without the CPG state (49), for a policy that drives the joints' PD directly.
+pub const JOINT_PD_OBS_DIM: usize = 49;
+/// a^pd: one joint position offset from the standing pose per joint.
+pub const JOINT_PD_ACTION_DIM: usize = NUM_JOINTS;
 /// a^h: μ_x, μ_y, ω for four legs.
 pub const HEALTHY_ACTION_DIM: usize = 12;
 /// a^f: CPG offsets (12) and residual joint positions (12).
@@ -40,16 +44,20 @@ pub enum ModelKind {
     FaultAnyLeg,
     /// The discriminator for any leg: 10 × s^h (730) → 12 joints × 3 states (36).
     DiscriminatorAnyLeg,
+    /// The paper's "Baseline [30]": a legged_gym-style policy with no CPG, s^pd (49) → joint
+    /// position offsets for the PD controller (12), trained on healthy robots only.
+    BaselinePd,
 }
 
 impl ModelKind {
-    pub const ALL: [ModelKind; 6] = [
+    pub const ALL: [ModelKind; 7] = [
         ModelKind::Healthy,
         ModelKind::Fault,
         ModelKind::Discriminator,
         ModelKind::Baseline,
         ModelKind::FaultAnyLeg,
         ModelKind::DiscriminatorAnyLeg,
+        ModelKind::BaselinePd,
     ];
 
     /// (inputs, outputs) of the network's [1, n] → [1, m] graph.
@@ -62,6 +70,7 @@ impl ModelKind {
             ModelKind::DiscriminatorAnyLeg => {
                 (DISCRIMINATOR_INPUT_DIM, ANY_LEG_DISCRIMINATOR_OUTPUT_DIM)
             }
+            ModelKind::BaselinePd => (JOINT_PD_OBS_DIM, JOINT_PD_ACTION_DIM),
         }
     }
 
@@ -78,6 +87,7 @@ impl ModelKind {
             ModelKind::Baseline => "baseline",
             ModelKind::FaultAnyLeg => "fault_any_leg",
             ModelKind::DiscriminatorAnyLeg => "discriminator_any_leg",
+            ModelKind::BaselinePd => "baseline_pd",
         }
     }
 
@@ -183,6 +193,7 @@ mod tests {
         assert_eq!(ModelKind::Discriminator.dims(), (730, 9));
         assert_eq!(ModelKind::FaultAnyLeg.dims(), (133, 24));
         assert_eq!(ModelKind::DiscriminatorAnyLeg.dims(), (730, 36));
+        assert_eq!(ModelKind::BaselinePd.dims(), (49, 12));
     }
 
     #[test]

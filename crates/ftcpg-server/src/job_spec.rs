@@ -159,11 +159,7 @@ pub fn parse(
         });
     }
     let config = TrainConfig::from_toml(text).map_err(|e| e.to_string())?;
-    let kind = match config.env.faults {
-        FaultSampling::None => ModelKind::Healthy,
-        FaultSampling::Leg(_) => ModelKind::Fault,
-        FaultSampling::AnyLeg => ModelKind::FaultAnyLeg,
-    };
+    let kind = ftcpg_train::phase::Phase::of(&config).kind();
     let phase_2 = matches!(kind, ModelKind::Fault | ModelKind::FaultAnyLeg);
     match (&config.run.healthy_model, phase_2) {
         (Some(reference), true) => {
@@ -291,6 +287,20 @@ mod tests {
         assert!(
             e.contains("run.fault_model") && e.contains("not a fault_any_leg one"),
             "{e}"
+        );
+    }
+
+    #[test]
+    fn the_joint_position_baseline_trains_a_model_of_its_own_kind() {
+        let path = format!(
+            "{}/../../configs/baseline_pd.toml",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let text = ftcpg_train::config_file::read_config(std::path::Path::new(&path)).unwrap();
+        let spec = parse(&text, &lookup).unwrap();
+        assert_eq!(
+            (spec.kind, spec.leg.as_deref()),
+            (ModelKind::BaselinePd, None)
         );
     }
 

@@ -83,6 +83,15 @@ pub(crate) async fn register(state: &Arc<ServerState>, job: &JobRecord) -> Resul
             "--states".into(),
             "healthy".into(),
         ]],
+        ModelKind::BaselinePd => vec![vec![
+            "eval".into(),
+            "--controller".into(),
+            "baseline-pd".into(),
+            "--model".into(),
+            out_s.clone(),
+            "--states".into(),
+            "healthy".into(),
+        ]],
         ModelKind::Fault => vec![ft_cpg_on(job.leg.as_deref().unwrap_or("FL"))?],
         // One evaluation per leg; the card's figures average them.
         ModelKind::FaultAnyLeg => ["FL", "FR", "HL", "HR"]

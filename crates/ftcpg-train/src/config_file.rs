@@ -232,6 +232,20 @@ mod tests {
         expected.run.iterations = 100;
         expected.run.checkpoint_every = 10;
         assert_eq!(quick, expected);
+        // The comparison baseline trains as π^h does, with joint targets for actions.
+        let baseline = TrainConfig::load(&root.join("baseline_pd.toml")).unwrap();
+        assert_eq!(
+            crate::phase::Phase::of(&baseline),
+            crate::phase::Phase::BaselinePd
+        );
+        let healthy = TrainConfig::load(&root.join("healthy.toml")).unwrap();
+        assert_eq!(
+            ftcpg_env::EnvConfig {
+                action: ftcpg_env::ActionSpace::Cpg,
+                ..baseline.env
+            },
+            healthy.env
+        );
     }
 
     #[test]

@@ -2,8 +2,9 @@
 
 use ftcpg_env::layout::{
     ANY_LEG_FAULT_OBS_DIM, FAULT_ACTION_DIM, FAULT_OBS_DIM, HEALTHY_ACTION_DIM, HEALTHY_OBS_DIM,
+    JOINT_PD_ACTION_DIM, JOINT_PD_OBS_DIM,
 };
-use ftcpg_env::{FaultSampling, VecEnv, VecStep};
+use ftcpg_env::{ActionSpace, FaultSampling, VecEnv, VecStep};
 use ftcpg_nn::Network;
 use ftcpg_robot::LegState;
 use rayon::prelude::*;
@@ -17,17 +18,21 @@ use ftcpg_learn::ppo::VecEnvironment;
 pub const HEALTHY_POLICY_FILE: &str = "healthy_policy.nnef.tar";
 
 /// Phase 1 trains π^h on the healthy robot; phase 2 trains π^f with π^h frozen, for one leg
-/// as the paper does or (beyond it) for any leg.
+/// as the paper does or (beyond it) for any leg. The comparison baseline [30] is trained as
+/// phase 1 is, with joint targets for actions.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Phase {
     Healthy,
     Fault,
     AnyLegFault,
+    BaselinePd,
 }
 
 impl Phase {
     pub fn of(config: &TrainConfig) -> Self {
         match config.env.faults {
+            // EnvConfig::validate allows joint targets in phase 1 only.
+            FaultSampling::None if config.env.action != ActionSpace::Cpg => Phase::BaselinePd,
             FaultSampling::None => Phase::Healthy,
             FaultSampling::Leg(_) => Phase::Fault,
             FaultSampling::AnyLeg => Phase::AnyLegFault,
@@ -40,6 +45,7 @@ impl Phase {
             Phase::Healthy => (HEALTHY_OBS_DIM, HEALTHY_ACTION_DIM),
             Phase::Fault => (FAULT_OBS_DIM, FAULT_ACTION_DIM),
             Phase::AnyLegFault => (ANY_LEG_FAULT_OBS_DIM, FAULT_ACTION_DIM),
+            Phase::BaselinePd => (JOINT_PD_OBS_DIM, JOINT_PD_ACTION_DIM),
         }
     }
 
@@ -49,6 +55,7 @@ impl Phase {
             Phase::Healthy => ModelKind::Healthy,
             Phase::Fault => ModelKind::Fault,
             Phase::AnyLegFault => ModelKind::FaultAnyLeg,
+            Phase::BaselinePd => ModelKind::BaselinePd,
         }
     }
 }

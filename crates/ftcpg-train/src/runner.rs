@@ -251,7 +251,7 @@ impl Run {
         // 1:1:1: a small bias at each chunk start, and the same on every replay.
         let envs = VecEnv::new(self.config.env, run.num_envs, env_seed)?;
         let mut envs = match Phase::of(&self.config) {
-            Phase::Healthy => PhaseEnvs::Healthy(envs),
+            Phase::Healthy | Phase::BaselinePd => PhaseEnvs::Healthy(envs),
             Phase::Fault | Phase::AnyLegFault => {
                 let path = self.dir.join(HEALTHY_POLICY_FILE);
                 let healthy = load_healthy_policy(&read(&path)?, &path.display().to_string())?;

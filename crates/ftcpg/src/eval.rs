@@ -20,6 +20,9 @@ pub enum ControllerKind {
     /// FT-CPG: π^h (--model) and π^f (--fault-model), masked by the discriminator
     /// (--discriminator) or by the true leg state (--oracle).
     FtCpg,
+    /// The comparison baseline [30]: joint position targets for the PD, no CPG (needs
+    /// --model, a baseline_pd model folder).
+    BaselinePd,
     /// The CPG with the `ftcpg walk` defaults; ignores commands.
     OpenLoop,
 }
@@ -138,6 +141,12 @@ pub fn eval(args: &EvalArgs) -> Result<()> {
             leg: args.leg,
             residual: !args.no_residual,
             fault_cpg: !args.no_fault_cpg,
+        },
+        ControllerKind::BaselinePd => ControllerSetup::JointPd {
+            model: args
+                .model
+                .clone()
+                .context("--controller baseline-pd needs --model DIR")?,
         },
         ControllerKind::OpenLoop => ControllerSetup::OpenLoop,
     };

@@ -13,14 +13,19 @@ pub trait VecEnvironment {
     fn step(&mut self, actions: &[f32]) -> VecStep;
 }
 
-/// Phase 1: the healthy Go1.
+/// Phase 1: the healthy Go1, driven through the CPG (π^h) or, for the comparison baseline,
+/// through the joints' PD.
 impl VecEnvironment for VecEnv {
     fn num_envs(&self) -> usize {
         self.len()
     }
 
     fn obs_dim(&self) -> usize {
-        ftcpg_env::layout::HEALTHY_OBS_DIM
+        self.envs()
+            .first()
+            .map_or(ftcpg_env::layout::HEALTHY_OBS_DIM, |e| {
+                e.config().phase_one_obs_dim()
+            })
     }
 
     fn act_dim(&self) -> usize {
@@ -28,7 +33,7 @@ impl VecEnvironment for VecEnv {
     }
 
     fn observe(&self, out: &mut [f32]) {
-        self.healthy_observations(out);
+        self.phase_one_observations(out);
     }
 
     fn step(&mut self, actions: &[f32]) -> VecStep {

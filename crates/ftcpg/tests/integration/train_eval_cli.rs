@@ -24,6 +24,23 @@ fn ftcpg(args: &[&str]) -> (i32, String) {
     )
 }
 
+/// Trains `config` into `dir`/run and exports it to `dir`/model, which it returns.
+fn train_and_export(config: &Path, dir: &Path) -> std::path::PathBuf {
+    let (run, out) = (dir.join("run"), dir.join("model"));
+    let (run_s, out_s) = (run.to_str().unwrap(), out.to_str().unwrap());
+    let (code, err) = ftcpg(&[
+        "train",
+        "--config",
+        config.to_str().unwrap(),
+        "--out",
+        run_s,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let (code, err) = ftcpg(&["export", "--run", run_s, "--out", out_s]);
+    assert_eq!(code, 0, "{err}");
+    out
+}
+
 #[test]
 fn bad_configs_models_and_states_are_named() {
     let tmp = tempfile::tempdir().unwrap();
@@ -243,18 +260,8 @@ fn a_fault_policy_for_any_leg_exports_as_such_and_serves_every_leg_unmirrored() 
             .to_toml(),
     )
     .unwrap();
-    let (run, out) = (dir.join("run"), dir.join("model"));
-    let (run_s, out_s) = (run.to_str().unwrap(), out.to_str().unwrap());
-    let (code, err) = ftcpg(&[
-        "train",
-        "--config",
-        config.to_str().unwrap(),
-        "--out",
-        run_s,
-    ]);
-    assert_eq!(code, 0, "{err}");
-    let (code, err) = ftcpg(&["export", "--run", run_s, "--out", out_s]);
-    assert_eq!(code, 0, "{err}");
+    let out = train_and_export(&config, &dir);
+    let out_s = out.to_str().unwrap();
     let card = read_card(&out);
     assert_eq!((card.kind, card.input_dim), (ModelKind::FaultAnyLeg, 133));
     assert_eq!(card.leg, None);
@@ -405,4 +412,61 @@ fn bench_train_measures_a_phase_two_config_with_its_frozen_healthy_policy() {
     let (code, err) = ftcpg(&["bench", "train", "--config", missing.to_str().unwrap()]);
     assert_ne!(code, 0);
     assert!(err.contains("healthy_model"), "{err}");
+}
+
+#[test]
+fn the_joint_position_baseline_trains_exports_and_evaluates_on_faulty_legs() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mut config = tiny("pd");
+    config.env.action = ftcpg_env::ActionSpace::LEGGED_GYM;
+    let config_path = tmp.path().join("pd.toml");
+    std::fs::write(&config_path, config.to_toml()).unwrap();
+    let out = train_and_export(&config_path, tmp.path());
+    let out_s = out.to_str().unwrap();
+    let card = read_card(&out);
+    assert_eq!(
+        (card.kind, card.input_dim, card.output_dim),
+        (ModelKind::BaselinePd, 49, 12)
+    );
+    let (code, err) = ftcpg(&["interface", out_s]);
+    assert_eq!(code, 0, "{err}");
+
+    let o = Command::new(env!("CARGO_BIN_EXE_ftcpg"))
+        .args([
+            "eval",
+            "--controller",
+            "baseline-pd",
+            "--model",
+            out_s,
+            "--leg",
+            "HR",
+            "--states",
+            "000,202",
+            "--robots",
+            "1",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let report: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(report["leg"], "HR", "{report}");
+    assert_eq!(report["states"].as_array().unwrap().len(), 2, "{report}");
+
+    // A CPG policy is not a joint-position baseline: refused by name, no panic.
+    let healthy = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/healthy");
+    let (code, err) = ftcpg(&[
+        "eval",
+        "--controller",
+        "baseline-pd",
+        "--model",
+        healthy,
+        "--robots",
+        "1",
+    ]);
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("drive the CPG") && !err.contains("panicked"),
+        "{err}"
+    );
 }
