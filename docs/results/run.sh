@@ -16,6 +16,8 @@ run() {
     FL | HR) eval_ "$1" --controller ft-cpg $(pair "$1") --leg "$1" --states all --robots 100 ;;
     FR) eval_ FR --controller ft-cpg $(pair FL) --leg FR --states all --robots 100 ;;
     HL) eval_ HL --controller ft-cpg $(pair HR) --leg HL --states all --robots 100 ;;
+    *_baseline_pd) # the paper's Baseline [30] retrained: configs/baseline_pd.toml, healthy robots only
+      eval_ "$1" --controller baseline-pd --model models/baseline_pd --leg "${1%%_*}" --states all --robots 100 --update-card ;;
     *_baseline) eval_ "$1" --controller healthy --model models/healthy --leg "${1%_*}" --states all --robots 20 ;;
     *_minus_residual) eval_ "$1" --controller ft-cpg $(pair "${1%%_*}") --leg "${1%%_*}" --states all --robots 20 --no-residual ;;
     *_minus_fault_cpg) eval_ "$1" --controller ft-cpg $(pair "${1%%_*}") --leg "${1%%_*}" --states all --robots 20 --no-fault-cpg ;;
@@ -30,8 +32,8 @@ run() {
   esac
 }
 tables=("$@")
-[ ${#tables[@]} -gt 0 ] || tables=(FL HR FL_sudden HR_sudden FL_randomized HR_randomized FL_baseline
-  HR_baseline FL_minus_residual HR_minus_residual FL_minus_fault_cpg HR_minus_fault_cpg
+[ ${#tables[@]} -gt 0 ] || tables=(FL HR FL_sudden HR_sudden FL_randomized HR_randomized FL_baseline_pd
+  HR_baseline_pd FL_baseline HR_baseline FL_minus_residual HR_minus_residual FL_minus_fault_cpg HR_minus_fault_cpg
   FL_no_residual FL_no_fault_cpg FL_oracle HR_oracle FR HL fig4)
 for t in "${tables[@]}"; do
   start=$(date +%s)
