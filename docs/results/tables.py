@@ -139,8 +139,8 @@ PAPER = {  # Tables I and II of the paper: survival %, RMSE avg for 0-3 faulty j
     ("HR", "ft_cpg"): ([100.00, 100.00, 100.00, 100.00, 100.00], [0.1706, 0.1656, 0.1704, 0.1781]),
 }
 COLUMNS = [  # (record suffix, paper column, heading); a record that is missing is left out.
-    ("baseline_pd", "baseline", "baseline: joint-position policy, retrained"),
-    ("baseline", "baseline", "π^h alone"),
+    ("baseline_pd", "baseline", "baseline: joint-position policy"),
+    ("baseline", "baseline", "baseline: π^h alone"),
     ("no_residual", "no_residual", "no residual Δq, retrained"),
     ("minus_residual", "no_residual", "FT-CPG − Δq at evaluation"),
     ("no_fault_cpg", "no_fault_cpg", "no fault CPG input, retrained"),
