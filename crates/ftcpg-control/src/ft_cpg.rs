@@ -15,7 +15,7 @@ use crate::estimate::{
     HEALTHY_PROBABILITIES, JointProbabilities, ObservationWindow, check_any_leg_discriminator,
     check_discriminator,
 };
-use crate::{ControlError, Controller, check_shape};
+use crate::{ControlError, Controller, check_shape, run_policy};
 
 /// Where ẑ comes from.
 #[derive(Clone, Debug)]
@@ -252,21 +252,20 @@ impl Controller for FtCpg {
         };
         let s_h = self.actuator.healthy_observation(sensors, command);
         self.window.push(s_h);
-        let healthy: [f32; HEALTHY_ACTION_DIM] =
-            to_array(self.healthy.run(&s_h)?, "healthy policy")?;
+        let healthy: [f32; HEALTHY_ACTION_DIM] = run_policy(&self.healthy, &s_h, "healthy policy")?;
         self.estimate_leg_state()?;
         let fault = if self.any_leg {
             let health = self.robot_estimate;
             let s_f = self
                 .actuator
                 .any_leg_fault_observation(sensors, command, &health);
-            let fault = to_array(self.fault.run(&s_f)?, "fault policy")?;
+            let fault = run_policy(&self.fault, &s_f, "fault policy")?;
             masked_fault_action(&fault, health.num_faulty() == 0, self.options)
         } else {
             let s_f = self
                 .actuator
                 .fault_observation(sensors, command, self.estimate);
-            let fault = to_array(self.fault.run(&s_f)?, "fault policy")?;
+            let fault = run_policy(&self.fault, &s_f, "fault policy")?;
             masked_fault_action(&fault, self.estimate.is_healthy(), self.options)
         };
         self.actuator.set_actions(&healthy, Some(&fault));
@@ -290,15 +289,4 @@ impl Controller for FtCpg {
             shown.unwrap_or(self.actuator.oscillators()),
         )
     }
-}
-
-fn to_array<const N: usize>(v: Vec<f32>, role: &'static str) -> Result<[f32; N], ControlError> {
-    let got = v.len();
-    v.try_into().map_err(|_| ControlError::Shape {
-        role,
-        got_in: 0,
-        got_out: got,
-        want_in: 0,
-        want_out: N,
-    })
 }

@@ -8,7 +8,7 @@ use ftcpg_nn::Network;
 use ftcpg_robot::{NUM_JOINTS, RobotSpec};
 use ftcpg_sim::Sensors;
 
-use crate::{ControlError, Controller, check_shape};
+use crate::{ControlError, Controller, check_shape, run_policy};
 
 /// s^pd → a^pd, joint targets held for each policy step.
 #[derive(Clone, Debug)]
@@ -54,16 +54,7 @@ impl Controller for JointPdPolicy {
     fn update(&mut self, sensors: &Sensors, command: VelocityCommand) -> Result<(), ControlError> {
         let obs = self.actuator.observation(sensors, command);
         let action: [f32; JOINT_PD_ACTION_DIM] =
-            self.policy
-                .run(&obs)?
-                .try_into()
-                .map_err(|v: Vec<f32>| ControlError::Shape {
-                    role: "joint-position baseline",
-                    got_in: JOINT_PD_OBS_DIM,
-                    got_out: v.len(),
-                    want_in: JOINT_PD_OBS_DIM,
-                    want_out: JOINT_PD_ACTION_DIM,
-                })?;
+            run_policy(&self.policy, &obs, "joint-position baseline")?;
         self.actuator.set_action(&action);
         Ok(())
     }

@@ -143,6 +143,23 @@ pub fn check_shape(
     }
 }
 
+/// Runs a policy network on `obs` and takes its N outputs.
+pub(crate) fn run_policy<const N: usize>(
+    net: &Network,
+    obs: &[f32],
+    role: &'static str,
+) -> Result<[f32; N], ControlError> {
+    let out = net.run(obs)?;
+    let got_out = out.len();
+    out.try_into().map_err(|_| ControlError::Shape {
+        role,
+        got_in: obs.len(),
+        got_out,
+        want_in: obs.len(),
+        want_out: N,
+    })
+}
+
 /// Phase 1: π^h sets the CPG's amplitudes and frequencies (eqs. 4–9 with no fault terms).
 #[derive(Clone, Debug)]
 pub struct HealthyCpg {
@@ -182,17 +199,7 @@ impl Controller for HealthyCpg {
 
     fn update(&mut self, sensors: &Sensors, command: VelocityCommand) -> Result<(), ControlError> {
         let obs = self.actuator.healthy_observation(sensors, command);
-        let action = self.policy.run(&obs)?;
-        let action: [f32; HEALTHY_ACTION_DIM] =
-            action
-                .try_into()
-                .map_err(|v: Vec<f32>| ControlError::Shape {
-                    role: "healthy policy",
-                    got_in: HEALTHY_OBS_DIM,
-                    got_out: v.len(),
-                    want_in: HEALTHY_OBS_DIM,
-                    want_out: HEALTHY_ACTION_DIM,
-                })?;
+        let action: [f32; HEALTHY_ACTION_DIM] = run_policy(&self.policy, &obs, "healthy policy")?;
         self.actuator.set_actions(&action, None);
         Ok(())
     }
