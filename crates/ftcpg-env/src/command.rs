@@ -79,6 +79,13 @@ impl CommandRanges {
         cmd
     }
 
+    /// A sideways command, to the left for `side` +1 and to the right for −1, at least
+    /// `single_axis_min_fraction` of v_y's half-width.
+    pub fn sideways(&self, rng: &mut SplitMix64, side: f32) -> VelocityCommand {
+        let vy = self.lift(rng.range(0.0, self.vy), self.vy);
+        VelocityCommand::new(0.0, vy.copysign(side), 0.0)
+    }
+
     /// Maps |v| ∈ [0, half_width] onto [fraction · half_width, half_width], keeping the sign;
     /// the identity (bit for bit) at fraction 0, so earlier runs replay unchanged.
     fn lift(&self, v: f32, half_width: f32) -> f32 {

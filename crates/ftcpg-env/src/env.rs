@@ -117,6 +117,7 @@ impl LocomotionEnv {
                 .and_then(|s| s.draw(&mut self.rng, leg, state, self.config.policy_dt()));
             let now = self.pending.map_or(state, |_| LegState::HEALTHY);
             self.apply_leg_state(leg, now);
+            self.steer_towards_pending_fault();
         }
         // Only a config with joint masking draws for it: other runs keep their bits.
         if self.config.joint_masking.is_some()
@@ -354,13 +355,31 @@ impl LocomotionEnv {
             truncated: self.steps >= cfg.episode_steps(),
             tracking_sq_error: err.map(|e| e * e),
         };
-        let resample = (cfg.commands.resample_seconds / cfg.policy_dt())
-            .round()
-            .max(1.0) as u32;
-        if self.steps.is_multiple_of(resample) {
+        if self.steps.is_multiple_of(self.resample_steps()) {
             self.command = cfg.commands.sample(&mut self.rng);
+            self.steer_towards_pending_fault();
         }
         outcome
+    }
+
+    /// `sudden_faults.toward_faulty_side`: the command segment (from now to the next
+    /// resampling) in which a pending fault strikes walks sideways towards its leg's side.
+    fn steer_towards_pending_fault(&mut self) {
+        let Some(p) = self.pending.filter(|p| p.toward_faulty_side) else {
+            return;
+        };
+        let resample = self.resample_steps();
+        if p.at_step / resample == self.steps / resample {
+            self.command = self.config.commands.sideways(&mut self.rng, p.leg.side());
+        }
+    }
+
+    /// Policy steps between command resamplings.
+    fn resample_steps(&self) -> u32 {
+        let cfg = &self.config;
+        (cfg.commands.resample_seconds / cfg.policy_dt())
+            .round()
+            .max(1.0) as u32
     }
 
     /// Joint health of every joint, for evaluation and display.
@@ -491,6 +510,7 @@ mod tests {
             sudden_faults: Some(crate::SuddenFaults {
                 share: 1.0,
                 onset_seconds: [0.1, 0.1],
+                ..crate::SuddenFaults::default()
             }),
             ..EnvConfig::default()
         };
@@ -522,6 +542,43 @@ mod tests {
         assert!(env.pending_fault().is_some());
         env.set_leg_state(Leg::HindRight, LegState::HEALTHY);
         assert_eq!(env.pending_fault(), None);
+    }
+
+    #[test]
+    fn the_onsets_segment_walks_towards_the_faulty_side() {
+        for (leg, side) in [(Leg::FrontLeft, 1.0), (Leg::HindRight, -1.0)] {
+            let mut config = EnvConfig {
+                faults: FaultSampling::Leg(leg),
+                sudden_faults: Some(crate::SuddenFaults {
+                    share: 1.0,
+                    onset_seconds: [1.5, 1.5],
+                    toward_faulty_side: 1.0,
+                }),
+                ..EnvConfig::default()
+            };
+            config.commands.resample_seconds = 1.0;
+            config.commands.zero_probability = 0.0;
+            let mut env = LocomotionEnv::new(config, 11).unwrap();
+            let mut only = [0.0; LegState::COUNT];
+            only[26] = 1.0;
+            env.set_leg_state_weights(Some(&only));
+            env.reset();
+            assert_eq!(env.pending_fault().unwrap().at_step, 75);
+            let (healthy, fault) = ([0.0; HEALTHY_ACTION_DIM], [0.0; FAULT_ACTION_DIM]);
+            let mut commands = Vec::new();
+            for _ in 0..100 {
+                commands.push(env.command());
+                env.step(&healthy, Some(&fault));
+            }
+            commands.push(env.command());
+            // Segment 0 (steps 0..50) is an ordinary draw, segment 1 holds the onset.
+            assert_ne!(commands[0].vx, 0.0, "{leg:?}");
+            let onset = commands[50];
+            assert_eq!((onset.vx, onset.wz), (0.0, 0.0), "{leg:?}");
+            assert_eq!(onset.vy.signum(), side, "{leg:?}");
+            assert!(commands[50..100].iter().all(|c| *c == onset));
+            assert_ne!(commands[100], onset);
+        }
     }
 
     #[test]

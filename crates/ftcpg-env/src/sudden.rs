@@ -17,6 +17,10 @@ pub struct SuddenFaults {
     /// [earliest, latest] onset, seconds into the episode, drawn uniformly; a policy step's
     /// resolution (20 ms) covers every phase of a 2 Hz gait.
     pub onset_seconds: [f32; 2],
+    /// Share of struck episodes whose command, for the resampling segment the onset falls in,
+    /// walks sideways towards the faulty leg's side (+v_y for a left leg): the direction in
+    /// which FL's sudden-fault evaluations fall. 0 draws nothing, so earlier runs replay.
+    pub toward_faulty_side: f32,
 }
 
 impl Default for SuddenFaults {
@@ -24,6 +28,7 @@ impl Default for SuddenFaults {
         Self {
             share: 0.5,
             onset_seconds: [1.0, 15.0],
+            toward_faulty_side: 0.0,
         }
     }
 }
@@ -35,6 +40,8 @@ pub struct PendingFault {
     pub at_step: u32,
     pub leg: Leg,
     pub state: LegState,
+    /// The onset's command segment walks sideways towards `leg`'s side.
+    pub toward_faulty_side: bool,
 }
 
 impl SuddenFaults {
@@ -44,12 +51,17 @@ impl SuddenFaults {
             value,
             reason,
         };
-        if !(0.0..=1.0).contains(&self.share) {
-            return Err(range(
-                "sudden_faults.share",
-                self.share.to_string(),
-                "must be a share within [0, 1]",
-            ));
+        for (name, share) in [
+            ("sudden_faults.share", self.share),
+            ("sudden_faults.toward_faulty_side", self.toward_faulty_side),
+        ] {
+            if !(0.0..=1.0).contains(&share) {
+                return Err(range(
+                    name,
+                    share.to_string(),
+                    "must be a share within [0, 1]",
+                ));
+            }
         }
         let [lo, hi] = self.onset_seconds;
         if !(lo.is_finite() && hi.is_finite() && 0.0 <= lo && lo <= hi && hi < episode_seconds) {
@@ -77,10 +89,13 @@ impl SuddenFaults {
         let [lo, hi] = self.onset_seconds;
         let seconds = if hi > lo { rng.range(lo, hi) } else { lo };
         let at_step = libm::roundf(seconds / policy_dt) as u32;
+        let toward_faulty_side =
+            self.toward_faulty_side > 0.0 && rng.next_f32() < self.toward_faulty_side;
         Some(PendingFault {
             at_step,
             leg,
             state,
+            toward_faulty_side,
         })
     }
 }
@@ -94,6 +109,7 @@ mod tests {
         let sudden = SuddenFaults {
             share: 0.25,
             onset_seconds: [2.0, 4.0],
+            ..SuddenFaults::default()
         };
         let mut rng = SplitMix64::new(7);
         let state = LegState::from_index(26).unwrap();
@@ -128,6 +144,12 @@ mod tests {
         };
         let e = late.validate(20.0).unwrap_err().to_string();
         assert!(e.contains("sudden_faults.onset_seconds"), "{e}");
+        let steer = SuddenFaults {
+            toward_faulty_side: -0.1,
+            ..SuddenFaults::default()
+        };
+        let e = steer.validate(20.0).unwrap_err().to_string();
+        assert!(e.contains("sudden_faults.toward_faulty_side"), "{e}");
         assert!(SuddenFaults::default().validate(20.0).is_ok());
     }
 }
