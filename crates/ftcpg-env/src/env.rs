@@ -362,15 +362,17 @@ impl LocomotionEnv {
         outcome
     }
 
-    /// `sudden_faults.toward_faulty_side`: the command segment (from now to the next
-    /// resampling) in which a pending fault strikes walks sideways towards its leg's side.
+    /// `sudden_faults.toward_faulty_side` / `away_from_faulty_side`: the command segment
+    /// (from now to the next resampling) in which a pending fault strikes walks sideways,
+    /// towards its leg's side or away from it.
     fn steer_towards_pending_fault(&mut self) {
-        let Some(p) = self.pending.filter(|p| p.toward_faulty_side) else {
+        let Some(p) = self.pending.filter(|p| p.sideways != 0.0) else {
             return;
         };
         let resample = self.resample_steps();
         if p.at_step / resample == self.steps / resample {
-            self.command = self.config.commands.sideways(&mut self.rng, p.leg.side());
+            let side = p.sideways * p.leg.side();
+            self.command = self.config.commands.sideways(&mut self.rng, side);
         }
     }
 
@@ -545,14 +547,21 @@ mod tests {
     }
 
     #[test]
-    fn the_onsets_segment_walks_towards_the_faulty_side() {
-        for (leg, side) in [(Leg::FrontLeft, 1.0), (Leg::HindRight, -1.0)] {
+    fn the_onsets_segment_walks_towards_the_faulty_side_or_away() {
+        let cases = [
+            (Leg::FrontLeft, 1.0, 0.0, 1.0),
+            (Leg::HindRight, 1.0, 0.0, -1.0),
+            (Leg::FrontLeft, 0.0, 1.0, -1.0),
+            (Leg::HindRight, 0.0, 1.0, 1.0),
+        ];
+        for (leg, toward, away, side) in cases {
             let mut config = EnvConfig {
                 faults: FaultSampling::Leg(leg),
                 sudden_faults: Some(crate::SuddenFaults {
                     share: 1.0,
                     onset_seconds: [1.5, 1.5],
-                    toward_faulty_side: 1.0,
+                    toward_faulty_side: toward,
+                    away_from_faulty_side: away,
                 }),
                 ..EnvConfig::default()
             };

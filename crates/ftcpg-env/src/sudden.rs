@@ -21,6 +21,9 @@ pub struct SuddenFaults {
     /// walks sideways towards the faulty leg's side (+v_y for a left leg): the direction in
     /// which FL's sudden-fault evaluations fall. 0 draws nothing, so earlier runs replay.
     pub toward_faulty_side: f32,
+    /// Share of struck episodes whose onset's segment walks sideways away from the faulty
+    /// leg's side (−v_y for a left leg); with `toward_faulty_side`, at most 1 in all.
+    pub away_from_faulty_side: f32,
 }
 
 impl Default for SuddenFaults {
@@ -29,19 +32,21 @@ impl Default for SuddenFaults {
             share: 0.5,
             onset_seconds: [1.0, 15.0],
             toward_faulty_side: 0.0,
+            away_from_faulty_side: 0.0,
         }
     }
 }
 
 /// A drawn fault that has not struck yet.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PendingFault {
     /// The policy step (counted from the episode's start) at which it strikes.
     pub at_step: u32,
     pub leg: Leg,
     pub state: LegState,
-    /// The onset's command segment walks sideways towards `leg`'s side.
-    pub toward_faulty_side: bool,
+    /// The onset's command segment walks sideways: towards `leg`'s side (+1 · its side),
+    /// away from it (−1), or as the commands drew it (0).
+    pub sideways: f32,
 }
 
 impl SuddenFaults {
@@ -54,6 +59,14 @@ impl SuddenFaults {
         for (name, share) in [
             ("sudden_faults.share", self.share),
             ("sudden_faults.toward_faulty_side", self.toward_faulty_side),
+            (
+                "sudden_faults.away_from_faulty_side",
+                self.away_from_faulty_side,
+            ),
+            (
+                "sudden_faults.toward_faulty_side + away_from_faulty_side",
+                self.toward_faulty_side + self.away_from_faulty_side,
+            ),
         ] {
             if !(0.0..=1.0).contains(&share) {
                 return Err(range(
@@ -89,13 +102,21 @@ impl SuddenFaults {
         let [lo, hi] = self.onset_seconds;
         let seconds = if hi > lo { rng.range(lo, hi) } else { lo };
         let at_step = libm::roundf(seconds / policy_dt) as u32;
-        let toward_faulty_side =
-            self.toward_faulty_side > 0.0 && rng.next_f32() < self.toward_faulty_side;
+        let (toward, away) = (self.toward_faulty_side, self.away_from_faulty_side);
+        let mut sideways = 0.0;
+        if toward > 0.0 || away > 0.0 {
+            let u = rng.next_f32();
+            if u < toward {
+                sideways = 1.0;
+            } else if u < toward + away {
+                sideways = -1.0;
+            }
+        }
         Some(PendingFault {
             at_step,
             leg,
             state,
-            toward_faulty_side,
+            sideways,
         })
     }
 }
@@ -150,6 +171,13 @@ mod tests {
         };
         let e = steer.validate(20.0).unwrap_err().to_string();
         assert!(e.contains("sudden_faults.toward_faulty_side"), "{e}");
+        let both = SuddenFaults {
+            toward_faulty_side: 0.7,
+            away_from_faulty_side: 0.4,
+            ..SuddenFaults::default()
+        };
+        let e = both.validate(20.0).unwrap_err().to_string();
+        assert!(e.contains("away_from_faulty_side"), "{e}");
         assert!(SuddenFaults::default().validate(20.0).is_ok());
     }
 }
