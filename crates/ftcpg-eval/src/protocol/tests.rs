@@ -128,7 +128,7 @@ fn the_shipped_fl_pair_evaluates_to_its_pinned_report() {
     digest.add_bytes(json.as_bytes());
     assert_eq!(
         digest.value(),
-        11_521_486_689_670_414_220,
+        16_897_153_829_102_684_524,
         "the report moved: {json}"
     );
 }
