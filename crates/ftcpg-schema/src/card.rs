@@ -279,6 +279,10 @@ mod tests {
     #[test]
     fn a_randomised_evaluation_never_heads_the_figures_and_protocol_2_wins_a_tie() {
         let mut card = shipped("fault_FL");
+        // Whatever protocol the shipped card's evaluations ran: the tie below is 1 against 2.
+        for e in &mut card.evaluations {
+            e.report.protocol = Some(1);
+        }
         let widest = card.widest_evaluations()[0].clone();
         let mut randomised = widest.clone();
         randomised.command.push_str(" --randomize");
