@@ -3,7 +3,7 @@
 use ftcpg_cpg::Oscillators;
 use ftcpg_rand::SplitMix64;
 use ftcpg_robot::{
-    JointHealth, JointId, JointKind, Leg, LegState, NUM_JOINTS, NUM_LEGS, RobotSpec,
+    JointHealth, JointId, JointKind, Leg, LegState, NUM_JOINTS, NUM_LEGS, RobotHealth, RobotSpec,
 };
 use ftcpg_sim::Simulation;
 
@@ -47,6 +47,9 @@ pub struct LocomotionEnv {
     leg_state_weights: Option<Vec<f32>>,
     /// `[env.sudden_faults]`: the episode's drawn fault, until it strikes.
     pending: Option<PendingFault>,
+    /// The policy step from which π^f sees a struck fault: until then s^f reads the leg
+    /// healthy and a^f is masked (`sudden_faults.detection_delay_steps`; 0 when none).
+    unseen_until: u32,
     /// `[env.joint_masking]`: the share of new episodes with a masked joint, which the trainer
     /// ramps up; the config's final share until it does.
     masked_share: f32,
@@ -73,6 +76,7 @@ impl LocomotionEnv {
             fault_leg: None,
             leg_state_weights: None,
             pending: None,
+            unseen_until: 0,
             masked_share: config.joint_masking.map_or(0.0, |m| m.share),
             steps: 0,
         };
@@ -109,6 +113,7 @@ impl LocomotionEnv {
             }
         };
         self.pending = None;
+        self.unseen_until = 0;
         if let Some((leg, state)) = case.and_then(|c| faults.case_leg_state(c)) {
             // Only a config with sudden faults draws their numbers: other runs keep their bits.
             self.pending = self
@@ -193,6 +198,7 @@ impl LocomotionEnv {
     /// still pending (`[env.sudden_faults]`) is dropped: the caller decides the leg from here.
     pub fn set_leg_state(&mut self, leg: Leg, state: LegState) {
         self.pending = None;
+        self.unseen_until = 0;
         self.apply_leg_state(leg, state);
     }
 
@@ -255,19 +261,33 @@ impl LocomotionEnv {
         }
     }
 
-    /// s^f: s^h, the last fault action, and the true leg-state matrix Z.
-    pub fn fault_observation(&self) -> [f32; FAULT_OBS_DIM] {
-        self.actuator
-            .fault_observation(self.sim.sensors(), self.command, self.leg_state())
+    /// Whether a fault that struck is still unseen by π^f (`detection_delay_steps`).
+    fn fault_unseen(&self) -> bool {
+        self.steps < self.unseen_until
     }
 
-    /// s^f_any: s^h, the last fault action, and the true Z of every joint.
+    /// s^f: s^h, the last fault action, and the true leg-state matrix Z (healthy while a
+    /// struck fault is still unseen).
+    pub fn fault_observation(&self) -> [f32; FAULT_OBS_DIM] {
+        let state = if self.fault_unseen() {
+            LegState::HEALTHY
+        } else {
+            self.leg_state()
+        };
+        self.actuator
+            .fault_observation(self.sim.sensors(), self.command, state)
+    }
+
+    /// s^f_any: s^h, the last fault action, and the true Z of every joint (healthy while a
+    /// struck fault is still unseen: it is the episode's only one).
     pub fn any_leg_fault_observation(&self) -> [f32; ANY_LEG_FAULT_OBS_DIM] {
-        self.actuator.any_leg_fault_observation(
-            self.sim.sensors(),
-            self.command,
-            &self.sim.health(),
-        )
+        let health = if self.fault_unseen() {
+            RobotHealth::HEALTHY
+        } else {
+            self.sim.health()
+        };
+        self.actuator
+            .any_leg_fault_observation(self.sim.sensors(), self.command, &health)
     }
 
     /// The observation π^f sees in this configuration: s^f, or s^f_any with
@@ -297,7 +317,9 @@ impl LocomotionEnv {
         // The policy chose this step's a^f seeing a healthy leg: masked, as the controller
         // masks it while ẑ says healthy, even when the fault strikes now.
         let fault = match fault {
-            Some(_) if self.pending.is_some() => Some([0.0; FAULT_ACTION_DIM]),
+            Some(_) if self.pending.is_some() || self.fault_unseen() => {
+                Some([0.0; FAULT_ACTION_DIM])
+            }
             Some(a) => {
                 let mut a = *a;
                 cfg.fault_outputs.apply(&mut a);
@@ -310,6 +332,8 @@ impl LocomotionEnv {
         {
             self.apply_leg_state(p.leg, p.state);
             self.pending = None;
+            // With no delay the next step's s^f shows the fault, as before delays existed.
+            self.unseen_until = self.steps + 1 + p.delay_steps;
         }
         // With joint targets, `healthy` is a^pd and the CPG stands still.
         if let Some(pd) = &mut self.joint_pd {

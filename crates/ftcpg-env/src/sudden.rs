@@ -7,6 +7,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::config_error::EnvConfigError;
 
+/// The longest `detection_delay_steps` allowed: 5 s of policy steps, far past any detector.
+const MAX_DETECTION_DELAY_STEPS: u32 = 250;
+
 /// `[env.sudden_faults]`: which episodes start healthy, and when their fault arrives. Until it
 /// does, a^f is masked (zero), as the FT-CPG controller masks it while ẑ says healthy.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -24,6 +27,12 @@ pub struct SuddenFaults {
     /// Share of struck episodes whose onset's segment walks sideways away from the faulty
     /// leg's side (−v_y for a left leg); with `toward_faulty_side`, at most 1 in all.
     pub away_from_faulty_side: f32,
+    /// [fewest, most] policy steps after the onset during which π^f still reads the leg as
+    /// healthy and stays masked, drawn uniformly per struck episode: the discriminator's
+    /// latency under FT-CPG (a median of 4–6 steps on its validation recordings), which an
+    /// onset seen from the next step on never trains. [0, 0] draws nothing, so earlier runs
+    /// replay.
+    pub detection_delay_steps: [u32; 2],
 }
 
 impl Default for SuddenFaults {
@@ -33,6 +42,7 @@ impl Default for SuddenFaults {
             onset_seconds: [1.0, 15.0],
             toward_faulty_side: 0.0,
             away_from_faulty_side: 0.0,
+            detection_delay_steps: [0, 0],
         }
     }
 }
@@ -47,6 +57,8 @@ pub struct PendingFault {
     /// The onset's command segment walks sideways: towards `leg`'s side (+1 · its side),
     /// away from it (−1), or as the commands drew it (0).
     pub sideways: f32,
+    /// Policy steps after the onset before π^f sees the fault (`detection_delay_steps`).
+    pub delay_steps: u32,
 }
 
 impl SuddenFaults {
@@ -75,6 +87,14 @@ impl SuddenFaults {
                     "must be a share within [0, 1]",
                 ));
             }
+        }
+        let [fewest, most] = self.detection_delay_steps;
+        if fewest > most || most > MAX_DETECTION_DELAY_STEPS {
+            return Err(range(
+                "sudden_faults.detection_delay_steps",
+                format!("[{fewest}, {most}]"),
+                "needs fewest <= most <= 250 policy steps (5 s)",
+            ));
         }
         let [lo, hi] = self.onset_seconds;
         if !(lo.is_finite() && hi.is_finite() && 0.0 <= lo && lo <= hi && hi < episode_seconds) {
@@ -112,11 +132,18 @@ impl SuddenFaults {
                 sideways = -1.0;
             }
         }
+        let [fewest, most] = self.detection_delay_steps;
+        let delay_steps = if most > 0 {
+            fewest + rng.below(u64::from(most - fewest) + 1) as u32
+        } else {
+            0
+        };
         Some(PendingFault {
             at_step,
             leg,
             state,
             sideways,
+            delay_steps,
         })
     }
 }
@@ -149,6 +176,18 @@ mod tests {
             sudden.draw(&mut rng, Leg::HindRight, LegState::HEALTHY, 0.02),
             None
         );
+        assert!(drawn.iter().all(|p| p.delay_steps == 0));
+        let delayed = SuddenFaults {
+            share: 1.0,
+            detection_delay_steps: [2, 6],
+            ..sudden
+        };
+        let delays: Vec<u32> = (0..400)
+            .filter_map(|_| delayed.draw(&mut rng, Leg::HindRight, state, 0.02))
+            .map(|p| p.delay_steps)
+            .collect();
+        assert!(delays.iter().all(|d| (2..=6).contains(d)), "{delays:?}");
+        assert!((2..=6).all(|d| delays.contains(&d)), "every delay is drawn");
     }
 
     #[test]
@@ -178,6 +217,12 @@ mod tests {
         };
         let e = both.validate(20.0).unwrap_err().to_string();
         assert!(e.contains("away_from_faulty_side"), "{e}");
+        let reversed = SuddenFaults {
+            detection_delay_steps: [5, 2],
+            ..SuddenFaults::default()
+        };
+        let e = reversed.validate(20.0).unwrap_err().to_string();
+        assert!(e.contains("sudden_faults.detection_delay_steps"), "{e}");
         assert!(SuddenFaults::default().validate(20.0).is_ok());
     }
 }

@@ -141,6 +141,45 @@ fn a_sudden_fault_strikes_at_its_step_and_masks_the_fault_policy_until_then() {
 }
 
 #[test]
+fn a_detection_delay_keeps_the_struck_fault_unseen_and_masked_for_its_steps() {
+    let config = EnvConfig {
+        faults: FaultSampling::Leg(Leg::HindRight),
+        sudden_faults: Some(crate::SuddenFaults {
+            share: 1.0,
+            onset_seconds: [0.1, 0.1],
+            detection_delay_steps: [3, 3],
+            ..crate::SuddenFaults::default()
+        }),
+        ..EnvConfig::default()
+    };
+    let mut env = LocomotionEnv::new(config, 3).unwrap();
+    let mut only = [0.0; LegState::COUNT];
+    only[26] = 1.0;
+    env.set_leg_state_weights(Some(&only));
+    env.reset();
+    assert_eq!(env.pending_fault().map(|p| p.delay_steps), Some(3));
+    let z = |env: &LocomotionEnv| env.fault_observation()[crate::layout::LEG_STATE].to_vec();
+    let z_any =
+        |env: &LocomotionEnv| env.any_leg_fault_observation()[crate::layout::ROBOT_STATE].to_vec();
+    let (healthy_z, healthy_z_any) = (z(&env), z_any(&env));
+    let (healthy, fault) = ([0.0; HEALTHY_ACTION_DIM], [1.0; FAULT_ACTION_DIM]);
+    // Five healthy steps and the striking sixth; the three s^f after it still read healthy,
+    // and the a^f chosen on them stay masked.
+    for step in 0..9 {
+        env.step(&healthy, Some(&fault));
+        assert_eq!(env.leg_state().index() == 26, step >= 5, "step {step}");
+        assert_eq!(residual(&env), 0.0, "step {step}: a^f masked");
+        let unseen = (z(&env) == healthy_z, z_any(&env) == healthy_z_any);
+        assert_eq!(unseen, (step < 8, step < 8), "step {step}");
+    }
+    env.step(&healthy, Some(&fault));
+    assert!(
+        residual(&env) > 0.0,
+        "the a^f chosen on the first s^f that shows it acts"
+    );
+}
+
+#[test]
 fn the_onsets_segment_walks_towards_the_faulty_side_or_away() {
     let cases = [
         (Leg::FrontLeft, 1.0, 0.0, 1.0),
@@ -156,6 +195,7 @@ fn the_onsets_segment_walks_towards_the_faulty_side_or_away() {
                 onset_seconds: [1.5, 1.5],
                 toward_faulty_side: toward,
                 away_from_faulty_side: away,
+                ..crate::SuddenFaults::default()
             }),
             ..EnvConfig::default()
         };

@@ -41,7 +41,8 @@ pub struct DiscriminatorSettings {
     pub train_steps: usize,
     pub validation_steps: usize,
     /// Share of episodes that start healthy and get their leg state at a random time, so the
-    /// windows also cover the moment a fault appears.
+    /// windows also cover the moment a fault appears. 0 with `[env.sudden_faults]`, whose
+    /// onsets (and the commands steered around them) record the sudden faults instead.
     pub sudden_fraction: f32,
     /// Each epoch shows every step within `onset_steps` of its leg state taking effect (the
     /// episode's start or a sudden fault) `onset_repeats` times: those windows decide whether
@@ -198,6 +199,12 @@ impl DiscriminatorConfig {
                 "must be within 0–1",
             ),
             (
+                "discriminator.sudden_fraction",
+                d.sudden_fraction.to_string(),
+                self.env.sudden_faults.is_none() || d.sudden_fraction == 0.0,
+                "must be 0 with [env.sudden_faults], which draws the episodes' sudden faults itself",
+            ),
+            (
                 "discriminator.onset_steps",
                 d.onset_steps.to_string(),
                 (1..=10_000).contains(&d.onset_steps),
@@ -326,6 +333,14 @@ mod tests {
             err.starts_with("bad config: discriminator.onset_repeats = 0:"),
             "{err}"
         );
+        let err = error(base.replace("[env]", "[env.sudden_faults]\n[env]"));
+        assert!(
+            err.starts_with("bad config: discriminator.sudden_fraction = 0.5:"),
+            "{err}"
+        );
+        let text = base.replace("[discriminator]", "[discriminator]\nsudden_fraction = 0");
+        let text = format!("{text}[env.sudden_faults]\n");
+        DiscriminatorConfig::from_toml(&text).expect("the env draws the sudden faults alone");
         let err = error("[discriminator]\n".into());
         assert!(err.starts_with("bad config: env.faults = none:"), "{err}");
     }

@@ -15,7 +15,8 @@ use ftcpg_robot::{Leg, LegState, NUM_JOINTS, RobotHealth};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-/// Steps into an episode at which a sudden fault may appear.
+/// Steps into an episode at which a sudden fault may appear (the recorder's own draw; with
+/// `[env.sudden_faults]` the environment draws them).
 const SUDDEN_AFTER_STEPS: std::ops::Range<u64> = 25..600;
 
 /// Recorded steps, in episodes laid end to end.
@@ -246,9 +247,14 @@ fn record_env(
             }
             None => env.sim().health(),
         };
+        let pending = env.pending_fault().is_some();
         let outcome = step_walkers(&mut env, walkers, &acted_on, data.any_leg);
         in_episode += 1;
         since += 1;
+        // `[env.sudden_faults]` struck during this step: the next observation is its first.
+        if pending && env.pending_fault().is_none() {
+            (since, is_sudden) = (0, true);
+        }
         if outcome.terminated || outcome.truncated {
             env.reset();
             episode = begin_episode(&mut env, &mut rng, sudden, i as u32 + 1);

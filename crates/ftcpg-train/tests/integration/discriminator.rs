@@ -30,15 +30,25 @@ fn config(healthy: &Path, fault: &Path) -> DiscriminatorConfig {
     c
 }
 
-#[test]
-fn recorded_windows_pad_at_episode_starts_and_labels_follow_the_leg() {
-    let walkers = Walkers::FtCpg {
+/// Stand-in π^h and π^f (for s^f of `fault_inputs` values) driving FT-CPG.
+fn stand_in_walkers(fault_inputs: usize) -> Walkers {
+    Walkers::FtCpg {
         healthy: ftcpg_nn::Network::from_nnef(&policy(73, 12)).unwrap(),
-        fault: ftcpg_nn::Network::from_nnef(&policy(106, 24)).unwrap(),
-    };
+        fault: ftcpg_nn::Network::from_nnef(&policy(fault_inputs, 24)).unwrap(),
+    }
+}
+
+/// The stand-ins and an HR recording's env with 15-step (0.3 s) episodes.
+fn hr_stand_ins() -> (Walkers, ftcpg_env::EnvConfig) {
     let mut env = DiscriminatorConfig::default().env;
     env.faults = ftcpg_env::FaultSampling::Leg(Leg::HindRight);
     env.episode_seconds = 0.3;
+    (stand_in_walkers(106), env)
+}
+
+#[test]
+fn recorded_windows_pad_at_episode_starts_and_labels_follow_the_leg() {
+    let (walkers, env) = hr_stand_ins();
     let data = record(env, &walkers, 2, 60, 1.0, 7, None).unwrap();
     assert_eq!(data.len(), 60);
     // Every episode starts healthy (sudden_fraction 1) and 15-step episodes end before a fault.
@@ -59,6 +69,41 @@ fn recorded_windows_pad_at_episode_starts_and_labels_follow_the_leg() {
     );
     let again = record(env, &walkers, 2, 60, 1.0, 7, None).unwrap();
     assert_eq!(again, data, "recording is deterministic");
+}
+
+#[test]
+fn env_sudden_faults_are_recorded_as_onsets_from_the_first_step_that_sees_them() {
+    let (walkers, mut env) = hr_stand_ins();
+    env.sudden_faults = Some(ftcpg_env::SuddenFaults {
+        share: 1.0,
+        onset_seconds: [0.1, 0.1],
+        ..ftcpg_env::SuddenFaults::default()
+    });
+    let data = record(env, &walkers, 4, 120, 0.0, 5, None).unwrap();
+    let mut struck = 0;
+    for start in (0..data.len()).step_by(15) {
+        assert_eq!(
+            data.episode_start[start] as usize, start,
+            "15-step episodes"
+        );
+        let state = data.state(start + 14);
+        if state == LegState::HEALTHY {
+            continue;
+        }
+        struck += 1;
+        // The fault strikes in the episode's sixth step (0.1 s): the seventh observation is
+        // the first that follows it, and the first labelled with it.
+        for i in start..start + 6 {
+            assert_eq!(data.state(i), LegState::HEALTHY, "step {i}");
+            assert!(!data.sudden[i]);
+        }
+        for i in start + 6..start + 15 {
+            assert_eq!(data.state(i), state, "step {i}");
+            assert!(data.sudden[i]);
+            assert_eq!(data.since_change[i] as usize, i - start - 6);
+        }
+    }
+    assert!(struck >= 6, "{struck} of 8 episodes drew a fault");
 }
 
 #[test]
@@ -83,10 +128,7 @@ fn a_joint_masking_recording_holds_s_pd_and_labels_every_joint_with_the_masked_o
     data.window(20, &mut window);
     assert_eq!(&window[9 * 49..], &data.observations[20 * 49..21 * 49]);
     // FT-CPG's walkers cannot walk a joint-masking robot, nor the other way round.
-    let ft_cpg = Walkers::FtCpg {
-        healthy: ftcpg_nn::Network::from_nnef(&policy(73, 12)).unwrap(),
-        fault: ftcpg_nn::Network::from_nnef(&policy(106, 24)).unwrap(),
-    };
+    let ft_cpg = stand_in_walkers(106);
     let e = record(env, &ft_cpg, 2, 60, 0.0, 3, None).unwrap_err();
     assert!(e.to_string().contains("joint_masking"), "{e}");
 }
@@ -199,10 +241,7 @@ fn a_discriminator_for_any_leg_labels_all_twelve_joints() {
     assert!(refused.to_string().contains("133"), "{refused}");
 
     std::fs::write(&fault, policy(133, 24)).unwrap();
-    let walkers = Walkers::FtCpg {
-        healthy: ftcpg_nn::Network::from_nnef(&policy(73, 12)).unwrap(),
-        fault: ftcpg_nn::Network::from_nnef(&policy(133, 24)).unwrap(),
-    };
+    let walkers = stand_in_walkers(133);
     let mut env = config.env;
     env.episode_seconds = 0.1;
     let data = record(env, &walkers, 2, 200, 0.0, 7, None).unwrap();
