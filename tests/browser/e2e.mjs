@@ -211,7 +211,8 @@ try {
   if (!portrait.narrow) fail("a 390 px wide page is not laid out as a phone's");
   if (!(vr - vl > 350 && vb - vt > 600)) fail(`panels cover the portrait view: ${portrait.view_rect}`);
   await phone.screenshot({ path: screenshotPath.replace(/\.png$/, "-portrait.png") });
-  await phone.evaluate(() => { window.__pad.axes = [0, -1, 0, 0]; });
+  // The page polls pads only once the browser announced one, as it does when a pad is used.
+  await phone.evaluate(() => { window.__pad.axes = [0, -1, 0, 0]; window.dispatchEvent(new Event("gamepadconnected")); });
   await phone.waitForFunction(() => window.ftcpg.state().command[0] > 0.3, null, { timeout: 30_000 })
     .catch(async () => fail(`the gamepad's left stick did not command v_x: ${(await phone.evaluate(() => window.ftcpg.state())).command}`));
   await phone.evaluate(() => { window.__pad.axes = [0, 0, 0, 0]; window.__pad.buttons[0] = { pressed: true, value: 1 }; });

@@ -8,6 +8,7 @@ mod bench_web;
 mod browser;
 #[cfg(test)]
 mod module_cycles;
+mod profile_web;
 mod serve_process;
 mod stages;
 mod tasks;
@@ -16,7 +17,7 @@ mod web;
 use std::process::ExitCode;
 
 const USAGE: &str =
-    "usage: cargo xtask <serve | test | build-web | bench-sim | bench-server | bench-web | wasm-check | api-check>
+    "usage: cargo xtask <serve | test | build-web | bench-sim | bench-server | bench-web | profile-web | wasm-check | api-check>
   serve       builds the playground for the browser and a release ftcpg, then runs
               `ftcpg serve` (playground, model registry, training jobs) on
               http://127.0.0.1:8080/ (--no-build; --wasm-opt runs binaryen's wasm-opt,
@@ -32,6 +33,8 @@ const USAGE: &str =
   bench-web   the playground in headless Chromium: first frame, frame time at 1280x720 and
               the app's CPU per frame part by part, tick cost per controller, gzipped
               bundle size (--baseline REV, repeatable: REV's bundle too, in alternating rounds)
+  profile-web the same page under the DevTools profiler, with wasm function names: the
+              functions with the most self and inclusive time per frame
   wasm-check  only the wasm32 builds and the determinism digest under Node
   api-check   only the API conformance run: schemathesis (every check) against ftcpg serve";
 
@@ -44,6 +47,7 @@ fn main() -> ExitCode {
         Some("bench-sim") => bench::bench_sim(&args[1..]),
         Some("bench-server") => bench_server::bench_server(),
         Some("bench-web") => bench_web::bench_web(&args[1..]),
+        Some("profile-web") => profile_web::profile_web(&args[1..]),
         Some("wasm-check") => tasks::wasm_check(),
         Some("api-check") => api_check::api_conformance(),
         Some("-h" | "--help" | "help") => {

@@ -21,6 +21,12 @@ fn wasm_opt() -> Option<PathBuf> {
 /// `optimize` runs wasm-opt when it is installed. Off unless asked for: on the 2-core machine
 /// `wasm-opt -Oz` took 11 min and made the gzipped bundle larger (5.08 MB against 4.92 MB).
 pub fn build_web(optimize: bool) -> Result<PathBuf> {
+    build_web_into(web_dir(), optimize, false)
+}
+
+/// [`build_web`] into `out`; `names` keeps the wasm's function names, which a profile of the
+/// page needs to say which function a sample was in (`cargo xtask profile-web`).
+pub fn build_web_into(out: PathBuf, optimize: bool, names: bool) -> Result<PathBuf> {
     ensure_wasm_targets()?;
     run(
         "cargo",
@@ -36,7 +42,6 @@ pub fn build_web(optimize: bool) -> Result<PathBuf> {
         ],
     )?;
     let wasm = root().join("target/wasm32-unknown-unknown/web/ftcpg_app.wasm");
-    let out = web_dir();
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
     eprintln!("+ wasm-bindgen {} -> {}", wasm.display(), out.display());
     wasm_bindgen_cli_support::Bindgen::new()
@@ -45,7 +50,7 @@ pub fn build_web(optimize: bool) -> Result<PathBuf> {
         .typescript(false)
         .omit_default_module_path(false)
         // 2.7 MB of function names: panics still say what happened without them.
-        .remove_name_section(true)
+        .remove_name_section(!names)
         .remove_producers_section(true)
         .generate(&out)
         .context("wasm-bindgen failed")?;

@@ -320,14 +320,34 @@ fn points_for(ui: &egui::Ui) -> usize {
     (ui.available_width() * ui.ctx().pixels_per_point()) as usize
 }
 
+const COMMAND_COLOR: Color32 = Color32::LIGHT_GRAY;
+const MEASURED_COLOR: Color32 = Color32::from_rgb(90, 170, 250);
+
+/// "v_x (m/s): command vs measured" with each word in its line's colour: the plots' legend
+/// in their caption. A legend widget per plot cost the page 0.2–0.4 ms of every frame
+/// (`cargo xtask profile-web`); a caption of fixed text is laid out once and cached.
+fn velocity_caption(ui: &mut egui::Ui, name: &str, unit: &str) {
+    let font = egui::TextStyle::Body.resolve(ui.style());
+    let text = ui.visuals().text_color();
+    let mut job = egui::text::LayoutJob::default();
+    for (part, color) in [
+        (format!("{name} ({unit}): "), text),
+        ("command".to_owned(), COMMAND_COLOR),
+        (" vs ".to_owned(), text),
+        ("measured".to_owned(), MEASURED_COLOR),
+    ] {
+        job.append(&part, 0.0, egui::TextFormat::simple(font.clone(), color));
+    }
+    ui.label(job);
+}
+
 fn velocity_plots(p: &Playground, ui: &mut egui::Ui) {
     let h = ((ui.available_height() - 40.0) / 3.0).max(80.0);
     let n = points_for(ui);
     for (axis, name, unit) in [(0, "v_x", "m/s"), (1, "v_y", "m/s"), (2, "ω_z", "rad/s")] {
-        ui.label(format!("{name} ({unit}): command vs measured"));
+        velocity_caption(ui, name, unit);
         Plot::new(format!("vel{axis}"))
             .height(h)
-            .legend(Legend::default())
             .include_y(-1.0)
             .include_y(1.0)
             .allow_drag(false)
@@ -335,12 +355,10 @@ fn velocity_plots(p: &Playground, ui: &mut egui::Ui) {
             .allow_scroll(false)
             .show(ui, |plot| {
                 plot.line(
-                    Line::new("command", series(p, n, |s| s.command[axis]))
-                        .color(Color32::LIGHT_GRAY),
+                    Line::new("command", series(p, n, |s| s.command[axis])).color(COMMAND_COLOR),
                 );
                 plot.line(
-                    Line::new("measured", series(p, n, |s| s.measured[axis]))
-                        .color(Color32::from_rgb(90, 170, 250)),
+                    Line::new("measured", series(p, n, |s| s.measured[axis])).color(MEASURED_COLOR),
                 );
             });
     }

@@ -1,8 +1,10 @@
 //! The browser's APIs that the app calls: the gamepad, downloads, dropped files and the
 //! page's address (through web-sys; nothing here knows the app).
 
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 
+use wasm_bindgen::closure::Closure;
 use wasm_bindgen::{JsCast, JsValue};
 
 use crate::TestHook;
@@ -28,8 +30,27 @@ pub(crate) fn read_dropped_file(
     });
 }
 
+/// Whether the page has seen a `gamepadconnected` event. Until then no pad is polled: a
+/// browser lists none before one is used on the page, and `navigator.getGamepads()` cost a
+/// headless Chromium 0.2–0.4 ms of every frame (`cargo xtask profile-web`).
+static PAD_SEEN: AtomicBool = AtomicBool::new(false);
+
+/// Starts listening for gamepads: after the first `gamepadconnected`, [`gamepad`] polls.
+pub(crate) fn listen_for_gamepads() -> Result<(), JsValue> {
+    let window = web_sys::window().ok_or_else(|| JsValue::from_str("no window"))?;
+    let connected = Closure::<dyn FnMut()>::new(|| PAD_SEEN.store(true, Ordering::Relaxed));
+    window
+        .add_event_listener_with_callback("gamepadconnected", connected.as_ref().unchecked_ref())?;
+    // The listener lives as long as the page.
+    connected.forget();
+    Ok(())
+}
+
 /// The first connected gamepad's sticks and buttons, through the browser's Gamepad API.
 pub(crate) fn gamepad() -> Option<crate::gamepad::Pad> {
+    if !PAD_SEEN.load(Ordering::Relaxed) {
+        return None;
+    }
     let pads = web_sys::window()?.navigator().get_gamepads().ok()?;
     // Unchecked: a page may stand in for the API with plain objects (the e2e test does).
     pads.iter()

@@ -195,8 +195,17 @@ impl WebHandle {
 
 /// WebGPU when the browser gives an adapter, WebGL2 otherwise.
 fn web_options() -> eframe::WebOptions {
+    let mut setup = eframe::egui_wgpu::WgpuSetupCreateNew::without_display_handle();
+    // On WebGL wgpu polls the GL fence of a past submission every frame (getSyncParameter,
+    // 0.1–0.25 ms of a frame in `cargo xtask profile-web`) only to learn when buffers may be
+    // reused; the app never waits on the GPU or reads a buffer back, so it has no use for it.
+    setup.instance_descriptor.backend_options.gl.fence_behavior = wgpu::GlFenceBehavior::AutoFinish;
     eframe::WebOptions {
         depth_buffer: crate::DEPTH_BITS,
+        wgpu_options: eframe::egui_wgpu::WgpuConfiguration {
+            wgpu_setup: eframe::egui_wgpu::WgpuSetup::CreateNew(setup),
+            ..Default::default()
+        },
         ..Default::default()
     }
 }
@@ -231,6 +240,7 @@ pub async fn start(canvas_id: &str) -> Result<WebHandle, JsValue> {
         )
         .await?;
     step_between_frames(&runner)?;
+    browser::listen_for_gamepads()?;
     Ok(WebHandle { runner, hook })
 }
 
