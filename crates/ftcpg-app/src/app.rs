@@ -535,7 +535,7 @@ impl eframe::App for PlaygroundApp {
             self.replay_with_bundled_models();
         }
         self.profile.lap(FramePart::LeftPanel);
-        crate::panels::right_panel(ui, &self.playground, &mut self.panels);
+        crate::plots::right_panel(ui, &self.playground, &mut self.panels);
         self.profile.lap(FramePart::RightPanel);
         crate::timeline::timeline(ui, &mut self.playground);
         self.profile.lap(FramePart::Timeline);

@@ -19,6 +19,7 @@ pub mod panels;
 pub mod physics_panel;
 pub mod pick;
 pub mod playground;
+pub mod plots;
 pub mod render;
 pub mod scene;
 pub mod server_client;
