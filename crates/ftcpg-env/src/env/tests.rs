@@ -99,13 +99,15 @@ fn residual(env: &LocomotionEnv) -> f32 {
         .sum()
 }
 
-#[test]
-fn a_sudden_fault_strikes_at_its_step_and_masks_the_fault_policy_until_then() {
+/// An HR env whose every episode draws (2, 2, 2) and gets it suddenly at 0.1 s (step 5),
+/// seen `detection_delay_steps` later.
+fn hr_struck_at_step_5(detection_delay_steps: [u32; 2]) -> LocomotionEnv {
     let config = EnvConfig {
         faults: FaultSampling::Leg(Leg::HindRight),
         sudden_faults: Some(crate::SuddenFaults {
             share: 1.0,
             onset_seconds: [0.1, 0.1],
+            detection_delay_steps,
             ..crate::SuddenFaults::default()
         }),
         ..EnvConfig::default()
@@ -116,6 +118,12 @@ fn a_sudden_fault_strikes_at_its_step_and_masks_the_fault_policy_until_then() {
     only[26] = 1.0;
     env.set_leg_state_weights(Some(&only));
     env.reset();
+    env
+}
+
+#[test]
+fn a_sudden_fault_strikes_at_its_step_and_masks_the_fault_policy_until_then() {
+    let mut env = hr_struck_at_step_5([0, 0]);
     let pending = env.pending_fault().unwrap();
     assert_eq!((pending.at_step, pending.leg), (5, Leg::HindRight));
     assert_eq!(env.leg_state(), LegState::HEALTHY);
@@ -142,21 +150,7 @@ fn a_sudden_fault_strikes_at_its_step_and_masks_the_fault_policy_until_then() {
 
 #[test]
 fn a_detection_delay_keeps_the_struck_fault_unseen_and_masked_for_its_steps() {
-    let config = EnvConfig {
-        faults: FaultSampling::Leg(Leg::HindRight),
-        sudden_faults: Some(crate::SuddenFaults {
-            share: 1.0,
-            onset_seconds: [0.1, 0.1],
-            detection_delay_steps: [3, 3],
-            ..crate::SuddenFaults::default()
-        }),
-        ..EnvConfig::default()
-    };
-    let mut env = LocomotionEnv::new(config, 3).unwrap();
-    let mut only = [0.0; LegState::COUNT];
-    only[26] = 1.0;
-    env.set_leg_state_weights(Some(&only));
-    env.reset();
+    let mut env = hr_struck_at_step_5([3, 3]);
     assert_eq!(env.pending_fault().map(|p| p.delay_steps), Some(3));
     let z = |env: &LocomotionEnv| env.fault_observation()[crate::layout::LEG_STATE].to_vec();
     let z_any =
