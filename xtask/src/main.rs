@@ -6,6 +6,7 @@ mod bench;
 mod bench_server;
 mod bench_web;
 mod browser;
+mod disk;
 #[cfg(test)]
 mod module_cycles;
 mod profile_web;

@@ -201,6 +201,7 @@ fn cargo_test(args: &[&str]) -> Result<(u64, u64)> {
 }
 
 pub fn test() -> Result<()> {
+    crate::disk::check(&root())?;
     let mut stages = crate::stages::Stages::new();
     stages.run("fmt", || run("cargo", &["fmt", "--all", "--", "--check"]))?;
     stages.run("clippy (native, all targets)", || {
