@@ -7,6 +7,8 @@ use std::process::Command;
 
 use anyhow::{Context, Result, bail};
 
+use crate::tasks::output;
+
 const GIB: u64 = 1 << 30;
 /// What a cold `cargo xtask test` leaves under `target/` (8.4 GiB measured on a clean clone at
 /// fcae862), with a margin.
@@ -17,13 +19,12 @@ const WARM_RUN_BYTES: u64 = GIB;
 /// Fails when the disk under `target/` has less room than the run will write.
 pub fn check(root: &Path) -> Result<()> {
     let target = root.join("target");
-    let probe = if target.exists() { &target } else { root };
-    let free = available_bytes(probe)?;
-    let held = if target.exists() {
-        used_bytes(&target)?
+    let (probe, held) = if target.exists() {
+        (target.as_path(), used_bytes(&target)?)
     } else {
-        0
+        (root, 0)
     };
+    let free = available_bytes(probe)?;
     let needed = required_bytes(held);
     eprintln!(
         "disk: {:.1} GiB free under {}, target/ holds {:.1} GiB, this run needs ≈ {:.1} GiB",
@@ -54,19 +55,15 @@ fn gib(bytes: u64) -> f64 {
 }
 
 fn available_bytes(path: &Path) -> Result<u64> {
-    let out = Command::new("df")
-        .args(["-Pk", &path.to_string_lossy()])
-        .output()
-        .context("cannot start df")?;
-    if !out.status.success() {
-        bail!("df failed on {}", path.display());
-    }
-    parse_df_available_kib(&String::from_utf8_lossy(&out.stdout))
+    let text = output("df", &["-Pk", &path.to_string_lossy()])?;
+    parse_df_available_kib(&text)
         .map(|kib| kib * 1024)
-        .with_context(|| format!("cannot read df's output for {}", path.display()))
+        .with_context(|| format!("cannot read df's output for {}: {text:?}", path.display()))
 }
 
 fn used_bytes(path: &Path) -> Result<u64> {
+    // Not `tasks::output`: du exits 1 when a file vanishes while it walks (a build beside
+    // it), and its total is still the one to go by.
     let out = Command::new("du")
         .args(["-sk", &path.to_string_lossy()])
         .output()
