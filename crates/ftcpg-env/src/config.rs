@@ -27,6 +27,14 @@ pub enum FaultSampling {
 }
 
 impl FaultSampling {
+    /// The one leg whose faults phase 2 trains, if it trains one leg.
+    pub fn leg(self) -> Option<Leg> {
+        match self {
+            FaultSampling::Leg(leg) => Some(leg),
+            FaultSampling::None | FaultSampling::AnyLeg => None,
+        }
+    }
+
     /// Size of s^f in this setting (phase 1 has none, but reports the paper's).
     pub fn fault_obs_dim(self) -> usize {
         match self {

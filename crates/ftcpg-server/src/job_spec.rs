@@ -67,12 +67,10 @@ fn resolve_model(
 }
 
 fn leg_name(faults: FaultSampling) -> Option<String> {
-    match faults {
-        FaultSampling::Leg(leg) => serde_json::to_value(leg)
-            .ok()
-            .and_then(|v| v.as_str().map(str::to_owned)),
-        FaultSampling::None | FaultSampling::AnyLeg => None,
-    }
+    let leg = faults.leg()?;
+    serde_json::to_value(leg)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_owned))
 }
 
 /// `text` with its length replaced: `run.iterations` (PPO) or `discriminator.epochs`.

@@ -6,7 +6,6 @@ use std::process::Command;
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use ftcpg_env::EnvConfig;
-use ftcpg_env::FaultSampling;
 use ftcpg_env::interface::{PolicyInterface, robot_sha256};
 use ftcpg_env::layout::HISTORY_LEN;
 use ftcpg_robot::Leg;
@@ -144,6 +143,27 @@ fn write_model(out: &Path, files: &[(&str, &[u8])]) -> Result<()> {
     Ok(())
 }
 
+/// A model folder's four files: the network as NNEF and ONNX, its interface and its card.
+fn write_network(
+    out: &Path,
+    card: &ModelCard,
+    env: &EnvConfig,
+    nnef: &[u8],
+    onnx: &[u8],
+) -> Result<()> {
+    let interface = interface_json(card.kind, card.leg, env, card.input_dim, card.output_dim)?;
+    let card_json = card.to_json();
+    write_model(
+        out,
+        &[
+            (NNEF_FILE, nnef),
+            (ONNX_FILE, onnx),
+            (INTERFACE_FILE, interface.as_bytes()),
+            (CARD_FILE, card_json.as_bytes()),
+        ],
+    )
+}
+
 fn export_discriminator(args: &ExportArgs) -> Result<()> {
     let state = DiscriminatorRun::load_checkpoint(&args.run.join(DISCRIMINATOR_CHECKPOINT_FILE))?;
     let config = DiscriminatorConfig::from_toml(&state.config_toml)?;
@@ -151,10 +171,7 @@ fn export_discriminator(args: &ExportArgs) -> Result<()> {
     let nnef = ftcpg_nn::write_encoder_nnef(&weights)?;
     ftcpg_nn::Network::from_nnef(&nnef).context("the exported NNEF does not load back")?;
     let onnx = ftcpg_nn::write_encoder_onnx(&weights)?;
-    let leg = match config.env.faults {
-        FaultSampling::Leg(leg) => Some(leg),
-        FaultSampling::None | FaultSampling::AnyLeg => None,
-    };
+    let leg = config.env.faults.leg();
     let card = ModelCard {
         name: model_name(&args.out),
         kind: config.kind(),
@@ -187,17 +204,7 @@ fn export_discriminator(args: &ExportArgs) -> Result<()> {
         validation: state.report.clone(),
         uploaded: None,
     };
-    let card_json = card.to_json();
-    let interface = interface_json(card.kind, leg, &config.env, card.input_dim, card.output_dim)?;
-    write_model(
-        &args.out,
-        &[
-            (NNEF_FILE, &nnef),
-            (ONNX_FILE, &onnx),
-            (INTERFACE_FILE, interface.as_bytes()),
-            (CARD_FILE, card_json.as_bytes()),
-        ],
-    )?;
+    write_network(&args.out, &card, &config.env, &nnef, &onnx)?;
     eprintln!(
         "wrote {} (discriminator {} → {}, epoch {})",
         display(&args.out),
@@ -246,10 +253,7 @@ pub fn export(args: &ExportArgs) -> Result<()> {
     ftcpg_nn::Network::from_nnef(&nnef).context("the exported NNEF does not load back")?;
     let onnx = ftcpg_nn::write_onnx(&weights)?;
     let phase = Phase::of(&train_config);
-    let leg = match train_config.env.faults {
-        FaultSampling::Leg(leg) => Some(leg),
-        FaultSampling::None | FaultSampling::AnyLeg => None,
-    };
+    let leg = train_config.env.faults.leg();
     let commands = run_commands(&args.run)?;
     let name = model_name(&args.out);
     let card = ModelCard {
@@ -278,23 +282,7 @@ pub fn export(args: &ExportArgs) -> Result<()> {
         validation: None,
         uploaded: None,
     };
-    let card_json = card.to_json();
-    let interface = interface_json(
-        card.kind,
-        leg,
-        &train_config.env,
-        card.input_dim,
-        card.output_dim,
-    )?;
-    write_model(
-        &args.out,
-        &[
-            (NNEF_FILE, &nnef),
-            (ONNX_FILE, &onnx),
-            (INTERFACE_FILE, interface.as_bytes()),
-            (CARD_FILE, card_json.as_bytes()),
-        ],
-    )?;
+    write_network(&args.out, &card, &train_config.env, &nnef, &onnx)?;
     eprintln!(
         "wrote {} ({} → {}, iteration {}{})",
         display(&args.out),

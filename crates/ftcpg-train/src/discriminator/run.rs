@@ -7,7 +7,6 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use ftcpg_control::DISCRIMINATOR_HISTORY;
-use ftcpg_env::FaultSampling;
 use ftcpg_rand::SplitMix64;
 use ftcpg_robot::Leg;
 use serde::{Deserialize, Serialize};
@@ -256,10 +255,7 @@ impl DiscriminatorRun {
                 ));
                 let (encoder, normalizer) =
                     (self.state.encoder.clone(), self.state.normalizer.clone());
-                let leg = match self.config.env.faults {
-                    FaultSampling::Leg(leg) => leg,
-                    FaultSampling::None | FaultSampling::AnyLeg => Leg::FrontLeft,
-                };
+                let leg = self.config.env.faults.leg().unwrap_or(Leg::FrontLeft);
                 let estimator = move |window: &[f32]| {
                     let mut x = window.to_vec();
                     normalizer.apply(&mut x);
