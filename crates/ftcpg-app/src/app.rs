@@ -2,24 +2,23 @@
 
 use std::sync::{Arc, Mutex};
 
-use eframe::egui::{self, Key, Sense};
-use eframe::egui_wgpu;
+use eframe::egui::{self, Key};
 use ftcpg_env::VelocityCommand;
 use ftcpg_robot::JointId;
-use glam::Vec3;
 
-use crate::camera::{OrbitCamera, Ray};
+use crate::camera::OrbitCamera;
 use crate::frame_profile::{FramePart, FrameProfile};
 use crate::gamepad::{Pad, Presses};
 use crate::hook::{HookRequest, TestHook};
-use crate::models::{Models, PageModels};
-use crate::pick::PickScene;
+use crate::models::Models;
 use crate::playground::Playground;
-use crate::render::{Globals, GroundMesh, SceneFrame, SceneTiming};
+use crate::render::{GroundMesh, SceneTiming};
 use crate::scene;
 use crate::steer::MAX_COMMAND;
-use crate::style::health_label;
-use ftcpg_scenario::{PushDirection, Scenario, ScenarioError, Session};
+use ftcpg_scenario::PushDirection;
+
+mod shared_runs;
+mod view;
 
 pub struct PlaygroundApp {
     pub playground: Playground,
@@ -168,23 +167,6 @@ impl PlaygroundApp {
         }
     }
 
-    /// A scenario file dropped on the page replays.
-    fn dropped_files(&mut self, ctx: &egui::Context) {
-        let dropped = ctx.input(|i| i.raw.dropped_files.clone());
-        for file in dropped {
-            // The browser reads a file asynchronously: its bytes come back as a hook request.
-            #[cfg(target_arch = "wasm32")]
-            crate::web::browser::read_dropped_file(file, self.hook.clone());
-            #[cfg(not(target_arch = "wasm32"))]
-            match file.bytes() {
-                Ok(bytes) => self.open_scenario_file(&bytes),
-                Err(e) => {
-                    self.playground.message = Some(format!("{}: {e}", file.path().display()));
-                }
-            }
-        }
-    }
-
     fn apply_hook_requests(&mut self) {
         let requests = match self.hook.lock() {
             Ok(mut h) => std::mem::take(&mut h.requests),
@@ -251,178 +233,8 @@ impl PlaygroundApp {
         }
     }
 
-    /// Replays a shared link's run from its start; a link that cannot be read or names a
-    /// model this page lacks leaves the playground as it was, and the message says why.
-    pub fn open_link(&mut self, link: &str) {
-        self.open_scenario(ftcpg_scenario::link::decode(link));
-    }
-
-    /// Replays a scenario file's run (dropped on the page, or opened natively).
-    pub fn open_scenario_file(&mut self, json: &[u8]) {
-        let text = String::from_utf8_lossy(json);
-        self.open_scenario(Scenario::from_json(&text));
-    }
-
-    fn open_scenario(&mut self, scenario: Result<Scenario, ScenarioError>) {
-        self.panels.share.fallback = None;
-        let scenario = match scenario {
-            Ok(scenario) => scenario,
-            Err(e) => {
-                self.playground.message = Some(format!("{e}; the playground runs on as it was"));
-                return;
-            }
-        };
-        match Session::replay(&scenario, &PageModels(Some(&self.playground))) {
-            Ok(session) => self.begin_replay(
-                session,
-                "replaying a shared run; a key, click or button takes over",
-            ),
-            Err(e @ ScenarioError::Model { .. }) => {
-                self.playground.message = Some(format!(
-                    "{e}; the playground runs on as it was (Share offers the run with the \
-                     bundled models instead)"
-                ));
-                self.panels.share.fallback = Some(scenario);
-            }
-            Err(e) => {
-                self.playground.message = Some(format!("{e}; the playground runs on as it was"));
-            }
-        }
-    }
-
-    /// Replays the inputs of the link that named a model the page lacks with the bundled
-    /// models in place of the ones it named: a different run, which the message says.
-    pub fn replay_with_bundled_models(&mut self) {
-        let Some(mut scenario) = self.panels.share.fallback.take() else {
-            return;
-        };
-        scenario.models = crate::models::bundled().refs;
-        match Session::replay(&scenario, &PageModels(Some(&self.playground))) {
-            Ok(session) => self.begin_replay(
-                session,
-                "replaying the shared inputs with the bundled models: not the shared run, so \
-                 its digest may differ",
-            ),
-            Err(e) => {
-                self.playground.message = Some(format!("{e}; the playground runs on as it was"));
-            }
-        }
-    }
-
-    fn begin_replay(&mut self, session: Session, message: &str) {
-        self.playground.begin_replay(session);
-        self.steered = VelocityCommand::default();
-        self.terrain_changed();
-        self.playground.message = Some(message.into());
-    }
-
     fn server_message(&self, message: String) {
         crate::server_client::lock(&self.server.shared).message = Some(message);
-    }
-
-    pub fn hovered(&self) -> Option<JointId> {
-        self.hovered
-    }
-
-    /// The joint a click at `pointer` (in points) lands on.
-    pub fn pick(&self, pointer: egui::Pos2) -> Option<JointId> {
-        self.pick_scene().pick(&self.ray_at(pointer))
-    }
-
-    /// This frame's link boxes and joints, to pick with many rays.
-    pub fn pick_scene(&self) -> PickScene {
-        PickScene::new(self.playground.sim(), self.playground.spec())
-    }
-
-    /// The camera ray through `pointer` (in points).
-    pub fn ray_at(&self, pointer: egui::Pos2) -> Ray {
-        let r = self.view_rect;
-        let aspect = r.width() / r.height().max(1.0);
-        let ndc_x = 2.0 * (pointer.x - r.left()) / r.width() - 1.0;
-        let ndc_y = 1.0 - 2.0 * (pointer.y - r.top()) / r.height();
-        self.camera.ray(ndc_x, ndc_y, aspect)
-    }
-
-    /// Where each joint is on the page, in points (CSS pixels on the web).
-    pub fn joint_screen_positions(&self) -> Vec<Option<[f32; 2]>> {
-        let r = self.view_rect;
-        let aspect = r.width() / r.height().max(1.0);
-        scene::joint_positions(self.playground.sim())
-            .iter()
-            .map(|p| {
-                self.camera.project(*p, aspect).map(|[x, y]| {
-                    [
-                        r.left() + 0.5 * (x + 1.0) * r.width(),
-                        r.top() + 0.5 * (1.0 - y) * r.height(),
-                    ]
-                })
-            })
-            .collect()
-    }
-
-    fn view_3d(&mut self, ui: &mut egui::Ui) {
-        let (rect, response) = ui.allocate_exact_size(ui.available_size(), Sense::click_and_drag());
-        self.view_rect = rect;
-        if response.dragged_by(egui::PointerButton::Primary)
-            || response.dragged_by(egui::PointerButton::Secondary)
-        {
-            let d = response.drag_delta();
-            self.camera.orbit(d.x, d.y);
-        }
-        if response.hovered() {
-            let scroll = ui.input(|i| i.smooth_scroll_delta().y);
-            if scroll != 0.0 {
-                self.camera.zoom(scroll);
-            }
-        }
-        self.hovered = response.hover_pos().and_then(|p| self.pick(p));
-        if response.clicked()
-            && let Some(id) = response.interact_pointer_pos().and_then(|p| self.pick(p))
-        {
-            self.playground.cycle_joint(id);
-        }
-        if let Some(id) = self.hovered {
-            let health = self.playground.sim().health().joint(id);
-            response
-                .clone()
-                .on_hover_text(format!("{id}: {} (click to change)", health_label(health)));
-        }
-        let ctx = ui.ctx().clone();
-        self.panels.touch_seen |= ctx.input(|i| i.any_touches());
-        self.narrow = crate::panels::is_narrow(&ctx);
-        self.panels.touch_stick = (self.panels.touch_seen || self.narrow)
-            .then(|| crate::touch_stick::touch_stick(&ctx, rect))
-            .flatten();
-        let sim = self.playground.sim();
-        let trunk = Vec3::from_array(sim.sensors().base_position);
-        let dt = ui.input(|i| i.stable_dt).min(0.1);
-        self.camera.follow(trunk, dt);
-        if !self.has_3d {
-            ui.painter().text(
-                rect.center(),
-                egui::Align2::CENTER_CENTER,
-                "no GPU adapter: the 3D view is off (the simulation still runs)",
-                egui::FontId::proportional(16.0),
-                ui.visuals().text_color(),
-            );
-            return;
-        }
-        sky(ui.painter(), rect);
-        let aspect = rect.width() / rect.height().max(1.0);
-        let shadow_plane = sim.terrain().height(trunk.x, trunk.y);
-        let frame = SceneFrame {
-            globals: Globals {
-                view_proj: self.camera.view_projection(aspect),
-                light_dir: Vec3::new(0.35, 0.25, -1.0).normalize(),
-                shadow_plane,
-                eye: self.camera.eye(),
-            },
-            instances: scene::robot_instances(sim, self.playground.spec(), self.hovered),
-            ground: self.ground.clone(),
-            timing: self.scene_timing.clone(),
-        };
-        ui.painter()
-            .add(egui_wgpu::Callback::new_paint_callback(rect, frame));
     }
 
     /// Catches physics up to `now` (the page's clock, s) between frames.
@@ -483,26 +295,6 @@ fn keys(ctx: &egui::Context) -> (VelocityCommand, Presses, Vec<PushDirection>) {
         .collect();
         (command, presses, pushes)
     })
-}
-
-/// A vertical gradient behind the scene, ending in the fog colour at the horizon.
-fn sky(painter: &egui::Painter, rect: egui::Rect) {
-    let (top, horizon) = (
-        egui::Color32::from_rgb(150, 184, 226),
-        egui::Color32::from_rgb(238, 242, 246),
-    );
-    let mut mesh = egui::Mesh::default();
-    for (pos, color) in [
-        (rect.left_top(), top),
-        (rect.right_top(), top),
-        (rect.right_bottom(), horizon),
-        (rect.left_bottom(), horizon),
-    ] {
-        mesh.colored_vertex(pos, color);
-    }
-    mesh.add_triangle(0, 1, 2);
-    mesh.add_triangle(0, 2, 3);
-    painter.add(egui::Shape::mesh(mesh));
 }
 
 impl eframe::App for PlaygroundApp {
