@@ -1,6 +1,7 @@
 //! Tests of `LocomotionEnv`: leg-state draws, action kinds, sudden-fault onsets and removed outputs.
 
 use super::*;
+use crate::layout::{HEALTHY_OBS_DIM, JOINT_PD_OBS_DIM};
 
 #[test]
 fn weighted_draws_follow_the_weights() {
