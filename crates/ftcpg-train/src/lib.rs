@@ -12,5 +12,6 @@ pub mod estimated;
 pub mod export;
 pub mod phase;
 pub mod phase_error;
+pub mod run_error;
 pub mod runner;
 pub mod smoke;

@@ -10,58 +10,20 @@ use ftcpg_env::VecEnv;
 use ftcpg_schema::metrics::IterationLine;
 use serde::Serialize;
 
-use crate::checkpoint::{Checkpoint, CheckpointError};
+use crate::checkpoint::Checkpoint;
 use crate::config::TrainConfig;
 use crate::curriculum::LegStateCurriculum;
 use crate::estimated::{DISCRIMINATOR_FILE, load_discriminator, read_discriminator};
 use crate::phase::{FaultPhaseEnv, HEALTHY_POLICY_FILE, Phase, load_healthy_policy};
+use crate::run_error::TrainError;
 use ftcpg_learn::ppo::{IterationStats, Ppo, VecEnvironment};
+use resume_files::{keep_discriminator, load_curriculum, read};
 
 pub use ftcpg_schema::files::{
     CHECKPOINT_FILE, COMMANDS_FILE, CONFIG_FILE, CURRICULUM_FILE, METRICS_FILE,
 };
 
-#[derive(Debug, thiserror::Error)]
-pub enum TrainError {
-    #[error(transparent)]
-    Checkpoint(#[from] CheckpointError),
-    #[error(transparent)]
-    Config(#[from] crate::config::ConfigError),
-    #[error("cannot write {path}: {source}")]
-    Io {
-        path: String,
-        source: std::io::Error,
-    },
-    #[error("cannot read {path}: {source}")]
-    Read {
-        path: String,
-        source: std::io::Error,
-    },
-    #[error("{0}")]
-    Env(#[from] ftcpg_env::EnvConfigError),
-    #[error(transparent)]
-    Phase(#[from] crate::phase::PhaseError),
-    #[error("{path} is corrupt: {reason}")]
-    Curriculum { path: String, reason: String },
-}
-
 /// How the loop ended.
-/// [`TrainError::Read`] of `path`, for `map_err`.
-pub(crate) fn read_error(path: &Path) -> impl Fn(std::io::Error) -> TrainError + '_ {
-    move |source| TrainError::Read {
-        path: path.display().to_string(),
-        source,
-    }
-}
-
-/// [`TrainError::Io`] (a write) of `path`, for `map_err`.
-pub(crate) fn io_error(path: &Path) -> impl Fn(std::io::Error) -> TrainError + '_ {
-    move |source| TrainError::Io {
-        path: path.display().to_string(),
-        source,
-    }
-}
-
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum StopReason {
@@ -327,81 +289,6 @@ impl Run {
     }
 }
 
-/// A file of the run folder.
-fn read(path: &Path) -> Result<Vec<u8>, TrainError> {
-    std::fs::read(path).map_err(|source| TrainError::Read {
-        path: path.display().to_string(),
-        source,
-    })
-}
-
-/// A resumed run's discriminator copy. Amended with `[estimated_leg_state]`, the run takes the
-/// file it names afresh (it may have been replaced in place); when that file is gone, the copy
-/// it already has stands in only if it came from the same path. A plain resume keeps its copy.
-/// Either way the copy must exist before training starts.
-fn keep_discriminator(
-    dir: &Path,
-    config: &TrainConfig,
-    stored: &TrainConfig,
-    amended: bool,
-) -> Result<(), TrainError> {
-    let Some(estimated) = &config.estimated_leg_state else {
-        return Ok(());
-    };
-    let path = dir.join(DISCRIMINATOR_FILE);
-    let io = |source| TrainError::Io {
-        path: path.display().to_string(),
-        source,
-    };
-    let same_path = stored
-        .estimated_leg_state
-        .as_ref()
-        .is_some_and(|s| s.discriminator == estimated.discriminator);
-    let named_is_there = Path::new(&estimated.discriminator).exists();
-    if amended && (named_is_there || !same_path) {
-        let bytes = read_discriminator(estimated)?;
-        return crate::checkpoint::write_atomic(&path, &bytes).map_err(io);
-    }
-    if !path.exists() {
-        return Err(io(std::io::Error::new(
-            std::io::ErrorKind::NotFound,
-            "is missing, but the run trains with [estimated_leg_state]: restore it from the run \
-             folder, or resume with --config naming the discriminator",
-        )));
-    }
-    Ok(())
-}
-
-/// The counts saved beside the checkpoint at `iteration`; fresh ones when there are none and
-/// the checkpoint's own config had no curriculum (one is being added now).
-fn load_curriculum(
-    dir: &Path,
-    config: crate::curriculum::CurriculumConfig,
-    faults: ftcpg_env::FaultSampling,
-    iteration: u64,
-    had_curriculum: bool,
-) -> Result<LegStateCurriculum, TrainError> {
-    let path = dir.join(CURRICULUM_FILE);
-    let bad = |reason: String| TrainError::Curriculum {
-        path: path.display().to_string(),
-        reason,
-    };
-    match std::fs::read_to_string(&path) {
-        Ok(text) => LegStateCurriculum::from_json(&text, config, faults, iteration).map_err(bad),
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound && !had_curriculum => {
-            Ok(LegStateCurriculum::for_faults(config, faults))
-        }
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Err(bad(
-            "is missing, but the run trains with a [curriculum]: restore it from the run folder"
-                .into(),
-        )),
-        Err(source) => Err(TrainError::Read {
-            path: path.display().to_string(),
-            source,
-        }),
-    }
-}
-
 /// What a run's config sets on its learner beyond `[ppo]`, at every start and resume (none of
 /// it is in a checkpoint): the critic's own step size, and the outputs of a^f that
 /// `env.fault_outputs` removes (none in phase 1).
@@ -415,3 +302,5 @@ pub fn configure_ppo(ppo: &mut Ppo, config: &TrainConfig) {
     };
     ppo.model.set_unused(unused);
 }
+
+mod resume_files;

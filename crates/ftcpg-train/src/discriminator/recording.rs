@@ -10,8 +10,7 @@ use super::config::DiscriminatorConfig;
 use super::data::{Estimator, LegStateData, Walkers, record};
 use crate::checkpoint::write_atomic;
 use crate::phase::{PhaseError, load_healthy_policy};
-use crate::runner::TrainError;
-use crate::runner::{io_error, read_error};
+use crate::run_error::{TrainError, io_error, read_error};
 
 pub const TRAIN_DATA_FILE: &str = "train_data.bin";
 pub const VALIDATION_DATA_FILE: &str = "validation_data.bin";

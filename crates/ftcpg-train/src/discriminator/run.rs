@@ -21,7 +21,8 @@ use super::report::{
     CLASSES, DiscriminatorReport, JOINTS, cross_entropy, predicted_health, report,
 };
 use crate::checkpoint::write_atomic;
-use crate::runner::{CONFIG_FILE, METRICS_FILE, StopReason, TrainError, io_error, read_error};
+use crate::run_error::{TrainError, io_error, read_error};
+use crate::runner::{CONFIG_FILE, METRICS_FILE, StopReason};
 use ftcpg_learn::nn::{Adam, Encoder, EncoderCache, EncoderShape, Normalizer, clip_grad_norm};
 
 pub use ftcpg_schema::files::DISCRIMINATOR_CHECKPOINT_FILE;
