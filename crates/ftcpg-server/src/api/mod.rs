@@ -2,6 +2,7 @@
 
 mod auth;
 mod jobs;
+mod model_upload;
 mod models;
 mod openapi;
 
@@ -38,7 +39,7 @@ pub fn router(state: AppState, own_origins: &[String]) -> Router {
         .route(
             "/models",
             get(models::list)
-                .post(models::upload)
+                .post(model_upload::upload)
                 .layer(DefaultBodyLimit::max(upload_limit)),
         )
         .route("/models/{id}", get(models::get).delete(models::delete))

@@ -4,7 +4,7 @@ use axum::Json;
 use utoipa::openapi::security::{Http, HttpAuthScheme, SecurityScheme};
 use utoipa::{Modify, OpenApi};
 
-use super::{jobs, models};
+use super::{jobs, model_upload, models};
 
 #[derive(OpenApi)]
 #[openapi(
@@ -19,7 +19,7 @@ use super::{jobs, models};
         models::download_nnef,
         models::download_onnx,
         models::download_interface,
-        models::upload,
+        model_upload::upload,
         models::delete,
         jobs::presets,
         jobs::list,
