@@ -114,7 +114,16 @@ try {
     await page.waitForFunction(() => { const s = window.ftcpg.state(); return !s.fallen && s.time > 1.0; },
       null, { timeout: 30_000, polling: 100 }).catch(async () => fail(`the reset robot does not stand: ${JSON.stringify(await state())}`));
   }
+  // Standing on a locked calf, the robot drifts sideways by itself (natively 0.02-0.04 m a
+  // second to the right; a push adds 0.07-0.18 m to the left in the second after it:
+  // docs/benchmarks/e2e_push): measure the drift over the second before the push and count
+  // only what the push adds to it.
+  const leftwardOf = (from, to) => -(to.base_position[0] - from.base_position[0]) * Math.sin(from.yaw) +
+    (to.base_position[1] - from.base_position[1]) * Math.cos(from.yaw);
+  const driftFrom = await state();
+  await page.waitForFunction((t) => window.ftcpg.state().time > t + 1.0, driftFrom.time, { timeout: 30_000 });
   const pushedFrom = await state();
+  const drift = leftwardOf(driftFrom, pushedFrom) / (pushedFrom.time - driftFrom.time);
   await page.evaluate(() => window.ftcpg.push("left"));
   // The next frame applies the push; physics also runs between frames, so that frame's
   // snapshot (not the one before the push) says when the push began.
@@ -122,12 +131,12 @@ try {
   const pushedAt = (await state()).time;
   await page.waitForFunction((t) => window.ftcpg.state().time > t + 1.0, pushedAt, { timeout: 30_000 });
   const pushedTo = await state();
-  const [px, py] = [pushedTo.base_position[0] - pushedFrom.base_position[0],
-    pushedTo.base_position[1] - pushedFrom.base_position[1]];
-  const leftward = -px * Math.sin(pushedFrom.yaw) + py * Math.cos(pushedFrom.yaw);
-  if (!(leftward > 0.03)) {
+  const leftward = leftwardOf(pushedFrom, pushedTo);
+  const byThePush = leftward - drift * (pushedTo.time - pushedFrom.time);
+  if (!(byThePush > 0.03)) {
     fail(`a push to the left moved the trunk ${leftward.toFixed(3)} m left between t = ` +
-      `${pushedFrom.time.toFixed(2)} s and ${pushedTo.time.toFixed(2)} s (pushed at ${pushedAt.toFixed(2)} s; ` +
+      `${pushedFrom.time.toFixed(2)} s and ${pushedTo.time.toFixed(2)} s, ${byThePush.toFixed(3)} m beyond its ` +
+      `drift of ${drift.toFixed(3)} m/s over the second before (pushed at ${pushedAt.toFixed(2)} s; ` +
       `fallen before ${pushedFrom.fallen}, after ${pushedTo.fallen}; yaw ${pushedFrom.yaw.toFixed(2)} -> ` +
       `${pushedTo.yaw.toFixed(2)}; paused ${pushedTo.paused}; controller ${pushedTo.controller})`);
   }
@@ -137,7 +146,7 @@ try {
   if (!outside || !outside.includes("training's ranges")) fail(`friction 0.1 was not refused: ${outside}`);
   await page.evaluate(() => window.ftcpg.setPhysics(1.1, 1.0, 0.95));
   await page.waitForFunction(() => window.ftcpg.state().physics.added_trunk_mass === 1.0, null, { timeout: 10_000 });
-  console.log(`e2e: a push moved the trunk ${leftward.toFixed(3)} m left; physics set to friction 1.1, +1 kg, 0.95 × gains`);
+  console.log(`e2e: a push moved the trunk ${leftward.toFixed(3)} m left, ${byThePush.toFixed(3)} m beyond its drift; physics set to friction 1.1, +1 kg, 0.95 × gains`);
 
   // The same FT-CPG models guard FR through the left-right mirror; then back to FL.
   for (const leg of ["FR", "FL"]) {
