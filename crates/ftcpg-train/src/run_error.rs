@@ -29,7 +29,7 @@ pub enum TrainError {
 }
 
 /// [`TrainError::Read`] of `path`, for `map_err`.
-pub(crate) fn read_error(path: &Path) -> impl Fn(std::io::Error) -> TrainError + '_ {
+pub(crate) fn read_error(path: &Path) -> impl Fn(std::io::Error) -> TrainError + Copy + '_ {
     move |source| TrainError::Read {
         path: path.display().to_string(),
         source,
@@ -37,7 +37,7 @@ pub(crate) fn read_error(path: &Path) -> impl Fn(std::io::Error) -> TrainError +
 }
 
 /// [`TrainError::Io`] (a write) of `path`, for `map_err`.
-pub(crate) fn io_error(path: &Path) -> impl Fn(std::io::Error) -> TrainError + '_ {
+pub(crate) fn io_error(path: &Path) -> impl Fn(std::io::Error) -> TrainError + Copy + '_ {
     move |source| TrainError::Io {
         path: path.display().to_string(),
         source,

@@ -15,7 +15,7 @@ use crate::config::TrainConfig;
 use crate::curriculum::LegStateCurriculum;
 use crate::estimated::{DISCRIMINATOR_FILE, load_discriminator, read_discriminator};
 use crate::phase::{FaultPhaseEnv, HEALTHY_POLICY_FILE, Phase, load_healthy_policy};
-use crate::run_error::TrainError;
+use crate::run_error::{TrainError, io_error, read_error};
 use ftcpg_learn::ppo::{IterationStats, Ppo, VecEnvironment};
 use resume_files::{keep_discriminator, load_curriculum, read};
 
@@ -72,18 +72,12 @@ impl Run {
                 ),
             });
         }
-        let io = |source| TrainError::Io {
-            path: dir.display().to_string(),
-            source,
-        };
+        let io = io_error(dir);
         let phase = Phase::of(&config);
         // Check π^h before anything is written, so a bad path leaves no half-made run.
         let healthy_policy = match &config.run.healthy_model {
             Some(path) => {
-                let bytes = std::fs::read(path).map_err(|source| TrainError::Read {
-                    path: path.clone(),
-                    source,
-                })?;
+                let bytes = std::fs::read(path).map_err(read_error(Path::new(path)))?;
                 load_healthy_policy(&bytes, path)?;
                 Some(bytes)
             }
@@ -136,12 +130,8 @@ impl Run {
                 let config = stored.amend(amended)?;
                 keep_discriminator(dir, &config, &stored, true)?;
                 let path = dir.join(CONFIG_FILE);
-                crate::checkpoint::write_atomic(&path, config.to_toml().as_bytes()).map_err(
-                    |source| TrainError::Io {
-                        path: path.display().to_string(),
-                        source,
-                    },
-                )?;
+                crate::checkpoint::write_atomic(&path, config.to_toml().as_bytes())
+                    .map_err(io_error(&path))?;
                 config
             }
             None => {
@@ -186,12 +176,7 @@ impl Run {
         if let Some(curriculum) = &self.curriculum {
             let path = self.dir.join(CURRICULUM_FILE);
             let text = curriculum.to_json(self.ppo.iteration);
-            crate::checkpoint::write_atomic(&path, text.as_bytes()).map_err(|source| {
-                TrainError::Io {
-                    path: path.display().to_string(),
-                    source,
-                }
-            })?;
+            crate::checkpoint::write_atomic(&path, text.as_bytes()).map_err(io_error(&path))?;
         }
         Checkpoint::new(self.config.to_toml(), self.ppo.clone(), wall_seconds)
             .save(&self.dir.join(CHECKPOINT_FILE))?;
@@ -234,10 +219,7 @@ impl Run {
             }
         };
         let metrics_path = self.dir.join(METRICS_FILE);
-        let io = |source| TrainError::Io {
-            path: metrics_path.display().to_string(),
-            source,
-        };
+        let io = io_error(&metrics_path);
         let mut metrics = OpenOptions::new()
             .create(true)
             .append(true)

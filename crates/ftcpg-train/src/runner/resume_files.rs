@@ -5,7 +5,7 @@ use std::path::Path;
 use crate::config::TrainConfig;
 use crate::curriculum::LegStateCurriculum;
 use crate::estimated::{DISCRIMINATOR_FILE, read_discriminator};
-use crate::run_error::{TrainError, read_error};
+use crate::run_error::{TrainError, io_error, read_error};
 use ftcpg_schema::files::CURRICULUM_FILE;
 
 /// A file of the run folder.
@@ -27,10 +27,7 @@ pub(super) fn keep_discriminator(
         return Ok(());
     };
     let path = dir.join(DISCRIMINATOR_FILE);
-    let io = |source| TrainError::Io {
-        path: path.display().to_string(),
-        source,
-    };
+    let io = io_error(&path);
     let same_path = stored
         .estimated_leg_state
         .as_ref()
