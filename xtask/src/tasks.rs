@@ -220,8 +220,8 @@ pub fn test() -> Result<()> {
     let (passed, failed) = stages.run("cargo test --workspace (build and run)", || {
         cargo_test(&["test", "--workspace"])
     })?;
-    // The vendored rapier3d (vendor/README.md) is outside the workspace: its patch's tests and
-    // the multibody tests around them.
+    // The vendored crates (vendor/README.md) are outside the workspace: rapier3d's patch's tests
+    // and the multibody tests around them.
     let (vendored, _) = stages.run("vendored rapier3d tests", || {
         cargo_test(&[
             "test",
@@ -235,7 +235,20 @@ pub fn test() -> Result<()> {
             "multibody",
         ])
     })?;
-    let passed = passed + vendored;
+    // The vendored gemm-common's one change, blocking a product's depth for the built-in L1.
+    let (vendored_gemm, _) = stages.run("vendored gemm-common tests", || {
+        cargo_test(&[
+            "test",
+            "--manifest-path",
+            "vendor/gemm-common/Cargo.toml",
+            "--target-dir",
+            "target/vendor",
+            "--lib",
+            "--features",
+            "fixed-depth-blocking",
+        ])
+    })?;
+    let passed = passed + vendored + vendored_gemm;
     stages.run(
         "API conformance (schemathesis)",
         crate::api_check::api_conformance,

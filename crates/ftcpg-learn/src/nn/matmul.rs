@@ -137,6 +137,52 @@ mod tests {
         t
     }
 
+    /// Each output as gemm's FMA kernels sum it: fused multiply-adds from zero over each of
+    /// k's blocks in turn (k split into equal blocks of at most 512), the blocks added in order.
+    fn blocked_fma(a: &[f32], b: &[f32], m: usize, k: usize, n: usize) -> Vec<f32> {
+        let block = k.div_ceil(k.div_ceil(512));
+        let mut out = vec![0.0f32; m * n];
+        for i in 0..m {
+            for j in 0..n {
+                let mut sum = None;
+                for start in (0..k).step_by(block) {
+                    let mut acc = 0.0f32;
+                    for p in start..(start + block).min(k) {
+                        acc = a[i * k + p].mul_add(b[p * n + j], acc);
+                    }
+                    sum = Some(sum.map_or(acc, |s: f32| s + acc));
+                }
+                out[i * n + j] = sum.unwrap_or(0.0);
+            }
+        }
+        out
+    }
+
+    /// A product's bits follow how gemm blocks k, which it derives from the L1 cache: a 48 KiB,
+    /// 12-way L1 sums k = 2560 in 3 blocks instead of 5 (another minibatch loss and gradient on
+    /// another machine). The vendored gemm-common's `fixed-depth-blocking` blocks for the built-in
+    /// 32 KiB, 8-way L1 everywhere. (On a CPU without FMA gemm runs other kernels.)
+    #[test]
+    fn long_products_are_summed_in_the_same_blocks_on_every_machine() {
+        for (m, k, n) in [(64, 2560, 64), (128, 2560, 64), (256, 640, 128)] {
+            let a: Vec<f32> = (0..m * k).map(|i| (i as f32 * 0.37).sin()).collect();
+            let b: Vec<f32> = (0..k * n).map(|i| (i as f32 * 0.91).cos()).collect();
+            let mut out = vec![0.0; m * n];
+            matmul(
+                &mut out,
+                MatRef::new(&a, m, k),
+                MatRef::new(&b, k, n),
+                false,
+            );
+            let want = blocked_fma(&a, &b, m, k, n);
+            let same = out
+                .iter()
+                .zip(&want)
+                .filter(|(o, w)| o.to_bits() == w.to_bits());
+            assert_eq!(same.count(), m * n, "{m} × {k} · {k} × {n}");
+        }
+    }
+
     #[test]
     fn products_match_the_naive_loop_with_every_transpose() {
         let (m, k, n) = (7, 5, 3);
