@@ -10,6 +10,7 @@ pub mod curriculum;
 pub mod discriminator;
 pub mod estimated;
 pub mod export;
+mod metrics_file;
 pub mod phase;
 pub mod phase_error;
 pub mod run_error;

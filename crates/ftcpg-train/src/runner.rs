@@ -1,6 +1,5 @@
 //! The training loop behind `ftcpg train`: iterate PPO, log metrics, checkpoint, stop cleanly.
 
-use std::fs::OpenOptions;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -220,11 +219,7 @@ impl Run {
         };
         let metrics_path = self.dir.join(METRICS_FILE);
         let io = io_error(&metrics_path);
-        let mut metrics = OpenOptions::new()
-            .create(true)
-            .append(true)
-            .open(&metrics_path)
-            .map_err(io)?;
+        let mut metrics = crate::metrics_file::open_for_append(&metrics_path, self.ppo.iteration)?;
         let clock = Instant::now();
         let reason = loop {
             if self.ppo.iteration >= run.iterations {

@@ -230,11 +230,8 @@ impl DiscriminatorRun {
             self.state.normalizer.update(&train.observations);
         }
         let metrics_path = self.dir.join(METRICS_FILE);
-        let mut metrics = std::fs::OpenOptions::new()
-            .create(true)
-            .append(true)
-            .open(&metrics_path)
-            .map_err(io_error(&metrics_path))?;
+        let mut metrics =
+            crate::metrics_file::open_for_append(&metrics_path, u64::from(self.state.epoch))?;
         let epoch_steps = |train: &LegStateData| train.epoch_steps(d.onset_steps, d.onset_repeats);
         let mut steps = epoch_steps(&train);
         let mut batches = steps.len().div_ceil(d.batch_size);

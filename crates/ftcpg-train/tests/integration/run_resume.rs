@@ -26,6 +26,15 @@ fn a_run_saves_resumes_and_refuses_corrupt_checkpoints() {
         "a second start must not overwrite the run"
     );
 
+    // A chunk killed after its checkpoint had logged an iteration more, and half of another:
+    // the resumed chunk trains iteration 3 again, and its row must be the only one.
+    let metrics = dir.join(METRICS_FILE);
+    let logged = std::fs::read_to_string(&metrics).unwrap();
+    let last = logged.lines().last().unwrap();
+    assert!(last.contains("\"iteration\":2,"), "{last}");
+    let lost = last.replace("\"iteration\":2,", "\"iteration\":3,");
+    std::fs::write(&metrics, format!("{logged}{lost}\n{{\"iteration\":4,\"wa")).unwrap();
+
     let mut resumed = Run::resume(&dir).unwrap();
     assert_eq!(resumed.ppo.iteration, 2);
     assert_eq!(resumed.ppo.normalizer, run.ppo.normalizer);
@@ -35,13 +44,17 @@ fn a_run_saves_resumes_and_refuses_corrupt_checkpoints() {
         resumed.train(None, &stop, |_, _| {}).unwrap(),
         StopReason::Finished
     );
-    let metrics = std::fs::read_to_string(dir.join(METRICS_FILE)).unwrap();
-    assert_eq!(metrics.lines().count(), 3);
-    assert!(
-        metrics
-            .lines()
-            .all(|l| serde_json::from_str::<serde_json::Value>(l).is_ok())
-    );
+    let metrics = std::fs::read_to_string(metrics).unwrap();
+    let iterations: Vec<u64> = metrics
+        .lines()
+        .map(|l| {
+            serde_json::from_str::<serde_json::Value>(l).unwrap()["iteration"]
+                .as_u64()
+                .unwrap()
+        })
+        .collect();
+    assert_eq!(iterations, [1, 2, 3], "{metrics}");
+    assert!(!metrics.contains(&lost), "the lost row is gone");
 
     let path = dir.join(CHECKPOINT_FILE);
     let bytes = std::fs::read(&path).unwrap();
