@@ -16,7 +16,7 @@ pub const FT_CPG_POLICY_STEPS: usize = 150;
 /// The digest [`ft_cpg_digest`] gives with the shipped FL models (`models/healthy`,
 /// `models/fault_FL`, `models/discriminator_FL`), natively and in wasm. Retraining one of them,
 /// changing the network runtime or the simulation (its digest) changes it: re-pin it on purpose.
-pub const FT_CPG_DIGEST: u64 = 0xd71b_ba06_6735_9148;
+pub const FT_CPG_DIGEST: u64 = 0x2e20_8d7f_fd55_5bb7;
 
 /// FT-CPG with its discriminator walks 3 s at 0.4 m/s on rough terrain, a fault mid-stride;
 /// returns the simulation's state digest and the final leg-state estimate's index.

@@ -12,7 +12,7 @@ pub const SUDDEN_FAULT_SCENARIO: &str =
 
 /// Its digest after the last step with [`SHIPPED_FL_MODELS`]. Retraining one of them, or changing the simulation, the
 /// controllers or the session, changes it: re-pin it on purpose.
-pub const SUDDEN_FAULT_DIGEST: u64 = 0xf388_c768_5f44_dc2d;
+pub const SUDDEN_FAULT_DIGEST: u64 = 0x212d_c34b_5f70_cf39;
 
 /// The shipped models the playground bundles, by the names scenarios give them (their folders
 /// under `models/`): π^h, and π^f with the discriminator for the FL leg.

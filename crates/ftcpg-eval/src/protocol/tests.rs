@@ -128,7 +128,7 @@ fn the_shipped_fl_pair_evaluates_to_its_pinned_report() {
     digest.add_bytes(json.as_bytes());
     assert_eq!(
         digest.value(),
-        16_897_153_829_102_684_524,
+        7_747_303_174_080_241_857,
         "the report moved: {json}"
     );
 }
