@@ -5,10 +5,11 @@ use crate::config::{ConfigError, TrainConfig};
 /// What a resumed run may change: how long it trains, what it is shown (commands included), its step sizes (to
 /// fine-tune with smaller steps; the critic's own) and how many samples an iteration collects
 /// and learns from in how many minibatches (to fine-tune with less noisy gradients), the
-/// penalty for a fall, whether robots see the discriminator's estimate and whether faults
-/// arrive mid-episode (to fine-tune a π^f for sudden faults); not its networks,
-/// its discounting (γ, λ), its epochs or its other rewards.
-pub const AMENDABLE: [&str; 15] = [
+/// penalty for a fall and the tracking kernel's width (to fine-tune for safety or for tighter
+/// tracking), whether robots see the discriminator's estimate and whether faults arrive
+/// mid-episode (to fine-tune a π^f for sudden faults); not its networks, its discounting
+/// (γ, λ), its epochs or its other rewards.
+pub const AMENDABLE: [&str; 16] = [
     "run.iterations",
     "run.num_envs",
     "ppo.steps_per_env",
@@ -22,6 +23,7 @@ pub const AMENDABLE: [&str; 15] = [
     "ppo.desired_kl",
     "critic",
     "env.rewards.termination",
+    "env.rewards.tracking_sigma",
     "estimated_leg_state",
     "env.sudden_faults",
 ];
@@ -118,10 +120,9 @@ mod tests {
         );
 
         amended.env.rewards.termination = -5.0;
-        assert_eq!(
-            stored.amend(&amended).unwrap().env.rewards.termination,
-            -5.0
-        );
+        amended.env.rewards.tracking_sigma = 0.1;
+        let rewards = stored.amend(&amended).unwrap().env.rewards;
+        assert_eq!((rewards.termination, rewards.tracking_sigma), (-5.0, 0.1));
 
         let sudden = ftcpg_env::SuddenFaults::default();
         amended.env.sudden_faults = Some(sudden);
@@ -140,9 +141,10 @@ mod tests {
 
         amended.ppo.epochs = 2;
         amended.env.decimation = 2;
+        amended.env.rewards.tracking_vx = 1.5;
         let err = stored.amend(&amended).unwrap_err().to_string();
         assert!(
-            err.ends_with("these differ: env.decimation, ppo.epochs"),
+            err.ends_with("these differ: env.decimation, env.rewards.tracking_vx, ppo.epochs"),
             "{err}"
         );
 

@@ -18,10 +18,10 @@ use ftcpg_train::runner::{COMMANDS_FILE, Run, StopReason};
 #[derive(Args, Debug)]
 pub struct TrainArgs {
     /// Training config (TOML), e.g. configs/healthy.toml. With --resume it amends the run: only
-    /// run.iterations, [curriculum], env.commands.single_axis_*, the step size
-    /// (ppo.learning_rate, schedule, desired_kl), the batch (run.num_envs,
-    /// ppo.steps_per_env, ppo.minibatches), the fall penalty (env.rewards.termination) and
-    /// [estimated_leg_state] may differ from the config the run started with.
+    /// the keys of docs/training.md's "(amendable)" (run.iterations, [curriculum], the commands'
+    /// single_axis_* and resample_seconds, the step sizes and [critic], the batch, the fall
+    /// penalty and tracking_sigma of env.rewards, [estimated_leg_state], [env.sudden_faults])
+    /// may differ from the config the run started with.
     #[arg(long, required_unless_present = "resume")]
     pub config: Option<PathBuf>,
     /// Continue the run saved in this folder (its checkpoint, optimiser, normaliser and RNG).
