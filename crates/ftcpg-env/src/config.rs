@@ -294,12 +294,19 @@ impl EnvConfig {
             );
         }
         let w = &self.rewards;
-        if !(w.tracking_sigma.is_finite() && w.tracking_sigma > 0.0) {
-            return range(
-                "rewards.tracking_sigma",
-                w.tracking_sigma.to_string(),
-                "must be positive (it divides the squared tracking error)",
-            );
+        for (name, sigma) in [
+            ("rewards.tracking_sigma", Some(w.tracking_sigma)),
+            ("rewards.tracking_sigma_yaw_rate", w.tracking_sigma_yaw_rate),
+        ] {
+            if let Some(sigma) = sigma
+                && !(sigma.is_finite() && sigma > 0.0)
+            {
+                return range(
+                    name,
+                    sigma.to_string(),
+                    "must be positive (it divides the squared tracking error)",
+                );
+            }
         }
         for (name, v) in [
             ("rewards.tracking_vx", w.tracking_vx),

@@ -9,7 +9,7 @@ use crate::config::{ConfigError, TrainConfig};
 /// tracking), whether robots see the discriminator's estimate and whether faults arrive
 /// mid-episode (to fine-tune a π^f for sudden faults); not its networks, its discounting
 /// (γ, λ), its epochs or its other rewards.
-pub const AMENDABLE: [&str; 16] = [
+pub const AMENDABLE: [&str; 17] = [
     "run.iterations",
     "run.num_envs",
     "ppo.steps_per_env",
@@ -24,6 +24,7 @@ pub const AMENDABLE: [&str; 16] = [
     "critic",
     "env.rewards.termination",
     "env.rewards.tracking_sigma",
+    "env.rewards.tracking_sigma_yaw_rate",
     "estimated_leg_state",
     "env.sudden_faults",
 ];
@@ -121,8 +122,17 @@ mod tests {
 
         amended.env.rewards.termination = -5.0;
         amended.env.rewards.tracking_sigma = 0.1;
+        amended.env.rewards.tracking_sigma_yaw_rate = Some(0.25);
         let rewards = stored.amend(&amended).unwrap().env.rewards;
-        assert_eq!((rewards.termination, rewards.tracking_sigma), (-5.0, 0.1));
+        assert_eq!(
+            (
+                rewards.termination,
+                rewards.tracking_sigma,
+                rewards.tracking_sigma_yaw_rate
+            ),
+            (-5.0, 0.1, Some(0.25))
+        );
+        assert!(!stored.to_toml().contains("tracking_sigma_yaw_rate"));
 
         let sudden = ftcpg_env::SuddenFaults::default();
         amended.env.sudden_faults = Some(sudden);

@@ -20,7 +20,7 @@ pub struct TrainArgs {
     /// Training config (TOML), e.g. configs/healthy.toml. With --resume it amends the run: only
     /// the keys of docs/training.md's "(amendable)" (run.iterations, [curriculum], the commands'
     /// single_axis_* and resample_seconds, the step sizes and [critic], the batch, the fall
-    /// penalty and tracking_sigma of env.rewards, [estimated_leg_state], [env.sudden_faults])
+    /// penalty and tracking_sigma(_yaw_rate) of env.rewards, [estimated_leg_state], [env.sudden_faults])
     /// may differ from the config the run started with.
     #[arg(long, required_unless_present = "resume")]
     pub config: Option<PathBuf>,

@@ -192,6 +192,10 @@ fn reward_scales_that_would_make_the_reward_nan_are_refused_by_name() {
     let error = LocomotionEnv::new(c, 0).unwrap_err().to_string();
     assert!(error.contains("rewards.tracking_sigma"), "{error}");
     let mut c = EnvConfig::default();
+    c.rewards.tracking_sigma_yaw_rate = Some(-1.0);
+    let error = LocomotionEnv::new(c, 0).unwrap_err().to_string();
+    assert!(error.contains("rewards.tracking_sigma_yaw_rate"), "{error}");
+    let mut c = EnvConfig::default();
     c.rewards.power = f32::NAN;
     let error = LocomotionEnv::new(c, 0).unwrap_err().to_string();
     assert!(error.contains("rewards.power"), "{error}");
