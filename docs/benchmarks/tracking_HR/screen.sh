@@ -1,0 +1,8 @@
+# HR's sudden-fault screen on validation robots (--seed 0): the six states whose median
+# recovery missed 1 s and the healthy leg, 100 robots each, the shipped discriminator's ẑ.
+#   bash docs/benchmarks/tracking_HR/screen.sh FAULT_MODEL OUT.json
+set -e
+cd "$(dirname "$0")/../../.."
+"${FTCPG_BIN:-target/release/ftcpg}" eval --controller ft-cpg --model models/healthy --fault-model "$1" \
+  --discriminator models/discriminator_HR --leg HR --seed 0 --json \
+  --states 000,010,011,110,111,201,211 --robots 100 --sudden > "$2"
