@@ -3,6 +3,5 @@
 #   bash docs/benchmarks/tracking_HR/screen.sh FAULT_MODEL OUT.json
 set -e
 cd "$(dirname "$0")/../../.."
-"${FTCPG_BIN:-target/release/ftcpg}" eval --controller ft-cpg --model models/healthy --fault-model "$1" \
-  --discriminator models/discriminator_HR --leg HR --seed 0 --json \
-  --states 000,010,011,110,111,201,211 --robots 100 --sudden > "$2"
+. docs/benchmarks/tracking_HR/eval_validation.sh
+ev "$1" "$2" --states 000,010,011,110,111,201,211 --robots 100 --sudden

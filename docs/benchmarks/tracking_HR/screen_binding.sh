@@ -4,7 +4,6 @@
 #   bash docs/benchmarks/tracking_HR/screen_binding.sh FAULT_MODEL OUT_PREFIX   # OUT_PREFIX_{start222,sudden111}.json
 set -e
 cd "$(dirname "$0")/../../.."
-ev() { "${FTCPG_BIN:-target/release/ftcpg}" eval --controller ft-cpg --model models/healthy --fault-model "$1" \
-  --discriminator models/discriminator_HR --leg HR --seed 0 --json --robots 300 "${@:3}" > "$2"; }
-ev "$1" "$2_start222.json" --states 222
-ev "$1" "$2_sudden111.json" --states 111 --sudden
+. docs/benchmarks/tracking_HR/eval_validation.sh
+ev "$1" "$2_start222.json" --robots 300 --states 222
+ev "$1" "$2_sudden111.json" --robots 300 --states 111 --sudden

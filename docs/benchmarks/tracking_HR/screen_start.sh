@@ -4,6 +4,5 @@
 #   bash docs/benchmarks/tracking_HR/screen_start.sh FAULT_MODEL OUT.json
 set -e
 cd "$(dirname "$0")/../../.."
-"${FTCPG_BIN:-target/release/ftcpg}" eval --controller ft-cpg --model models/healthy --fault-model "$1" \
-  --discriminator models/discriminator_HR --leg HR --seed 0 --json \
-  --states 020,101,222 --robots 100 > "$2"
+. docs/benchmarks/tracking_HR/eval_validation.sh
+ev "$1" "$2" --states 020,101,222 --robots 100
